@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.25)
+project(binofeat VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(BINOFEAT_NATIVE "Tune for the build machine's CPU (-march=native)" ON)
+option(BINOFEAT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(BINOFEAT_WERROR "Treat warnings as errors" OFF)
+option(BINOFEAT_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+if(BINOFEAT_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(BINOFEAT_NATIVE AND NOT BINOFEAT_SANITIZE)
+  add_compile_options(-march=native)
+endif()
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+endif()
+if(BINOFEAT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET systemc)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
+find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
+
+# The algorithm: plain C++, no SystemC, no OpenCV.
+add_library(binofeat_core STATIC
+  src/params.cpp src/feature.cpp src/brief.cpp src/kernels.cpp src/extractor.cpp src/match.cpp
+  src/rectify.cpp)
+target_include_directories(binofeat_core PUBLIC src)
+
+# Files, calibration, generated scenes and the reference chain (OpenCV for I/O only).
+add_library(binofeat_io STATIC
+  src/io.cpp src/reference.cpp src/calibration.cpp src/scene.cpp)
+target_link_libraries(binofeat_io PUBLIC binofeat_core ${OpenCV_LIBS})
+target_include_directories(binofeat_io PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+add_library(binofeat_cli STATIC tools/cli.cpp)
+target_link_libraries(binofeat_cli PUBLIC binofeat_core)
+target_include_directories(binofeat_cli PUBLIC tools)
+
+add_executable(binofeat-ref tools/binofeat_ref.cpp)
+target_link_libraries(binofeat-ref PRIVATE binofeat_io binofeat_cli)
+set_target_properties(binofeat-ref PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+add_executable(calibrate-stereo tools/calibrate_stereo.cpp)
+target_link_libraries(calibrate-stereo PRIVATE binofeat_io)
+
+enable_testing()
+include(GoogleTest)
+set(BINOFEAT_DATA /usr/share/doc/opencv-doc/examples/data)
+# One executable per test file, so each runs in a fresh process (and a fresh SystemC kernel).
+function(binofeat_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "LIBS;LABELS" ${ARGN})
+  add_executable(${name} tests/${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main Threads::Threads)
+  target_compile_definitions(${name} PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}"
+                             BINOFEAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             BINOFEAT_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
+endfunction()
+
+binofeat_test(test_algorithm LIBS binofeat_io LABELS fast)
+binofeat_test(test_rectify LIBS binofeat_io LABELS fast)
+binofeat_test(test_scene LIBS binofeat_io LABELS fast)
+binofeat_test(test_ref_tool LIBS binofeat_io LABELS fast)
+
+if(BINOFEAT_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_algorithm bench/bench_algorithm.cpp)
+  target_link_libraries(bench_algorithm PRIVATE binofeat_io benchmark::benchmark)
+  target_compile_definitions(bench_algorithm PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}")
+endif()

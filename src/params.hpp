@@ -1,0 +1,73 @@
+// A table of described parameters: name, default, unit, range and meaning, bound to the fields of
+// typed config structs. Both programs use it for --set key=value, --list-params, config files and
+// the "effective configuration" they write out.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace binofeat {
+
+// Raised for any bad parameter; the message is one line and names the parameter.
+class ParamError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+class ParamTable {
+public:
+    using Field =
+        std::variant<int*, std::int64_t*, double*, bool*, std::string*>;
+
+    struct Entry {
+        std::string name;
+        Field field;
+        double min = 0;
+        double max = 0;
+        std::vector<std::string> choices;  // for string fields
+        std::string unit;
+        std::string help;
+        std::string default_text;  // value when the table was built
+    };
+
+    void add(const std::string& name, int* field, double min, double max, std::string unit,
+             std::string help);
+    void add(const std::string& name, std::int64_t* field, double min, double max,
+             std::string unit, std::string help);
+    void add(const std::string& name, double* field, double min, double max, std::string unit,
+             std::string help);
+    void add(const std::string& name, bool* field, std::string help);
+    void add(const std::string& name, std::string* field, std::vector<std::string> choices,
+             std::string help);
+
+    // Sets one parameter from text; throws ParamError naming the key on any problem.
+    void set(const std::string& key, const std::string& value);
+    // "key=value"
+    void set_assignment(const std::string& assignment);
+    // A file of "key = value" lines; '#' starts a comment. Throws ParamError with file:line.
+    void load_file(const std::string& path);
+
+    bool has(const std::string& key) const { return find(key) != nullptr; }
+    std::string value_text(const Entry& e) const;
+    // Whether the value is a JSON number or bool (true) or a string (false).
+    static bool is_numeric(const Entry& e);
+    const std::vector<Entry>& entries() const { return entries_; }
+
+    // One line per parameter: name, default, unit, meaning.
+    std::string describe() const;
+    // {"name": value, ...} with the current values.
+    std::string to_json(int indent) const;
+
+private:
+    const Entry* find(const std::string& key) const;
+    void push(Entry e);
+    std::vector<Entry> entries_;
+};
+
+// Minimal JSON string escaping for the writers.
+std::string json_escape(const std::string& s);
+
+}  // namespace binofeat

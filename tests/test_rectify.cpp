@@ -1,0 +1,315 @@
+// Tests of the rectification kernel (rectify.hpp) and the calibration loader (calibration.hpp)
+// against synthetic maps, OpenCV's remap and the shipped calibration of opencv-doc's stereo pairs.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
+
+#include "calibration.hpp"
+#include "rectify.hpp"
+
+namespace binofeat {
+namespace {
+
+const std::string kDataDir = "/usr/share/doc/opencv-doc/examples/data";
+
+std::string source_dir() {
+#ifdef BINOFEAT_SOURCE_DIR
+    return BINOFEAT_SOURCE_DIR;
+#else
+    const std::string file = __FILE__;
+    const std::string suffix = "tests/test_rectify.cpp";
+    if (file.size() >= suffix.size() &&
+        file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        const std::string dir = file.substr(0, file.size() - suffix.size());
+        return dir.empty() ? "." : dir;
+    }
+    return ".";
+#endif
+}
+
+std::string shipped_calibration() {
+    return source_dir() + "/configs/opencv_stereo_calib.yml";
+}
+
+ImageU8 pseudo_random_image(int w, int h) {
+    ImageU8 img(w, h);
+    std::uint32_t s = 12345;
+    for (auto& p : img.data) {
+        s = s * 1664525u + 1013904223u;
+        p = static_cast<std::uint8_t>(s >> 24);
+    }
+    return img;
+}
+
+ImageU8 to_image(const cv::Mat& gray) {
+    ImageU8 img(gray.cols, gray.rows);
+    for (int y = 0; y < gray.rows; ++y) std::copy(gray.ptr(y), gray.ptr(y) + gray.cols, img.row(y));
+    return img;
+}
+
+cv::Mat to_mat(const ImageU8& img) {
+    cv::Mat m(img.height, img.width, CV_8UC1);
+    for (int y = 0; y < img.height; ++y) std::copy(img.row(y), img.row(y) + img.width, m.ptr(y));
+    return m;
+}
+
+cv::Mat load_gray(const std::string& name) {
+    return cv::imread(kDataDir + "/" + name, cv::IMREAD_GRAYSCALE);
+}
+
+#define REQUIRE_IMAGE(m, name)                                                              \
+    do {                                                                                    \
+        if ((m).empty()) {                                                                  \
+            GTEST_SKIP() << "opencv-doc image " << kDataDir << "/" << (name) << " missing"; \
+        }                                                                                   \
+    } while (0)
+
+// Float maps of the left camera of the shipped calibration, computed as load_stereo_maps does.
+void left_float_maps(cv::Size size, cv::Mat& map_x, cv::Mat& map_y) {
+    cv::FileStorage fs(shipped_calibration(), cv::FileStorage::READ);
+    ASSERT_TRUE(fs.isOpened()) << shipped_calibration();
+    cv::Mat M1, D1, M2, D2, R, T, R1, R2, P1, P2, Q;
+    fs["M1"] >> M1;
+    fs["D1"] >> D1;
+    fs["M2"] >> M2;
+    fs["D2"] >> D2;
+    fs["R"] >> R;
+    fs["T"] >> T;
+    cv::stereoRectify(M1, D1, M2, D2, size, R, T, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, 0.0,
+                      size);
+    cv::initUndistortRectifyMap(M1, D1, R1, P1, size, CV_32FC1, map_x, map_y);
+}
+
+double mean_vertical_offset(const cv::Mat& left, const cv::Mat& right) {
+    std::vector<cv::Point2f> cl, cr;
+    const cv::Size board(9, 6);
+    if (!cv::findChessboardCorners(left, board, cl) || !cv::findChessboardCorners(right, board, cr))
+        return -1.0;
+    const cv::TermCriteria crit(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+    cv::cornerSubPix(left, cl, cv::Size(11, 11), cv::Size(-1, -1), crit);
+    cv::cornerSubPix(right, cr, cv::Size(11, 11), cv::Size(-1, -1), crit);
+    if ((cl.back() - cl.front()).dot(cr.back() - cr.front()) < 0)
+        std::reverse(cr.begin(), cr.end());
+    double sum = 0;
+    for (std::size_t i = 0; i < cl.size(); ++i) sum += std::fabs(cl[i].y - cr[i].y);
+    return sum / static_cast<double>(cl.size());
+}
+
+TEST(Rectify, IdentityIsExact) {
+    for (int f : {0, 4, 12}) {
+        const ImageU8 src = pseudo_random_image(37, 23);
+        const RectifyMap map = RectifyMap::identity(src.width, src.height, f);
+        EXPECT_TRUE(map.is_identity());
+        EXPECT_EQ(remap(src, map).data, src.data) << "frac_bits " << f;
+        EXPECT_EQ(map.source_rows(5), std::make_pair(5, 5));
+        EXPECT_EQ(map.max_row_span(), 1);
+        EXPECT_EQ(map.max_lookahead(), 0);
+    }
+    const cv::Mat real = load_gray("left01.jpg");
+    REQUIRE_IMAGE(real, "left01.jpg");
+    const ImageU8 src = to_image(real);
+    EXPECT_EQ(remap(src, RectifyMap::identity(src.width, src.height)).data, src.data);
+}
+
+TEST(Rectify, WholePixelShiftLetsZerosIn) {
+    const ImageU8 src = pseudo_random_image(20, 10);
+    RectifyMap map = RectifyMap::identity(src.width, src.height);
+    for (auto& v : map.src_x) v -= 16;  // out(x, y) = src(x - 1, y)
+    for (auto& v : map.src_y) v += 16;  // ... and src(x - 1, y + 1)
+    EXPECT_FALSE(map.is_identity());
+    const ImageU8 out = remap(src, map);
+    for (int y = 0; y < src.height; ++y) {
+        for (int x = 0; x < src.width; ++x) {
+            const bool inside = x >= 1 && y + 1 < src.height;
+            EXPECT_EQ(out.at(x, y), inside ? src.at(x - 1, y + 1) : 0) << x << "," << y;
+        }
+    }
+    EXPECT_EQ(map.source_rows(0), std::make_pair(1, 1));
+    EXPECT_EQ(map.source_rows(src.height - 1), std::make_pair(0, -1));
+    EXPECT_EQ(map.max_lookahead(), 1);
+}
+
+TEST(Rectify, HalfPixelIsRoundedMean) {
+    ImageU8 src(4, 3);
+    const std::uint8_t values[] = {0, 1, 255, 254, 10, 13, 100, 3, 7, 8, 200, 201};
+    std::copy(std::begin(values), std::end(values), src.data.begin());
+    // Half a pixel right: mean of horizontal neighbours, rounded half up.
+    RectifyMap h = RectifyMap::identity(4, 3);
+    for (auto& v : h.src_x) v += 8;
+    const ImageU8 oh = remap(src, h);
+    // Half a pixel right and down: mean of four neighbours, rounded half up.
+    RectifyMap d = h;
+    for (auto& v : d.src_y) v += 8;
+    const ImageU8 od = remap(src, d);
+    for (int y = 0; y < 3; ++y) {
+        for (int x = 0; x < 4; ++x) {
+            if (x == 3) {  // between the last column and the column beyond: outside
+                EXPECT_EQ(oh.at(x, y), 0);
+                continue;
+            }
+            EXPECT_EQ(oh.at(x, y), (src.at(x, y) + src.at(x + 1, y) + 1) / 2) << x << "," << y;
+            if (y == 2) {
+                EXPECT_EQ(od.at(x, y), 0);
+                continue;
+            }
+            const int sum =
+                src.at(x, y) + src.at(x + 1, y) + src.at(x, y + 1) + src.at(x + 1, y + 1);
+            EXPECT_EQ(od.at(x, y), (sum + 2) / 4) << x << "," << y;
+        }
+    }
+    EXPECT_EQ(d.source_rows(0), std::make_pair(0, 1));
+    EXPECT_EQ(d.max_row_span(), 2);
+}
+
+TEST(Rectify, AgreesWithOpenCvRemapOnRealImage) {
+    const cv::Mat img = load_gray("left01.jpg");
+    REQUIRE_IMAGE(img, "left01.jpg");
+    cv::Mat map_x, map_y;
+    ASSERT_NO_FATAL_FAILURE(left_float_maps(img.size(), map_x, map_y));
+    cv::Mat expected;
+    cv::remap(img, expected, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+    const ImageU8 src = to_image(img);
+    struct Agreement {
+        double within_one, exact;
+    };
+    // Compares remap_row with cv::remap of (map_x, map_y) on the quantised LUT `map`.
+    auto compare = [&](const RectifyMap& map, const cv::Mat& mx, const cv::Mat& my) {
+        cv::Mat expected;
+        cv::remap(img, expected, mx, my, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+        std::vector<std::uint8_t> row(img.cols);
+        long within = 0, exact = 0;
+        for (int y = 0; y < img.rows; ++y) {
+            remap_row(src, map, y, row.data());
+            for (int x = 0; x < img.cols; ++x) {
+                const int diff = std::abs(int{row[x]} - int{expected.at<std::uint8_t>(y, x)});
+                within += diff <= 1;
+                exact += diff == 0;
+            }
+        }
+        const double n = static_cast<double>(img.total());
+        return Agreement{within / n, exact / n};
+    };
+    auto quantised = [&](int f) {
+        return RectifyMap::from_float(img.cols, img.rows, map_x.ptr<float>(), map_y.ptr<float>(),
+                                      f);
+    };
+
+    // frac_bits 5 is OpenCV's own LUT precision (INTER_BITS): only pixels whose neighbourhood
+    // crosses the border (OpenCV blends in the border value, the kernel outputs 0) may differ.
+    const Agreement a5 = compare(quantised(5), map_x, map_y);
+    std::printf("frac_bits 5 vs float maps: %.4f%% within 1, %.4f%% exact\n", 100 * a5.within_one,
+                100 * a5.exact);
+    EXPECT_GE(a5.within_one, 0.99);
+    EXPECT_GE(a5.exact, 0.999);
+
+    // frac_bits 4 (the default): the arithmetic is exact when OpenCV samples the same
+    // coordinates; against the float maps the coarser LUT (1/16 px, OpenCV rounds to 1/32 px)
+    // moves strong edges by more than one grey level at a few percent of the pixels.
+    const RectifyMap m4 = quantised(4);
+    cv::Mat qx(img.size(), CV_32FC1), qy(img.size(), CV_32FC1);
+    for (std::size_t i = 0; i < img.total(); ++i) {
+        const bool in = m4.inside(i);
+        qx.ptr<float>()[i] = in ? m4.src_x[i] / 16.0f : -10.0f;
+        qy.ptr<float>()[i] = in ? m4.src_y[i] / 16.0f : -10.0f;
+    }
+    const Agreement q4 = compare(m4, qx, qy);
+    const Agreement a4 = compare(m4, map_x, map_y);
+    std::printf(
+        "frac_bits 4 vs its own coordinates: %.4f%% exact; vs float maps: %.4f%% within "
+        "1, %.4f%% exact\n",
+        100 * q4.exact, 100 * a4.within_one, 100 * a4.exact);
+    EXPECT_GE(q4.exact, 0.999);
+    EXPECT_GE(a4.within_one, 0.95);
+
+    // load_stereo_maps produces the same left LUT.
+    const StereoMaps maps = load_stereo_maps(shipped_calibration(), img.cols, img.rows);
+    const RectifyMap ref =
+        RectifyMap::from_float(img.cols, img.rows, map_x.ptr<float>(), map_y.ptr<float>());
+    EXPECT_EQ(maps.left.src_x, ref.src_x);
+    EXPECT_EQ(maps.left.src_y, ref.src_y);
+    EXPECT_GT(maps.left.max_row_span(), 1);
+}
+
+TEST(Calibration, MissingFileThrowsWithPath) {
+    const std::string path = "/nonexistent/binofeat/no_such_calib.yml";
+    try {
+        load_stereo_maps(path, 640, 480);
+        FAIL() << "no exception";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+}
+
+TEST(Calibration, BadContentsThrow) {
+    const cv::Mat I = cv::Mat::eye(3, 3, CV_64F), D = cv::Mat::zeros(1, 5, CV_64F);
+    const cv::Mat T = (cv::Mat_<double>(3, 1) << -1, 0, 0);
+    const std::string path = ::testing::TempDir() + "binofeat_bad_calib.yml";
+    auto message = [&](int w, int h) {
+        try {
+            load_stereo_maps(path, w, h);
+        } catch (const std::runtime_error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no exception");
+    };
+    save_stereo_calibration(path, I, D, I, D, I, cv::Mat::eye(2, 3, CV_64F), 64, 48);
+    EXPECT_NE(message(64, 48).find("T is 2x3"), std::string::npos) << message(64, 48);
+    save_stereo_calibration(path, I, D, I, D, I, T, 64, 48);
+    EXPECT_NE(message(32, 24).find("calibrated for 64x48"), std::string::npos) << message(32, 24);
+    {
+        cv::FileStorage fs(path, cv::FileStorage::WRITE);
+        fs << "M1" << I << "D1" << D << "M2" << I << "D2" << D << "T" << T;
+    }
+    EXPECT_NE(message(64, 48).find("missing matrix R"), std::string::npos) << message(64, 48);
+    EXPECT_NE(message(64, 48).find(path), std::string::npos);
+    std::remove(path.c_str());
+}
+
+TEST(Calibration, SaveLoadRoundTrip) {
+    cv::FileStorage fs(shipped_calibration(), cv::FileStorage::READ);
+    ASSERT_TRUE(fs.isOpened()) << shipped_calibration();
+    cv::Mat M1, D1, M2, D2, R, T;
+    fs["M1"] >> M1;
+    fs["D1"] >> D1;
+    fs["M2"] >> M2;
+    fs["D2"] >> D2;
+    fs["R"] >> R;
+    fs["T"] >> T;
+    const std::string path = ::testing::TempDir() + "binofeat_roundtrip.xml";
+    save_stereo_calibration(path, M1, D1, M2, D2, R, T, 640, 480);
+    const StereoMaps a = load_stereo_maps(shipped_calibration(), 640, 480);
+    const StereoMaps b = load_stereo_maps(path, 640, 480);
+    EXPECT_EQ(a.left.src_x, b.left.src_x);
+    EXPECT_EQ(a.right.src_y, b.right.src_y);
+    std::remove(path.c_str());
+}
+
+TEST(Calibration, ShippedCalibrationAlignsRows) {
+    const cv::Mat left = load_gray("left01.jpg");
+    const cv::Mat right = load_gray("right01.jpg");
+    REQUIRE_IMAGE(left, "left01.jpg");
+    REQUIRE_IMAGE(right, "right01.jpg");
+    const StereoMaps maps = load_stereo_maps(shipped_calibration(), left.cols, left.rows);
+    const double before = mean_vertical_offset(left, right);
+    const double after = mean_vertical_offset(to_mat(remap(to_image(left), maps.left)),
+                                              to_mat(remap(to_image(right), maps.right)));
+    std::printf("left01/right01 mean |yL - yR|: before %.3f px, after %.3f px\n", before, after);
+    ASSERT_GE(before, 0.0) << "chessboard not found in the raw pair";
+    ASSERT_GE(after, 0.0) << "chessboard not found in the rectified pair";
+    EXPECT_GT(before, 1.0);
+    EXPECT_LT(after, 1.0);
+}
+
+}  // namespace
+}  // namespace binofeat

@@ -1,0 +1,26 @@
+#include "cli.hpp"
+
+#include <cstdio>
+
+#include "params.hpp"
+
+namespace binofeat::cli {
+
+std::string Args::value(const std::string& option) {
+    if (done()) throw ParamError("option " + option + " needs a value");
+    return args_[pos_++];
+}
+
+std::vector<std::string> Args::values(const std::string& option) {
+    std::vector<std::string> out;
+    while (!done() && args_[pos_].rfind("--", 0) != 0) out.push_back(args_[pos_++]);
+    if (out.empty()) throw ParamError("option " + option + " needs at least one value");
+    return out;
+}
+
+int fail(const char* program, const std::string& message) {
+    std::fprintf(stderr, "%s: error: %s\n", program, message.c_str());
+    return 2;
+}
+
+}  // namespace binofeat::cli
