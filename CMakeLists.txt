@@ -87,3 +87,16 @@ if(BINOFEAT_BENCH)
   target_link_libraries(bench_algorithm PRIVATE binofeat_io benchmark::benchmark)
   target_compile_definitions(bench_algorithm PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}")
 endif()
+
+# The SoC model: one SystemC module per block (models/), the top level (sc_main/).
+add_library(binofeat_models STATIC
+  models/common/tracer.cpp models/common/stats.cpp models/common/registers.cpp
+  models/config.cpp models/ddr.cpp models/camera.cpp models/capture.cpp models/rectifier.cpp
+  models/multi_buffer.cpp models/feature_extractor.cpp models/match_executor.cpp models/dma.cpp
+  models/arm.cpp models/ethernet.cpp sc_main/soc.cpp src/results.cpp src/frame_source.cpp)
+target_include_directories(binofeat_models PUBLIC models sc_main)
+target_link_libraries(binofeat_models PUBLIC binofeat_io PkgConfig::SYSTEMC)
+
+add_executable(binofeat-sim sc_main/binofeat_sim.cpp)
+target_link_libraries(binofeat-sim PRIVATE binofeat_models binofeat_cli)
+set_target_properties(binofeat-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -3,21 +3,20 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
-#include <string>
-#include <vector>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace binofeat {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxDisparity = 128.0;
-constexpr double kCell = 64.0;      // texture cell, texture units (~pixels at frame 0)
-constexpr double kEdge = 1.0;       // width of a shape's soft edge, texture units
+constexpr double kCell = 64.0;                // texture cell, texture units (~pixels at frame 0)
+constexpr double kEdge = 1.0;                 // width of a shape's soft edge, texture units
 constexpr double kBackgroundDisparity = 6.0;  // at frame 0 and 640 wide
 
 std::uint64_t mix(std::uint64_t x) {
@@ -35,7 +34,9 @@ std::uint64_t hash(std::uint64_t a, std::int64_t b, std::int64_t c = 0, std::int
 }
 
 // Uniform in [0, 1).
-double unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
+double unit(std::uint64_t h) {
+    return static_cast<double>(h >> 11) * 0x1.0p-53;
+}
 
 // A fronto-parallel plane Z = z in world coordinates; a rectangle unless `bounded` is false.
 struct SurfacePlane {
@@ -290,8 +291,8 @@ void render_view(const std::vector<SurfacePlane>& planes, const std::vector<Text
         for (int x = 0; x < img.width; ++x) {
             const Hit hit = cast(planes, cam, x, y);
             const SurfacePlane& pl = planes[hit.plane];
-            img.at(x, y) = static_cast<float>(
-                tex[hit.plane].eval(hit.x * pl.tex_scale, hit.y * pl.tex_scale));
+            img.at(x, y) =
+                static_cast<float>(tex[hit.plane].eval(hit.x * pl.tex_scale, hit.y * pl.tex_scale));
             if (hits) hits->push_back(hit);
         }
     }
@@ -415,7 +416,7 @@ SceneFrame SceneGenerator::render(int frame) const {
 bool apply_homography(const double H[9], double x, double y, double& ox, double& oy) {
     const double w = H[6] * x + H[7] * y + H[8];
     const double scale = std::abs(H[6] * x) + std::abs(H[7] * y) + std::abs(H[8]);
-    if (!std::isfinite(w) || std::abs(w) <= 1e-12 * scale || w == 0) return false;
+    if (!std::isfinite(w) || std::abs(w) <= 1e-12 * scale) return false;
     const double u = (H[0] * x + H[1] * y + H[2]) / w;
     const double v = (H[3] * x + H[4] * y + H[5]) / w;
     if (!std::isfinite(u) || !std::isfinite(v)) return false;

@@ -14,9 +14,9 @@ namespace binofeat {
 struct SceneParams {
     int width = 640, height = 480;  // pixels
     int frames = 10;
-    double focal_px = 500;   // pixels
-    double baseline = 0.12;  // scene units (metres)
-    double motion_x = 0.02, motion_y = 0.0, motion_z = 0.05;  // camera translation per frame, metres
+    double focal_px = 500;                                    // pixels
+    double baseline = 0.12;                                   // scene units (metres)
+    double motion_x = 0.02, motion_y = 0.0, motion_z = 0.05;  // per frame, metres
     double rotation_deg = 0.0;     // in-plane camera roll per frame, degrees
     double zoom = 1.0;             // focal-length factor per frame (1 = off)
     double blur_sigma = 0.0;       // Gaussian blur, pixels (0 = off)
@@ -49,7 +49,8 @@ struct SceneFrame {
 class SceneGenerator {
 public:
     // Throws std::invalid_argument with a one-line message for impossible parameters, including
-    // motion that brings the rig to within 128 pixels of disparity of a plane or past it.
+    // motion or zoom that would push the nearest plane above 128 px of disparity or move the
+    // camera past it within the sequence.
     explicit SceneGenerator(const SceneParams& p);
 
     // Deterministic: the same parameters and frame give the same bytes. Throws std::out_of_range

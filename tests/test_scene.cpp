@@ -1,14 +1,14 @@
-#include "scene.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <cstring>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
+
+#include "scene.hpp"
 
 namespace binofeat {
 namespace {
@@ -35,8 +35,8 @@ int local_range(const ImageU8& img, int x, int y, int r) {
 }
 
 // Compares `a` at random pixels with `b` at the ground-truth position (gx, gy) shifted by
-// (bx, by) pixels. Returns the mean absolute difference; `flat_worst` gets the worst difference over
-// pixels whose neighbourhoods are flat in both images.
+// (bx, by) pixels. Returns the mean absolute difference; `flat_worst` gets the worst difference
+// over pixels whose neighbourhoods are flat in both images.
 struct Agreement {
     double mean = 0;
     double flat_worst = 0;
@@ -153,7 +153,7 @@ TEST(Scene, DisparityIsPiecewiseConstantAndInRange) {
         const int valid = count_valid(f.disparity);
         const int total = static_cast<int>(f.disparity.data.size());
         EXPECT_GT(valid, total * 3 / 4);
-        EXPECT_LT(valid, total);  // occlusions and the left border exist
+        EXPECT_LT(valid, total);                        // occlusions and the left border exist
         for (int y = 0; y < f.disparity.height; ++y) {  // points that leave the right image
             for (int x = 0; x < f.disparity.width; ++x) {
                 const float d = f.disparity.at(x, y);

@@ -1,0 +1,94 @@
+#include "arm.hpp"
+
+#include "ddr.hpp"
+#include "results.hpp"
+
+namespace binofeat::model {
+
+Arm::Arm(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, Stats& stats, Tracer& tracer)
+    : sc_module(name), arm2ddr("arm2ddr"), arm2dma("arm2dma"), arm2cap_l("arm2cap_l"), arm2cap_r("arm2cap_r"),
+      arm2eth("arm2eth"), irq("irq"), cfg_(cfg), pl_(pl), cpu_(cfg.arm.clock_mhz), stats_(stats) {
+    busy_ = tracer.probe(basename(), "busy", 1);
+    frame_ = tracer.probe(basename(), "frame", 16);
+    SC_HAS_PROCESS(Arm);
+    SC_THREAD(run);
+}
+
+std::uint32_t Arm::reg(tlm_utils::simple_initiator_socket<Arm>& s, std::uint32_t offset, bool write,
+                       std::uint32_t value) {
+    tlm::tlm_generic_payload p;
+    p.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
+    p.set_address(offset);
+    p.set_data_ptr(reinterpret_cast<unsigned char*>(&value));
+    p.set_data_length(4);
+    p.set_streaming_width(4);
+    p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+    sc_core::sc_time d = sc_core::SC_ZERO_TIME;
+    s->b_transport(p, d);
+    sc_core::wait(d);
+    if (!p.is_response_ok()) SC_REPORT_ERROR(basename(), "register access failed");
+    return value;
+}
+
+void Arm::run() {
+    reg(arm2cap_l, 0x0, true, 1);
+    if (cfg_.binocular()) reg(arm2cap_r, 0x0, true, 1);
+    const std::size_t per_packet = static_cast<std::size_t>(cfg_.eth.max_payload - static_cast<int>(kPayloadHeader)) / 8;
+    const unsigned burst = static_cast<unsigned>(cfg_.ddr.beat_bytes * cfg_.ddr.burst_beats);
+    std::vector<std::uint8_t> bytes;
+    std::vector<std::uint64_t> words;
+    while (true) {
+        if (!irq.read()) sc_core::wait(irq.posedge_event());
+        cpu_.wait_until(cpu_.now_edge() + static_cast<std::uint64_t>(cfg_.arm.irq_latency_cycles));
+        const sc_core::sc_time start = sc_core::sc_time_stamp();
+        busy_.set(1);
+        const std::uint32_t frame = reg(arm2dma, 0x04, false);
+        const std::uint32_t count = reg(arm2dma, 0x08, false);
+        const std::uint32_t addr = reg(arm2dma, 0x0C, false);
+        frame_.set(frame);
+        bytes.assign(count * 8u, 0);
+        for (unsigned off = 0; off < bytes.size(); off += burst) {
+            const unsigned len = std::min<unsigned>(burst, static_cast<unsigned>(bytes.size()) - off);
+            tlm::tlm_generic_payload p;
+            p.set_command(tlm::TLM_READ_COMMAND);
+            p.set_address(AddressMap::kResultBase + (addr - AddressMap::kResultBase + off) % AddressMap::kResultBytes);
+            p.set_data_ptr(bytes.data() + off);
+            p.set_data_length(len);
+            p.set_streaming_width(len);
+            p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+            sc_core::sc_time d = sc_core::SC_ZERO_TIME;
+            arm2ddr->b_transport(p, d);
+            sc_core::wait(d);
+        }
+        words.assign(count, 0);
+        for (std::size_t i = 0; i < count; ++i) {
+            for (int b = 0; b < 8; ++b) words[i] = (words[i] << 8) | bytes[i * 8 + static_cast<std::size_t>(b)];
+        }
+        // At least one packet per frame, so the PC sees every frame end.
+        std::size_t sent = 0;
+        int seq = 0;
+        do {
+            const std::size_t n = std::min(per_packet, words.size() - sent);
+            cpu_.wait_until(cpu_.now_edge() + static_cast<std::uint64_t>(cfg_.arm.per_packet_cycles) +
+                            static_cast<std::uint64_t>(cfg_.arm.per_result_cycles) * n);
+            std::vector<std::uint8_t> payload =
+                make_payload(static_cast<int>(frame), seq++, sent + n == words.size(), words.data() + sent, n);
+            tlm::tlm_generic_payload p;
+            p.set_command(tlm::TLM_WRITE_COMMAND);
+            p.set_address(frame);
+            p.set_data_ptr(payload.data());
+            p.set_data_length(static_cast<unsigned>(payload.size()));
+            p.set_streaming_width(p.get_data_length());
+            p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+            sc_core::sc_time d = sc_core::SC_ZERO_TIME;
+            arm2eth->b_transport(p, d);  // blocks while the MAC queue is full
+            sent += n;
+        } while (sent < words.size());
+        reg(arm2dma, 0x10, true, 1);
+        busy_.set(0);
+        stats_.stage("arm", static_cast<int>(frame), start, sc_core::sc_time_stamp());
+        stats_.busy(basename(), sc_core::sc_time_stamp() - start);
+    }
+}
+
+}  // namespace binofeat::model

@@ -1,0 +1,92 @@
+#include "camera.hpp"
+
+#include <cmath>
+
+#include "common/stream.hpp"
+#include "params.hpp"
+
+namespace binofeat::model {
+
+Camera::Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, FrameSource& source,
+               Tracer& tracer)
+    : sc_module(name),
+      cam2cap("cam2cap"),
+      index_(index),
+      width_(cfg.width),
+      height_(cfg.height),
+      check_mode_(cfg.check_mode),
+      pclk_(cfg.camera.pclk_mhz),
+      source_(source) {
+    line_period_ = static_cast<std::uint64_t>(cfg.width + cfg.camera.hblank);
+    frame_period_ = line_period_ * static_cast<std::uint64_t>(cfg.height + cfg.camera.vblank);
+    if (cfg.camera.fps > 0) {
+        const auto wanted = static_cast<std::uint64_t>(std::llround(cfg.camera.pclk_mhz * 1e6 / cfg.camera.fps));
+        if (wanted < frame_period_) {
+            throw ParamError("camera.fps=" + std::to_string(cfg.camera.fps) +
+                             " is faster than the pixel clock and blanking allow (" +
+                             std::to_string(cfg.camera.pclk_mhz * 1e6 / frame_period_) + " fps)");
+        }
+        frame_period_ = wanted;
+    }
+    vsync_ = tracer.probe(basename(), "vsync", 1);
+    href_ = tracer.probe(basename(), "href", 1);
+    line_ = tracer.probe(basename(), "line", 11);
+    frame_ = tracer.probe(basename(), "frame", 16);
+    SC_HAS_PROCESS(Camera);
+    SC_THREAD(run);
+}
+
+void Camera::send(std::uint8_t* data, unsigned beats, StreamExt& ext) {
+    tlm::tlm_generic_payload p;
+    stream_payload(p, data, beats, ext);
+    sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
+    cam2cap->b_transport(p, delay);
+    p.clear_extension(&ext);
+}
+
+void Camera::run() {
+    sc_core::wait(enable_);
+    const std::uint64_t start = pclk_.now_edge();
+    for (int n = 0;; ++n) {
+        const std::uint64_t t0 = start + static_cast<std::uint64_t>(n) * frame_period_;
+        pclk_.wait_until(t0);
+        frame_.set(static_cast<std::uint64_t>(n));
+        vsync_.set(1);
+        vsync_.set(0, pclk_.at(t0 + line_period_));
+        StreamExt ext;
+        ext.frame = n;
+        ext.camera = index_;
+        ext.sof = true;
+        ext.beat_period = pclk_.period();
+        send(nullptr, 0, ext);
+        const ImageU8* img = ext.wanted ? &source_.frame(index_, n) : nullptr;
+        for (int y = 0; y < height_; ++y) {
+            const std::uint64_t ls = t0 + static_cast<std::uint64_t>(y) * line_period_;
+            pclk_.wait_until(ls);
+            line_.set(static_cast<std::uint64_t>(y));
+            href_.set(1);
+            href_.set(0, pclk_.at(ls + static_cast<std::uint64_t>(width_)));
+            auto* row = img ? const_cast<std::uint8_t*>(img->row(y)) : nullptr;
+            StreamExt le;
+            le.frame = n;
+            le.camera = index_;
+            le.line = y;
+            le.beat_period = pclk_.period();
+            if (!check_mode_) {
+                le.eol = true;
+                le.eof = y == height_ - 1;
+                send(row, static_cast<unsigned>(width_), le);
+                continue;
+            }
+            for (int x = 0; x < width_; ++x) {
+                pclk_.wait_until(ls + static_cast<std::uint64_t>(x));
+                le.first_beat = x;
+                le.eol = x == width_ - 1;
+                le.eof = le.eol && y == height_ - 1;
+                send(row ? row + x : nullptr, 1, le);
+            }
+        }
+    }
+}
+
+}  // namespace binofeat::model

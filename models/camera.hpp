@@ -1,0 +1,44 @@
+// A DVP camera: sensor timing with pixel clock, HREF per line and VSYNC per frame, 8-bit data.
+// It sends a zero-beat VSYNC marker, then each line (or, in check mode, each beat) to its
+// capture block. It cannot be stalled: DVP has no back-pressure.
+#pragma once
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include "common/clock.hpp"
+#include "common/stream.hpp"
+#include "common/stats.hpp"
+#include "common/tracer.hpp"
+#include "config.hpp"
+#include "frame_source.hpp"
+
+namespace binofeat::model {
+
+class Camera : public sc_core::sc_module {
+public:
+    tlm_utils::simple_initiator_socket<Camera> cam2cap;
+
+    Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, FrameSource& source,
+           Tracer& tracer);
+    // The sensor-enable line: the camera starts its first frame at the next pixel-clock edge.
+    void enable() { enable_.notify(sc_core::SC_ZERO_TIME); }
+    // Pixel clocks from one VSYNC to the next.
+    std::uint64_t frame_period_pclk() const { return frame_period_; }
+
+private:
+    void run();
+    void send(std::uint8_t* data, unsigned beats, StreamExt& ext);
+
+    int index_;
+    int width_, height_;
+    bool check_mode_;
+    Clock pclk_;
+    std::uint64_t line_period_, frame_period_;
+    FrameSource& source_;
+    sc_core::sc_event enable_;
+    Probe vsync_, href_, line_, frame_;
+};
+
+}  // namespace binofeat::model

@@ -1,0 +1,121 @@
+#include "capture.hpp"
+
+#include <cstring>
+
+#include "common/stream.hpp"
+
+namespace binofeat::model {
+
+Capture::Capture(sc_core::sc_module_name name, int camera, const SocConfig& cfg, const Clock& pl,
+                 const AddressMap& map, FrameBuffers& buffers, Stats& stats, Tracer& tracer)
+    : sc_module(name),
+      cam2cap("cam2cap"),
+      cap2ddr("cap2ddr"),
+      regs("regs"),
+      camera_(camera),
+      name_(basename()),
+      cfg_(cfg),
+      pl_(pl),
+      map_(map),
+      buffers_(buffers),
+      stats_(stats),
+      regfile_({{0x0, "CTRL", Access::RW, 0, "bit 0: enable capture and the camera"},
+                {0x4, "FRAMES", Access::RO, 0, "frames written to DDR"},
+                {0x8, "LOST_LINES", Access::RO, 0, "lines lost to a full line FIFO"}}),
+      line_(static_cast<std::size_t>(cfg.width)) {
+    cam2cap.register_b_transport(this, &Capture::stream);
+    regs.register_b_transport(this, &Capture::reg_access);
+    regfile_.on_write([this](const std::string& reg, std::uint32_t v) {
+        if (reg == "CTRL" && (v & 1) && !enabled_) {
+            enabled_ = true;
+            if (on_enable) on_enable();
+        }
+    });
+    fifo_level_ = tracer.probe(basename(), "fifo_lines", 8);
+    bank_probe_ = tracer.probe(basename(), "bank", 2);
+    writing_ = tracer.probe(basename(), "busy", 1);
+    SC_HAS_PROCESS(Capture);
+    SC_THREAD(writer);
+}
+
+void Capture::reg_access(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
+    regfile_.access(p);
+    delay += pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles));
+}
+
+void Capture::level(const sc_core::sc_time& t) {
+    fifo_level_.set(fifo_.size(), t);
+    stats_.level(name_ + ".fifo", static_cast<std::uint64_t>(cfg_.capture.fifo_lines), fifo_.size(), t);
+}
+
+void Capture::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
+    auto* ext = p.get_extension<StreamExt>();
+    p.set_response_status(tlm::TLM_OK_RESPONSE);
+    if (ext->sof) {  // VSYNC
+        frame_ = ext->frame;
+        bank_ = buffers_.acquire(camera_, frame_, sc_core::sc_time_stamp() + delay);
+        ok_ = true;
+        ext->wanted = bank_ >= 0;
+        if (bank_ >= 0) bank_probe_.set(static_cast<std::uint64_t>(bank_));
+        return;
+    }
+    // The beats arrive back to back; act when the last of them has been sampled.
+    sc_core::wait(delay + ext->beat_period * p.get_data_length());
+    delay = sc_core::SC_ZERO_TIME;
+    if (bank_ < 0) return;
+    std::memcpy(line_.data() + ext->first_beat, p.get_data_ptr(), p.get_data_length());
+    if (!ext->eol) return;
+    const sc_core::sc_time now = sc_core::sc_time_stamp();
+    const std::uint64_t ready = pl_.edge_at_or_after(now) + static_cast<std::uint64_t>(cfg_.capture.cdc_cycles);
+    if (lines_ >= cfg_.capture.fifo_lines) {
+        ok_ = false;
+        stats_.count(name_ + ".lost_lines");
+        regfile_.set("LOST_LINES", regfile_.read("LOST_LINES") + 1);
+    } else {
+        fifo_.push_back({frame_, bank_, ext->line, ready, true, line_});
+        ++lines_;
+        level(now);
+    }
+    if (ext->eof) fifo_.push_back({frame_, bank_, -1, ready, ok_, {}});  // end-of-frame marker
+    pushed_.notify(sc_core::SC_ZERO_TIME);
+}
+
+void Capture::writer() {
+    const unsigned burst = static_cast<unsigned>(cfg_.ddr.beat_bytes * cfg_.ddr.burst_beats);
+    sc_core::sc_time first_write;
+    while (true) {
+        while (fifo_.empty()) sc_core::wait(pushed_);
+        pl_.wait_until(fifo_.front().ready_cycle);
+        LineJob job = std::move(fifo_.front());
+        if (job.y < 0) {
+            fifo_.pop_front();
+            if (job.ok) regfile_.set("FRAMES", regfile_.read("FRAMES") + 1);
+            buffers_.complete(camera_, job.frame, job.bank, job.ok, first_write, sc_core::sc_time_stamp());
+            continue;
+        }
+        const sc_core::sc_time begin = sc_core::sc_time_stamp();
+        if (job.y == 0) first_write = begin;
+        writing_.set(1);
+        const std::uint64_t base = map_.bank(camera_, job.bank) + static_cast<std::uint64_t>(job.y) * cfg_.width;
+        for (unsigned off = 0; off < job.bytes.size(); off += burst) {
+            const unsigned len = std::min<unsigned>(burst, static_cast<unsigned>(job.bytes.size()) - off);
+            tlm::tlm_generic_payload p;
+            p.set_command(tlm::TLM_WRITE_COMMAND);
+            p.set_address(base + off);
+            p.set_data_ptr(job.bytes.data() + off);
+            p.set_data_length(len);
+            p.set_streaming_width(len);
+            p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+            sc_core::sc_time d = sc_core::SC_ZERO_TIME;
+            cap2ddr->b_transport(p, d);
+            sc_core::wait(d);  // the write response
+        }
+        writing_.set(0);
+        fifo_.pop_front();
+        --lines_;
+        level(sc_core::sc_time_stamp());
+        stats_.busy(name_, sc_core::sc_time_stamp() - begin);
+    }
+}
+
+}  // namespace binofeat::model

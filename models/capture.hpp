@@ -1,0 +1,64 @@
+// Image capture: DVP in, AXI4 bursts out. At VSYNC it asks the ping-pong buffers for a bank;
+// each complete line crosses into the PL clock and waits in a line FIFO until it has been
+// written to DDR. A line that finds the FIFO full is lost and the frame is not handed on.
+#pragma once
+
+#include <deque>
+#include <functional>
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/simple_target_socket.h>
+#include <vector>
+
+#include "common/clock.hpp"
+#include "common/registers.hpp"
+#include "common/stats.hpp"
+#include "common/tracer.hpp"
+#include "config.hpp"
+#include "ddr.hpp"
+
+namespace binofeat::model {
+
+class Capture : public sc_core::sc_module {
+public:
+    tlm_utils::simple_target_socket<Capture> cam2cap;
+    tlm_utils::simple_initiator_socket<Capture> cap2ddr;
+    tlm_utils::simple_target_socket<Capture> regs;  // AXI-Lite
+
+    Capture(sc_core::sc_module_name name, int camera, const SocConfig& cfg, const Clock& pl,
+            const AddressMap& map, FrameBuffers& buffers, Stats& stats, Tracer& tracer);
+    // Called when CTRL.ENABLE is written: the sensor-enable line to the camera.
+    std::function<void()> on_enable;
+
+private:
+    struct LineJob {
+        int frame, bank, y;
+        std::uint64_t ready_cycle;
+        bool ok;  // end-of-frame marker (y < 0): whether every line made it
+        std::vector<std::uint8_t> bytes;
+    };
+    void stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
+    void reg_access(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
+    void writer();
+    void level(const sc_core::sc_time& t);
+
+    int camera_;
+    std::string name_;
+    const SocConfig& cfg_;
+    const Clock& pl_;
+    AddressMap map_;
+    FrameBuffers& buffers_;
+    Stats& stats_;
+    RegisterFile regfile_;
+    bool enabled_ = false;
+    int frame_ = -1, bank_ = -1;
+    bool ok_ = true;
+    std::vector<std::uint8_t> line_;
+    std::deque<LineJob> fifo_;
+    sc_core::sc_event pushed_;
+    int lines_ = 0;  // line jobs in the FIFO (markers take no space)
+    Probe fifo_level_, bank_probe_, writing_;
+};
+
+}  // namespace binofeat::model

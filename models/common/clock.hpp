@@ -1,0 +1,36 @@
+// A clock domain: cycles counted from time zero, resolved against the domain's period. Blocks
+// keep their latencies in cycles and turn them into times only here.
+#pragma once
+
+#include <cstdint>
+#include <systemc>
+
+namespace binofeat::model {
+
+class Clock {
+public:
+    explicit Clock(double mhz = 100.0)
+        : mhz_(mhz), period_(sc_core::sc_time(1e6 / mhz, sc_core::SC_PS)) {}
+    double mhz() const { return mhz_; }
+    const sc_core::sc_time& period() const { return period_; }
+    sc_core::sc_time at(std::uint64_t cycle) const { return period_ * static_cast<double>(cycle); }
+    // The first clock edge at or after `t`.
+    std::uint64_t edge_at_or_after(const sc_core::sc_time& t) const {
+        const std::uint64_t p = period_.value();
+        return (t.value() + p - 1) / p;
+    }
+    std::uint64_t now_edge() const { return edge_at_or_after(sc_core::sc_time_stamp()); }
+    // Waits (in an SC_THREAD) until the edge of `cycle`; returns immediately if already there.
+    void wait_until(std::uint64_t cycle) const {
+        const sc_core::sc_time t = at(cycle);
+        if (t > sc_core::sc_time_stamp()) sc_core::wait(t - sc_core::sc_time_stamp());
+    }
+    // Converts a time in another domain to this domain's cycles (rounded up to an edge).
+    std::uint64_t cycles_of(const sc_core::sc_time& t) const { return edge_at_or_after(t); }
+
+private:
+    double mhz_;
+    sc_core::sc_time period_;
+};
+
+}  // namespace binofeat::model

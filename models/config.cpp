@@ -1,0 +1,63 @@
+#include "config.hpp"
+
+#include "params.hpp"
+
+namespace binofeat::model {
+
+void register_params(ParamTable& t, SocConfig& c) {
+    t.add("soc.mode", &c.mode, {"binocular", "monocular"}, "two cameras or one");
+    t.add("soc.width", &c.width, 1, 1024, "px", "image width (10-bit record coordinates)");
+    t.add("soc.height", &c.height, 1, 1024, "px", "image height");
+    t.add("soc.pl_clock_mhz", &c.pl_clock_mhz, 1, 1000, "MHz", "programmable-logic clock");
+    t.add("soc.check_mode", &c.check_mode,
+          "cycle-stepped check mode: one stream beat per transaction, one wait per cycle");
+    t.add("camera.pclk_mhz", &c.camera.pclk_mhz, 1, 1000, "MHz", "DVP pixel clock");
+    t.add("camera.hblank", &c.camera.hblank, 0, 100000, "pclk", "horizontal blanking per line");
+    t.add("camera.vblank", &c.camera.vblank, 0, 100000, "lines", "vertical blanking per frame");
+    t.add("camera.fps", &c.camera.fps, 0, 100000, "fps",
+          "camera frame rate; 0 runs as fast as pclk and blanking allow");
+    t.add("capture.fifo_lines", &c.capture.fifo_lines, 1, 1024, "lines",
+          "line FIFO of each capture block");
+    t.add("capture.cdc_cycles", &c.capture.cdc_cycles, 0, 100, "cycles",
+          "clock-domain crossing from pclk into the PL");
+    t.add("ddr.beat_bytes", &c.ddr.beat_bytes, 1, 128, "bytes", "AXI data width");
+    t.add("ddr.burst_beats", &c.ddr.burst_beats, 1, 256, "beats", "AXI burst length");
+    t.add("ddr.bytes_per_cycle", &c.ddr.bytes_per_cycle, 0.01, 1024, "B/cycle",
+          "DDR controller bandwidth at the PL clock");
+    t.add("ddr.latency_cycles", &c.ddr.latency_cycles, 0, 100000, "cycles", "DDR access latency");
+    t.add("rect.line_buffer_lines", &c.rect.line_buffer_lines, 1, 1024, "lines",
+          "source rows the rectifier's line buffer holds");
+    t.add("rect.calib", &c.rect.calib, {}, "stereo calibration file (OpenCV YAML/XML); empty: identity");
+    t.add("rect.frac_bits", &c.rect.frac_bits, 0, 8, "bits", "fraction bits of the rectification LUT");
+    t.add("fe.pipeline_cycles", &c.fe.pipeline_cycles, 0, 100000, "cycles",
+          "feature extractor pipeline depth after the window that completes a key point");
+    t.add("me.cores", &c.me.cores, 0, 4096, "groups",
+          "match-core groups (a trace and a stereo core each)");
+    t.add("me.core_latency", &c.me.core_latency, 0, 100, "cycles",
+          "match core latency after the last candidate");
+    t.add("me.clear_cycles", &c.me.clear_cycles, 0, 100, "cycles", "CLEAR state length");
+    t.add("me.tx_fifo_depth", &c.me.tx_fifo_depth, 1, 1 << 20, "words", "Tx FIFO depth");
+    t.add("arm.clock_mhz", &c.arm.clock_mhz, 1, 5000, "MHz", "processor clock");
+    t.add("arm.irq_latency_cycles", &c.arm.irq_latency_cycles, 0, 1e8, "cycles",
+          "interrupt entry (processor cycles)");
+    t.add("arm.per_packet_cycles", &c.arm.per_packet_cycles, 0, 1e8, "cycles",
+          "software cost per UDP packet (processor cycles)");
+    t.add("arm.per_result_cycles", &c.arm.per_result_cycles, 0, 1e6, "cycles",
+          "software cost per result word (processor cycles)");
+    t.add("arm.reg_access_cycles", &c.arm.reg_access_cycles, 0, 10000, "cycles",
+          "AXI-Lite register access (PL cycles)");
+    t.add("eth.rate_mbps", &c.eth.rate_mbps, 1, 100000, "Mb/s", "Ethernet line rate");
+    t.add("eth.max_payload", &c.eth.max_payload, 16, 1472, "bytes", "UDP payload per packet");
+    t.add("eth.queue_packets", &c.eth.queue_packets, 1, 4096, "packets", "MAC transmit queue");
+    binofeat::register_params(t, c.algo, c.datapath_text);
+}
+
+void validate(SocConfig& c) {
+    c.algo.extractor.datapath = c.datapath_text == "float" ? Datapath::Float : Datapath::Fixed;
+    binofeat::validate(c.algo, c.width, c.height);
+    if (c.me.cores < 1) throw ParamError("me.cores must be at least 1 (got " + std::to_string(c.me.cores) + ")");
+    const int per_packet = (c.eth.max_payload - 8) / 8;
+    if (per_packet < 1) throw ParamError("eth.max_payload is too small for one result");
+}
+
+}  // namespace binofeat::model

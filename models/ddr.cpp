@@ -1,0 +1,135 @@
+#include "ddr.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+namespace binofeat::model {
+
+Ddr::Ddr(sc_core::sc_module_name name, const Clock& pl, const AxiDdrConfig& cfg,
+         const AddressMap& map, Stats& stats, Tracer& tracer)
+    : sc_module(name), axi("axi"), pl_(pl), cfg_(cfg), map_(map), stats_(stats) {
+    axi.register_b_transport(this, &Ddr::b_transport);
+    frames_.assign(map.frame_bytes * 4, 0);
+    results_.assign(AddressMap::kResultBytes, 0);
+    busy_ = tracer.probe(basename(), "busy", 1);
+    reading_ = tracer.probe(basename(), "read_port", 4);
+    writing_ = tracer.probe(basename(), "write_port", 4);
+}
+
+std::uint8_t* Ddr::locate(std::uint64_t a, unsigned len) {
+    if (a + len <= frames_.size()) return frames_.data() + a;
+    if (a >= AddressMap::kResultBase && a + len <= AddressMap::kResultBase + results_.size()) {
+        return results_.data() + (a - AddressMap::kResultBase);
+    }
+    return nullptr;
+}
+
+void Ddr::b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
+    const sc_core::sc_time arrival = sc_core::sc_time_stamp() + delay;
+    const unsigned len = p.get_data_length();
+    std::uint8_t* mem = locate(p.get_address(), len);
+    if (mem == nullptr) {
+        p.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
+        return;
+    }
+    const std::uint64_t start = std::max(pl_.edge_at_or_after(arrival), next_free_);
+    const auto occupancy = static_cast<std::uint64_t>(std::ceil(len / cfg_.bytes_per_cycle));
+    next_free_ = start + occupancy;
+    const std::uint64_t done = next_free_ + static_cast<std::uint64_t>(cfg_.latency_cycles);
+    if (p.is_write()) {
+        std::memcpy(mem, p.get_data_ptr(), len);
+        bytes_written_ += len;
+        writing_.set(static_cast<std::uint64_t>(port) + 1, pl_.at(start));
+        writing_.set(0, pl_.at(next_free_));
+    } else {
+        std::memcpy(p.get_data_ptr(), mem, len);
+        bytes_read_ += len;
+        reading_.set(static_cast<std::uint64_t>(port) + 1, pl_.at(start));
+        reading_.set(0, pl_.at(next_free_));
+    }
+    busy_cycles_ += occupancy;
+    busy_.set(1, pl_.at(start));
+    busy_.set(0, pl_.at(next_free_));
+    stats_.ddr_bytes(pl_.at(start), len);
+    stats_.busy("ddr", pl_.at(occupancy));
+    delay = pl_.at(done) - sc_core::sc_time_stamp();
+    p.set_response_status(tlm::TLM_OK_RESPONSE);
+}
+
+FrameBuffers::FrameBuffers(sc_core::sc_module_name name, int cameras, Stats& stats, Tracer& tracer)
+    : sc_module(name), cameras_(cameras), stats_(stats) {
+    for (int c = 0; c < cameras_; ++c) {
+        for (int b = 0; b < 2; ++b) {
+            probe_[c][b] = tracer.probe(basename(), std::string(c ? "R" : "L") + "_bank" + std::to_string(b), 2);
+        }
+    }
+}
+
+void FrameBuffers::set_state(int c, int b, State s) {
+    state_[c][b] = s;
+    probe_[c][b].set(static_cast<std::uint64_t>(s));
+    changed_.notify(sc_core::SC_ZERO_TIME);
+}
+
+int FrameBuffers::acquire(int camera, int camera_frame, const sc_core::sc_time& first_pixel) {
+    if (camera_frame != decided_frame_) {
+        decided_frame_ = camera_frame;
+        bool all = true;
+        for (int c = 0; c < cameras_; ++c) {
+            decided_bank_[c] = -1;
+            for (int b = 0; b < 2 && decided_bank_[c] < 0; ++b) {
+                if (state_[c][b] == State::Free) decided_bank_[c] = b;
+            }
+            all = all && decided_bank_[c] >= 0;
+        }
+        if (all) {
+            Pending p;
+            p.pair.camera_frame = camera_frame;
+            p.pair.first_pixel = first_pixel;
+            for (int c = 0; c < cameras_; ++c) {
+                p.pair.bank[c] = decided_bank_[c];
+                set_state(c, decided_bank_[c], State::Writing);
+            }
+            queue_.push_back(p);
+        } else {
+            for (int c = 0; c < cameras_; ++c) decided_bank_[c] = -1;
+            stats_.count("frames_dropped");
+        }
+    }
+    return decided_bank_[camera];
+}
+
+void FrameBuffers::complete(int camera, int camera_frame, int bank, bool ok,
+                            const sc_core::sc_time& start, const sc_core::sc_time& end) {
+    for (auto& p : queue_) {
+        if (p.pair.camera_frame != camera_frame) continue;
+        ++p.done;
+        p.pair.capture_start[camera] = start;
+        p.pair.capture_end[camera] = end;
+        p.ok = p.ok && ok;
+        set_state(camera, bank, State::Ready);
+        return;
+    }
+}
+
+FrameBuffers::Pair FrameBuffers::wait_pair() {
+    while (true) {
+        if (!queue_.empty() && queue_.front().done == cameras_) {
+            Pending p = queue_.front();
+            queue_.erase(queue_.begin());
+            if (p.ok) {
+                for (int c = 0; c < cameras_; ++c) set_state(c, p.pair.bank[c], State::Reading);
+                return p.pair;
+            }
+            for (int c = 0; c < cameras_; ++c) set_state(c, p.pair.bank[c], State::Free);
+            stats_.count("frames_dropped_overflow");
+            continue;
+        }
+        sc_core::wait(changed_);
+    }
+}
+
+void FrameBuffers::release(int camera, int bank) { set_state(camera, bank, State::Free); }
+
+}  // namespace binofeat::model

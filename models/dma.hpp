@@ -1,0 +1,49 @@
+// DMA: drains the Tx FIFO one word per clock, writes the results to the DDR result ring in
+// AXI4 bursts, and at each frame's end-of-frame word posts a descriptor (frame, count, address)
+// and raises the interrupt. Registers (AXI-Lite): STATUS, FRAME, COUNT, ADDR, ACK.
+#pragma once
+
+#include <deque>
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/simple_target_socket.h>
+
+#include "common/clock.hpp"
+#include "common/registers.hpp"
+#include "common/stats.hpp"
+#include "common/tracer.hpp"
+#include "config.hpp"
+#include "match_executor.hpp"
+
+namespace binofeat::model {
+
+class Dma : public sc_core::sc_module {
+public:
+    tlm_utils::simple_initiator_socket<Dma> dma2ddr;
+    tlm_utils::simple_target_socket<Dma> regs;
+    sc_core::sc_out<bool> irq;
+
+    Dma(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, TxFifo& tx,
+        Stats& stats, Tracer& tracer);
+
+private:
+    struct Descriptor {
+        std::uint32_t frame, count, address;
+    };
+    void run();
+    void reg_access(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
+    void burst(std::vector<std::uint8_t>& bytes);
+    void publish();
+
+    const SocConfig& cfg_;
+    const Clock& pl_;
+    TxFifo& tx_;
+    Stats& stats_;
+    RegisterFile regfile_;
+    std::deque<Descriptor> done_;
+    std::uint64_t offset_ = 0;  // next free byte of the result ring
+    Probe busy_, irq_probe_, pending_;
+};
+
+}  // namespace binofeat::model

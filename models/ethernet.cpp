@@ -1,0 +1,61 @@
+#include "ethernet.hpp"
+
+namespace binofeat::model {
+
+EthernetMac::EthernetMac(sc_core::sc_module_name name, const SocConfig& cfg, int stop_after_frames,
+                         Stats& stats, Tracer& tracer)
+    : sc_module(name), arm2eth("arm2eth"), cfg_(cfg), stop_after_(stop_after_frames), stats_(stats),
+      byte_time_(sc_core::sc_time(8e6 / cfg.eth.rate_mbps, sc_core::SC_PS)) {
+    arm2eth.register_b_transport(this, &EthernetMac::accept);
+    tx_ = tracer.probe(basename(), "tx", 1);
+    queue_probe_ = tracer.probe(basename(), "queue", 8);
+    frame_ = tracer.probe(basename(), "frame", 16);
+    SC_HAS_PROCESS(EthernetMac);
+    SC_THREAD(run);
+}
+
+void EthernetMac::accept(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
+    if (delay != sc_core::SC_ZERO_TIME) sc_core::wait(delay);
+    delay = sc_core::SC_ZERO_TIME;
+    while (static_cast<int>(queue_.size()) >= cfg_.eth.queue_packets) sc_core::wait(popped_);
+    queue_.emplace_back(p.get_data_ptr(), p.get_data_ptr() + p.get_data_length());
+    queue_probe_.set(queue_.size());
+    stats_.level(std::string(basename()) + ".queue", static_cast<std::uint64_t>(cfg_.eth.queue_packets),
+                 queue_.size(), sc_core::sc_time_stamp());
+    pushed_.notify(sc_core::SC_ZERO_TIME);
+    p.set_response_status(tlm::TLM_OK_RESPONSE);
+}
+
+void EthernetMac::run() {
+    sc_core::sc_time line_free = sc_core::SC_ZERO_TIME;
+    while (true) {
+        while (queue_.empty()) sc_core::wait(pushed_);
+        std::vector<std::uint8_t> payload = std::move(queue_.front());
+        queue_.pop_front();
+        queue_probe_.set(queue_.size());
+        stats_.level(std::string(basename()) + ".queue", static_cast<std::uint64_t>(cfg_.eth.queue_packets),
+                     queue_.size(), sc_core::sc_time_stamp());
+        popped_.notify(sc_core::SC_ZERO_TIME);
+        if (line_free > sc_core::sc_time_stamp()) sc_core::wait(line_free - sc_core::sc_time_stamp());
+        const sc_core::sc_time start = sc_core::sc_time_stamp();
+        std::vector<std::uint8_t> frame = udp_frame(payload, ip_id_++);
+        const std::size_t wire = 8 + std::max<std::size_t>(frame.size(), 60) + 4;
+        const sc_core::sc_time last_byte = start + byte_time_ * static_cast<double>(wire);
+        line_free = last_byte + byte_time_ * 12.0;
+        sent_.push_back({start.value(), std::move(frame)});
+        PayloadView view;
+        parse_payload(payload.data(), payload.size(), view);
+        tx_.set(1, start);
+        tx_.set(0, last_byte);
+        frame_.set(static_cast<std::uint64_t>(view.frame), start);
+        stats_.stage("ethernet", view.frame, start, last_byte);
+        stats_.busy(basename(), last_byte - start);
+        sc_core::wait(last_byte - start);
+        if (view.last) {
+            stats_.frame_done(view.frame, last_byte);
+            if (stats_.frames_done() >= stop_after_) sc_core::sc_stop();
+        }
+    }
+}
+
+}  // namespace binofeat::model

@@ -1,0 +1,124 @@
+#include "match_executor.hpp"
+
+#include <algorithm>
+
+#include "results.hpp"
+
+namespace binofeat::model {
+
+TxFifo::TxFifo(const char* name, int depth, Stats& stats, Tracer& tracer)
+    : sc_core::sc_fifo<TxWord>(name, depth), stats_(stats), depth_(depth) {
+    probe_ = tracer.probe(name, "level", 16);
+}
+
+void TxFifo::push(const TxWord& w) {
+    write(w);
+    ++level_;
+    probe_.set(level_);
+    stats_.level(basename(), static_cast<std::uint64_t>(depth_), level_, sc_core::sc_time_stamp());
+}
+
+TxWord TxFifo::pop() {
+    TxWord w = read();
+    --level_;
+    probe_.set(level_);
+    stats_.level(basename(), static_cast<std::uint64_t>(depth_), level_, sc_core::sc_time_stamp());
+    return w;
+}
+
+MatchExecutor::MatchExecutor(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
+                             MultiBuffer& mb, TxFifo& tx, Stats& stats, Tracer& tracer)
+    : sc_module(name), mb2me("mb2me"), cfg_(cfg), pl_(pl), mb_(mb), tx_(tx), stats_(stats) {
+    fsm_ = tracer.probe(basename(), "fsm_state", 3);
+    frame_ = tracer.probe(basename(), "frame", 16);
+    iteration_ = tracer.probe(basename(), "iteration", 16);
+    SC_HAS_PROCESS(MatchExecutor);
+    SC_THREAD(run);
+}
+
+std::vector<Feature> MatchExecutor::fetch(int section) {
+    std::vector<Feature> out(section >= 0 ? mb_.records(section) : 0);
+    if (out.empty()) return out;
+    tlm::tlm_generic_payload p;
+    p.set_command(tlm::TLM_READ_COMMAND);
+    p.set_address(static_cast<std::uint64_t>(section));
+    p.set_data_ptr(reinterpret_cast<unsigned char*>(out.data()));
+    p.set_data_length(static_cast<unsigned>(out.size() * sizeof(Feature)));
+    p.set_streaming_width(p.get_data_length());
+    p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+    sc_core::sc_time d = sc_core::SC_ZERO_TIME;
+    mb2me->b_transport(p, d);
+    return out;
+}
+
+void MatchExecutor::run() {
+    const std::string name = basename();
+    const MatchParams& mp = cfg_.algo.match;
+    const int groups = cfg_.me.cores;
+    std::vector<MatchCore> trace(static_cast<std::size_t>(groups)), stereo(static_cast<std::size_t>(groups));
+    for (int k = 0;; ++k) {
+        state(Fsm::Idle);
+        const MultiBuffer::FrameSections secs = mb_.wait_frame(k);
+        frame_.set(static_cast<std::uint64_t>(k));
+        const std::vector<Feature> rl = fetch(secs.rl), rr = fetch(secs.rr), rp = fetch(secs.rp);
+        const bool do_stereo = cfg_.binocular();
+        const bool do_trace = secs.rp >= 0;
+        std::uint64_t cycle = pl_.now_edge();
+        pl_.wait_until(cycle);
+        const sc_core::sc_time start = sc_core::sc_time_stamp();
+        const std::size_t candidates = std::max(do_stereo ? rr.size() : 0, do_trace ? rp.size() : 0);
+        int iteration = 0;
+        const std::size_t queries = do_trace || do_stereo ? rl.size() : 0;
+        for (std::size_t q0 = 0; q0 < queries; q0 += static_cast<std::size_t>(groups)) {
+            const int g = static_cast<int>(std::min<std::size_t>(groups, queries - q0));
+            iteration_.set(static_cast<std::uint64_t>(iteration++));
+            state(Fsm::Load);
+            for (int j = 0; j < g; ++j) {
+                trace[j].load(rl[q0 + j]);
+                stereo[j].load(rl[q0 + j]);
+            }
+            cycle += static_cast<std::uint64_t>(g);
+            pl_.wait_until(cycle);
+            state(Fsm::Running);
+            for (std::size_t c = 0; c < candidates; ++c) {
+                for (int j = 0; j < g; ++j) {
+                    if (do_trace && c < rp.size()) trace[j].offer(rp[c]);
+                    if (do_stereo && c < rr.size()) stereo[j].offer(rr[c]);
+                }
+                if (cfg_.check_mode) pl_.wait_until(++cycle);
+            }
+            if (!cfg_.check_mode) cycle += candidates;
+            cycle += static_cast<std::uint64_t>(cfg_.me.core_latency);
+            pl_.wait_until(cycle);
+            state(Fsm::Transport);
+            for (int j = 0; j < g; ++j) {
+                const int query = static_cast<int>(q0) + j;
+                for (int kind = 0; kind < 2; ++kind) {
+                    const bool enabled = kind == 0 ? do_trace : do_stereo;
+                    if (!enabled) continue;
+                    Match m;
+                    const bool pass = kind == 0 ? core_result(trace[j], MatchKind::Trace, k, query, mp, m)
+                                                : core_result(stereo[j], MatchKind::Stereo, k, query, mp, m);
+                    if (pass) {
+                        tx_.push({pack_result(m), k, false});  // may stall on a full FIFO
+                        cycle = std::max(cycle, pl_.now_edge());
+                    }
+                    pl_.wait_until(++cycle);
+                }
+            }
+            state(Fsm::Clear);
+            cycle += static_cast<std::uint64_t>(cfg_.me.clear_cycles);
+            pl_.wait_until(cycle);
+        }
+        tx_.push({0, k, true});
+        state(Fsm::Idle);
+        stats_.stage("match", k, start, sc_core::sc_time_stamp());
+        stats_.busy(name, sc_core::sc_time_stamp() - start);
+        stats_.frame_value(k, "match_iterations", static_cast<std::uint64_t>(iteration));
+        if (secs.rp >= 0) mb_.release(secs.rp);
+        if (secs.rr >= 0) mb_.release(secs.rr);
+        // The current left stays: it is the next frame's RP.
+    }
+}
+
+}  // namespace binofeat::model

@@ -1,0 +1,65 @@
+// The Match Executor (Figures 6-8): N match-core groups, each a trace core (current left vs
+// previous left) and a stereo core (current left vs current right), driven by the FSM
+// LOAD -> RUNNING -> TRANSPORT -> CLEAR. Cycle contract per iteration of g <= N queries:
+//   LOAD g (one record per cycle from RL); RUNNING max(|RR|, |RP|) + core_latency (candidates
+//   one per cycle to all cores at once); TRANSPORT one cycle per enabled core, a passing result
+//   enters the Tx FIFO (stalls while it is full); CLEAR clear_cycles.
+// The cores are binofeat::MatchCore, so the results are the reference's.
+#pragma once
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include "common/clock.hpp"
+#include "common/stats.hpp"
+#include "common/tracer.hpp"
+#include "config.hpp"
+#include "match.hpp"
+#include "multi_buffer.hpp"
+
+namespace binofeat::model {
+
+// A Tx FIFO word: a packed result, or the end-of-frame marker (TLAST).
+struct TxWord {
+    std::uint64_t word = 0;
+    int frame = 0;
+    bool eof = false;
+};
+inline std::ostream& operator<<(std::ostream& os, const TxWord& w) { return os << w.word; }
+
+class TxFifo : public sc_core::sc_fifo<TxWord> {
+public:
+    TxFifo(const char* name, int depth, Stats& stats, Tracer& tracer);
+    void push(const TxWord& w);  // blocking
+    TxWord pop();                // blocking
+
+private:
+    Stats& stats_;
+    int depth_;
+    std::uint64_t level_ = 0;
+    Probe probe_;
+};
+
+class MatchExecutor : public sc_core::sc_module {
+public:
+    enum class Fsm { Idle, Load, Running, Transport, Clear };
+    tlm_utils::simple_initiator_socket<MatchExecutor> mb2me;
+
+    MatchExecutor(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
+                  MultiBuffer& mb, TxFifo& tx, Stats& stats, Tracer& tracer);
+
+private:
+    void run();
+    std::vector<Feature> fetch(int section);
+    void state(Fsm s) { fsm_.set(static_cast<std::uint64_t>(s)); }
+
+    const SocConfig& cfg_;
+    const Clock& pl_;
+    MultiBuffer& mb_;
+    TxFifo& tx_;
+    Stats& stats_;
+    Probe fsm_, frame_, iteration_;
+};
+
+}  // namespace binofeat::model

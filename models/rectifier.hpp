@@ -1,0 +1,56 @@
+// Image rectification: a read engine fills a line buffer with source rows from the ping-pong
+// bank (AXI4 bursts); an output engine emits each rectified row, 1 pixel per clock, as soon as
+// the source rows its LUT entries need are in the buffer. The bank is freed once its last row
+// has been read. Left then right image of each frame.
+#pragma once
+
+#include <deque>
+#include <memory>
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include "common/clock.hpp"
+#include "common/stats.hpp"
+#include "common/tracer.hpp"
+#include "config.hpp"
+#include "ddr.hpp"
+#include "rectify.hpp"
+
+namespace binofeat::model {
+
+class Rectifier : public sc_core::sc_module {
+public:
+    tlm_utils::simple_initiator_socket<Rectifier> rect2ddr;
+    tlm_utils::simple_initiator_socket<Rectifier> rect2fe;
+
+    Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
+              const AddressMap& map, FrameBuffers& buffers, const RectifyMap* maps[2],
+              Stats& stats, Tracer& tracer);
+
+private:
+    struct Job {
+        int frame, camera, bank;
+        int loaded = 0;   // source rows in the line buffer
+        int evicted = 0;  // source rows dropped from it
+        ImageU8 source;   // the rows read so far (the line buffer's contents)
+    };
+    void reader();
+    void writer();
+    void evict(Job& job, int below);
+
+    const SocConfig& cfg_;
+    const Clock& pl_;
+    AddressMap map_;
+    FrameBuffers& buffers_;
+    const RectifyMap* maps_[2];
+    std::vector<int> need_[2];       // last source row each output row needs (-1: none)
+    std::vector<int> keep_from_[2];  // smallest source row output rows >= y still need
+    Stats& stats_;
+    std::deque<std::shared_ptr<Job>> jobs_;
+    int used_ = 0;  // rows in the line buffer
+    sc_core::sc_event changed_;
+    Probe used_probe_, busy_, line_, frame_;
+};
+
+}  // namespace binofeat::model

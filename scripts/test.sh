@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Build and run the tests (Release build, all labels).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j2
+ctest --test-dir build --output-on-failure -j2
