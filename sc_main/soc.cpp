@@ -10,8 +10,7 @@ namespace binofeat::model {
 Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source, int frames,
          Tracer& tracer)
     : sc_module(name), stats(sc_core::sc_time(1e6 / cfg.pl_clock_mhz, sc_core::SC_PS)), cfg_(cfg),
-      pl_(cfg.pl_clock_mhz), irq_("irq"), no_regs_("no_regs") {
-    no_regs_.register_b_transport(this, &Soc::no_regs);
+      pl_(cfg.pl_clock_mhz), irq_("irq") {
     if (source.width() != cfg.width || source.height() != cfg.height) {
         throw InputError("input is " + std::to_string(source.width()) + "x" + std::to_string(source.height()) +
                          " but soc.width x soc.height is " + std::to_string(cfg.width) + "x" +
@@ -62,7 +61,9 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     if (cams > 1) {
         arm->arm2cap_r.bind(capture[1]->regs);
     } else {
-        arm->arm2cap_r.bind(no_regs_);
+        no_regs_ = std::make_unique<tlm_utils::simple_target_socket<Soc>>("no_regs");
+        no_regs_->register_b_transport(this, &Soc::no_regs);
+        arm->arm2cap_r.bind(*no_regs_);
     }
     arm->arm2eth.bind(eth->arm2eth);
     dma->irq.bind(irq_);

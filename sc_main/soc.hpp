@@ -48,9 +48,9 @@ private:
     Clock pl_;
     AddressMap address_map_;
     RectifyMap maps_[2];
-    sc_core::sc_signal<bool> irq_;
+    sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS> irq_;  // DMA sets it, a register write clears it
     // Stands in for the right capture's registers in monocular mode: every access fails.
-    tlm_utils::simple_target_socket<Soc> no_regs_;
+    std::unique_ptr<tlm_utils::simple_target_socket<Soc>> no_regs_;
     void no_regs(tlm::tlm_generic_payload& p, sc_core::sc_time&) {
         p.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
     }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 
 #include "image.hpp"
 
@@ -27,7 +28,7 @@ struct SceneParams {
 };
 
 // One rendered frame. Pixel (x, y) has its centre at integer coordinates. Ground-truth planes have
-// the size of the left image.
+// the size of the left image, or are empty when the frame was rendered without ground truth.
 struct SceneFrame {
     ImageU8 left, right;
     // For each left pixel: xL - xR of the surface point seen there (>= 0); NaN where the point is
@@ -44,8 +45,12 @@ struct SceneFrame {
 // layout is chosen so that at frame 0 the disparities span about 6..52 pixels at 640 wide whatever
 // the focal length and baseline. The rig moves by (motion_x, motion_y, motion_z), rolls by
 // rotation_deg and zooms by `zoom` per frame. Every pixel is ray-cast onto the nearest plane and
-// its texture evaluated analytically in the plane's own coordinates, so a surface point has the
-// same intensity in every view and the ground truth is exact.
+// the plane's texture sampled in the plane's own coordinates, so a surface point has the same
+// intensity in every view and the ground truth is exact. Each texture is a raster of texels (two
+// per texture unit, i.e. about two per pixel at frame 0) holding an analytic pattern, sampled
+// bilinearly; texels are generated in tiles when first needed and cached (frame 0's in the
+// constructor), so rendering costs a few milliseconds per 640x480 frame. The cache is shared by
+// copies of a generator and guarded by a mutex: render() may be called from several threads.
 class SceneGenerator {
 public:
     // Throws std::invalid_argument with a one-line message for impossible parameters, including
@@ -53,14 +58,21 @@ public:
     // camera past it within the sequence.
     explicit SceneGenerator(const SceneParams& p);
 
-    // Deterministic: the same parameters and frame give the same bytes. Throws std::out_of_range
-    // unless 0 <= frame < frames.
-    SceneFrame render(int frame) const;
+    // Deterministic: the same parameters and frame give the same bytes, whatever was rendered
+    // before. Without ground truth the disparity and prev planes are left empty, which saves
+    // about a third of the time. Throws std::out_of_range unless 0 <= frame < frames.
+    SceneFrame render(int frame, bool with_ground_truth = true) const;
 
     const SceneParams& params() const { return params_; }
 
+    // The longest sequence, at most 1000000 frames, that the motion and zoom of `p` allow
+    // (p.frames is ignored); 0 if not even frame 0 is possible.
+    static int max_frames(const SceneParams& p);
+
 private:
+    struct Impl;
     SceneParams params_;
+    std::shared_ptr<Impl> impl_;
 };
 
 // Maps (x, y) through the 3x3 row-major homography H. Returns false, leaving ox and oy unchanged,
