@@ -417,24 +417,29 @@ int first_true(Pred pred, double guess, int n) {
     return lo;
 }
 
-// The integers x in [0, n) with lo <= f(x) < hi (<= hi if `closed`). f(x) is monotonic in x, so
-// they form a span.
-Span solve(const Affine& f, double lo, double hi, bool closed, int n) {
+// The integers x in [0, n) with lo <= f(x) < hi (<= hi if `closed`), where f(x) evaluates the
+// affine function c0 + c1 x up to rounding, so that they form a span.
+template <typename F>
+Span solve(F f, double c0, double c1, double lo, double hi, bool closed, int n) {
     auto below = [&](double v) { return closed ? v <= hi : v < hi; };
     if (n <= 0) return {};
-    if (!(f.c1 > 0) && !(f.c1 < 0)) {
-        const double v = f.at(0);
+    if (!(c1 > 0) && !(c1 < 0)) {
+        const double v = f(0);
         return v >= lo && below(v) ? Span{0, n} : Span{};
     }
     int begin, end;
-    if (f.c1 > 0) {
-        begin = first_true([&](int x) { return f.at(x) >= lo; }, (lo - f.c0) / f.c1, n);
-        end = first_true([&](int x) { return !below(f.at(x)); }, (hi - f.c0) / f.c1, n);
+    if (c1 > 0) {
+        begin = first_true([&](int x) { return f(x) >= lo; }, (lo - c0) / c1, n);
+        end = first_true([&](int x) { return !below(f(x)); }, (hi - c0) / c1, n);
     } else {
-        begin = first_true([&](int x) { return below(f.at(x)); }, (hi - f.c0) / f.c1, n);
-        end = first_true([&](int x) { return !(f.at(x) >= lo); }, (lo - f.c0) / f.c1, n);
+        begin = first_true([&](int x) { return below(f(x)); }, (hi - c0) / c1, n);
+        end = first_true([&](int x) { return !(f(x) >= lo); }, (lo - c0) / c1, n);
     }
     return {begin, std::max(begin, end)};
+}
+
+Span solve(const Affine& a, double lo, double hi, bool closed, int n) {
+    return solve([&](int x) { return a.at(x); }, a.c0, a.c1, lo, hi, closed, n);
 }
 
 // World X, Y where the ray through pixel (x, y) meets a plane: affine in (x, y), since the plane is
@@ -569,17 +574,22 @@ void segment_truth(const std::vector<SurfacePlane>& planes, const PlaneMap& map,
     const int w = gt.disparity->width, h = gt.disparity->height;
     const Affine X = map.row_x(y), Y = map.row_y(y);
     // Same depth for both cameras of the rectified rig, so the shift is f * B / depth; the right
-    // camera's ray through (x - d, y) reaches P.
+    // camera's ray through (x - d, y) reaches P. The rays are evaluated exactly as render_view
+    // evaluates them, so that where x - d is a whole pixel the two agree even at an edge.
     const double d = gt.left->f * gt.baseline / (pl.z - gt.left->cz);
-    const Span s = intersect({b, e}, solve({-d, 1.0}, 0.0, std::numeric_limits<double>::infinity(),
-                                           false, w));
+    const double inf = std::numeric_limits<double>::infinity();
+    const Span s =
+        intersect({b, e}, solve([&](int x) { return x - d; }, -d, 1.0, 0.0, inf, false, w));
     cover.clear();
     for (int j = 0; j < i; ++j) {
-        const PlaneMap& r = gt.right[j];
-        if (!planes[j].bounded || !r.front) continue;
-        const Affine rx{r.x00 + y * r.xy - d * r.xx, r.xx};
-        const Affine ry{r.y00 + y * r.yy - d * r.yx, r.yx};
-        cover.push_back(intersect(s, rect_span(rx, ry, planes[j], w)));
+        if (!planes[j].bounded || !gt.right[j].front) continue;
+        const Affine rx = gt.right[j].row_x(y), ry = gt.right[j].row_y(y);
+        const SurfacePlane& q = planes[j];
+        const Span sx = solve([&](int x) { return rx.at(x - d); }, rx.c0 - d * rx.c1, rx.c1, q.x0,
+                              q.x1, false, w);
+        const Span sy = solve([&](int x) { return ry.at(x - d); }, ry.c0 - d * ry.c1, ry.c1, q.y0,
+                              q.y1, false, w);
+        cover.push_back(intersect(s, intersect(sx, sy)));
     }
     float* disparity = gt.disparity->row(y);
     const auto df = static_cast<float>(d);
@@ -599,9 +609,14 @@ void segment_truth(const std::vector<SurfacePlane>& planes, const PlaneMap& map,
     for (int j = 0; j < i; ++j) {
         const PlaneMap& q = gt.prev_maps[j];
         if (!planes[j].bounded || !q.front) continue;
-        const Affine qx{q.x00 + u.c0 * q.xx + v.c0 * q.xy, u.c1 * q.xx + v.c1 * q.xy};
-        const Affine qy{q.y00 + u.c0 * q.yx + v.c0 * q.yy, u.c1 * q.yx + v.c1 * q.yy};
-        cover.push_back(intersect(t, rect_span(qx, qy, planes[j], w)));
+        // As PlaneMap::row_x(v).at(u): the previous frame's render at whole pixels (u, v).
+        const Span sx = solve([&](int x) { return (q.x00 + v.at(x) * q.xy) + u.at(x) * q.xx; },
+                              q.x00 + u.c0 * q.xx + v.c0 * q.xy, u.c1 * q.xx + v.c1 * q.xy,
+                              planes[j].x0, planes[j].x1, false, w);
+        const Span sy = solve([&](int x) { return (q.y00 + v.at(x) * q.yy) + u.at(x) * q.yx; },
+                              q.y00 + u.c0 * q.yx + v.c0 * q.yy, u.c1 * q.yx + v.c1 * q.yy,
+                              planes[j].y0, planes[j].y1, false, w);
+        cover.push_back(intersect(t, intersect(sx, sy)));
     }
     float* prev_x = gt.prev_x->row(y);
     float* prev_y = gt.prev_y->row(y);

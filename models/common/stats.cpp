@@ -61,19 +61,23 @@ void Stats::ddr_bytes(const sc_core::sc_time& t, std::uint64_t bytes) {
 
 Stats::Summary Stats::summary(double pl_mhz) const {
     Summary s;
-    std::vector<std::uint64_t> done;
+    // Throughput is measured where every frame passes at the bottleneck's pace without the
+    // jitter of later stages: the start of each frame's left-image extraction (a stalled
+    // extractor, a slow camera or a slow matcher all show there). Frame 0 fills the pipeline
+    // and frame 1 is the first with trace matching, so frames 2 .. n-1 are used when there are
+    // enough of them.
+    std::vector<std::uint64_t> starts;
     std::vector<double> lat;
     for (const auto& f : frames_) {
         if (!f.done) continue;
-        done.push_back(f.done_ps);
+        const auto it = f.stages.find("extract_L");
+        if (it != f.stages.end()) starts.push_back(it->second.start_ps);
         lat.push_back(static_cast<double>(f.done_ps - f.first_pixel_ps) / pl_ps_);
     }
-    // Steady state: the first processed frame still fills the pipeline, so the period is
-    // measured between the completions of frames 1 .. n-1 when there are enough of them.
-    const std::size_t first = done.size() >= 3 ? 1 : 0;
-    if (done.size() >= 2) {
-        s.frame_period_cycles = static_cast<double>(done.back() - done[first]) / pl_ps_ /
-                                static_cast<double>(done.size() - 1 - first);
+    const std::size_t first = starts.size() >= 4 ? 2 : (starts.size() >= 3 ? 1 : 0);
+    if (starts.size() >= 2) {
+        s.frame_period_cycles = static_cast<double>(starts.back() - starts[first]) / pl_ps_ /
+                                static_cast<double>(starts.size() - 1 - first);
         s.fps = pl_mhz * 1e6 / s.frame_period_cycles;
     }
     if (!lat.empty()) {
