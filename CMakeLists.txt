@@ -43,7 +43,7 @@ target_include_directories(binofeat_core PUBLIC src)
 
 # Files, calibration, generated scenes and the reference chain (OpenCV for I/O only).
 add_library(binofeat_io STATIC
-  src/io.cpp src/reference.cpp src/calibration.cpp src/scene.cpp)
+  src/io.cpp src/reference.cpp src/calibration.cpp src/scene.cpp src/frame_source.cpp src/results.cpp)
 target_link_libraries(binofeat_io PUBLIC binofeat_core ${OpenCV_LIBS})
 target_include_directories(binofeat_io PUBLIC ${OpenCV_INCLUDE_DIRS})
 
@@ -80,6 +80,7 @@ binofeat_test(test_algorithm LIBS binofeat_io LABELS fast)
 binofeat_test(test_rectify LIBS binofeat_io LABELS fast)
 binofeat_test(test_scene LIBS binofeat_io LABELS fast)
 binofeat_test(test_ref_tool LIBS binofeat_io LABELS fast)
+binofeat_test(test_frame_source LIBS binofeat_io LABELS fast)
 
 if(BINOFEAT_BENCH)
   find_package(benchmark REQUIRED)
@@ -93,7 +94,7 @@ add_library(binofeat_models STATIC
   models/common/tracer.cpp models/common/stats.cpp models/common/registers.cpp
   models/config.cpp models/ddr.cpp models/camera.cpp models/capture.cpp models/rectifier.cpp
   models/multi_buffer.cpp models/feature_extractor.cpp models/match_executor.cpp models/dma.cpp
-  models/arm.cpp models/ethernet.cpp sc_main/soc.cpp src/results.cpp src/frame_source.cpp)
+  models/arm.cpp models/ethernet.cpp sc_main/soc.cpp)
 target_include_directories(binofeat_models PUBLIC models sc_main)
 target_link_libraries(binofeat_models PUBLIC binofeat_io PkgConfig::SYSTEMC)
 

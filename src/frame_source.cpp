@@ -92,7 +92,8 @@ public:
         if (left.empty()) throw InputError("no input images");
         if (!right.empty() && right.size() != left.size()) {
             throw InputError(std::to_string(left.size()) + " left images but " +
-                             std::to_string(right.size()) + " right images");
+                             std::to_string(right.size()) + " right image" +
+                             (right.size() > 1 ? "s" : ""));
         }
         for (int c = 0; c < (right.empty() ? 1 : 2); ++c) {
             for (const std::string& name : c == 0 ? left : right) {
@@ -184,7 +185,8 @@ public:
         }
         out = ImageU8(grey->cols, grey->rows);
         for (int y = 0; y < grey->rows; ++y)
-            std::memcpy(out.row(y), grey->ptr<std::uint8_t>(y), static_cast<std::size_t>(grey->cols));
+            std::memcpy(out.row(y), grey->ptr<std::uint8_t>(y),
+                        static_cast<std::size_t>(grey->cols));
         ++next_;
         return true;
     }
@@ -209,12 +211,12 @@ public:
             if (c == 0) {
                 width_ = img.width;
                 height_ = img.height;
+                const std::size_t frame_bytes = static_cast<std::size_t>(width_) * height_;
+                capacity_ = std::max<std::size_t>(8 * streams_.size(), cache_bytes / frame_bytes);
             }
             check_size(c, img);
             store(c, 0, std::move(img), true);
         }
-        const std::size_t frame_bytes = static_cast<std::size_t>(width_) * height_;
-        capacity_ = std::max<std::size_t>(8 * streams_.size(), cache_bytes / frame_bytes);
     }
 
     int width() const override { return width_; }
@@ -241,8 +243,8 @@ private:
     void check_size(int c, const ImageU8& img) const {
         if (img.width != width_ || img.height != height_) {
             throw InputError("video '" + streams_[c]->path() + "' is " +
-                             size_text(img.width, img.height) + ", but '" +
-                             streams_[0]->path() + "' is " + size_text(width_, height_));
+                             size_text(img.width, img.height) + ", but '" + streams_[0]->path() +
+                             "' is " + size_text(width_, height_));
         }
     }
 
@@ -300,7 +302,7 @@ private:
         auto it = cache_[c].find(index);
         if (it == cache_[c].end()) {
             if (!wanted && cached_ >= capacity_) return scratch_ = std::move(img);
-            while (wanted && cached_ >= capacity_) drop_least_recent();
+            while (wanted && cached_ >= capacity_ && cached_ > 0) drop_least_recent();
             it = cache_[c].emplace(index, Cached{std::move(img), 0}).first;
             ++cached_;
         }

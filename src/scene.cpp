@@ -33,7 +33,9 @@ constexpr int kTile = 1 << kTileBits;
 constexpr int kStride = kTile + 1;
 constexpr int kCellTexels = 128;  // kCell * kTexel
 static_assert(kCell * kTexel == kCellTexels, "texture cells must be whole texels");
-constexpr double kMaxTexel = 1099511627776.0;  // 2^40: farther texels are clamped (slow path)
+constexpr double kMaxReach = 29.3;  // of a shape: hypot(20, 20) + kEdge, rounded up
+constexpr int kMaxReachTexels = static_cast<int>(kMaxReach * kTexel) + 1;
+constexpr double kMaxTexel = 1099511627776.0;  // 2^40: farther texels are clamped (direct path)
 
 std::uint64_t mix(std::uint64_t x) {
     x += 0x9e3779b97f4a7c15ull;
@@ -155,7 +157,7 @@ std::vector<Shape> cell_shapes(std::uint64_t salt, std::int64_t i, std::int64_t 
         sh.c = std::cos(a);
         sh.s = std::sin(a);
         sh.grey = 15.0 + 225.0 * r(6);
-        sh.reach = std::hypot(sh.hx, sh.hy) + kEdge;
+        sh.reach = std::hypot(sh.hx, sh.hy) + kEdge;  // <= kMaxReach
     }
     return shapes;
 }
@@ -177,10 +179,15 @@ double fade(double x) {
 // acc) that lie within its reach; texels farther away would be left unchanged anyway.
 void paint(const Shape& sh, std::int64_t i0, std::int64_t j0, int ni, int nj, double* acc) {
     const double fi0 = static_cast<double>(i0), fj0 = static_cast<double>(j0);
+    if ((sh.x + sh.reach) * kTexel < fi0 || (sh.x - sh.reach) * kTexel > fi0 + (ni - 1) ||
+        (sh.y + sh.reach) * kTexel < fj0 || (sh.y - sh.reach) * kTexel > fj0 + (nj - 1))
+        return;
     const int a0 = static_cast<int>(std::max(0.0, std::ceil((sh.x - sh.reach) * kTexel) - fi0));
-    const int a1 = static_cast<int>(std::min(ni - 1.0, std::floor((sh.x + sh.reach) * kTexel) - fi0));
+    const int a1 =
+        static_cast<int>(std::min(ni - 1.0, std::floor((sh.x + sh.reach) * kTexel) - fi0));
     const int b0 = static_cast<int>(std::max(0.0, std::ceil((sh.y - sh.reach) * kTexel) - fj0));
-    const int b1 = static_cast<int>(std::min(nj - 1.0, std::floor((sh.y + sh.reach) * kTexel) - fj0));
+    const int b1 =
+        static_cast<int>(std::min(nj - 1.0, std::floor((sh.y + sh.reach) * kTexel) - fj0));
     for (int j = b0; j <= b1; ++j) {
         const double dy = (fj0 + j) / kTexel - sh.y;
         double* row = acc + static_cast<std::size_t>(j) * ni;
@@ -199,6 +206,12 @@ void paint(const Shape& sh, std::int64_t i0, std::int64_t j0, int ni, int nj, do
     }
 }
 
+// Working memory of generate_texels, kept between calls.
+struct TexelScratch {
+    std::vector<double> acc, wa, lat;
+    std::vector<int> col;
+};
+
 // Computes texels [i0, i0 + ni) x [j0, j0 + nj) of a plane's texture into `out` (row stride
 // `stride`). Texel (i, j) holds the pattern at texture coordinates (i, j) / kTexel: value noise
 // over four octaves (one lattice cell per wavelength, quintic interpolation) under soft-edged
@@ -207,14 +220,19 @@ void paint(const Shape& sh, std::int64_t i0, std::int64_t j0, int ni, int nj, do
 // shapes whose centres lie in texture cell (ci, cj).
 template <typename Cells>
 void generate_texels(const SurfacePlane& pl, std::int64_t i0, std::int64_t j0, int ni, int nj,
-                     float* out, int stride, Cells&& cells) {
+                     float* out, int stride, Cells&& cells, TexelScratch& scratch) {
     static const double kWave[] = {64, 32, 16, 8};
     static const double kAmp[] = {40, 24, 14, 8};
-    std::vector<double> acc(static_cast<std::size_t>(ni) * nj, pl.base_grey);
-    std::vector<int> col(ni);
-    std::vector<double> wa(ni), lat;
+    std::vector<double>& acc = scratch.acc;
+    std::vector<double>& wa = scratch.wa;
+    std::vector<double>& lat = scratch.lat;
+    std::vector<int>& col = scratch.col;
+    acc.assign(static_cast<std::size_t>(ni) * nj, pl.base_grey);
+    col.resize(ni);
+    wa.resize(ni);
     for (int o = 0; o < 4; ++o) {
-        const auto period = static_cast<std::int64_t>(kWave[o] * kTexel);  // texels per lattice cell
+        const auto period =
+            static_cast<std::int64_t>(kWave[o] * kTexel);  // texels per lattice cell
         const std::uint64_t salt = pl.salt + 101 + o;
         const std::int64_t li0 = floor_div(i0, period), lj0 = floor_div(j0, period);
         const int nli = static_cast<int>(floor_div(i0 + ni - 1, period) - li0) + 2;
@@ -229,7 +247,8 @@ void generate_texels(const SurfacePlane& pl, std::int64_t i0, std::int64_t j0, i
         }
         for (int j = 0; j < nj; ++j) {
             const std::int64_t r = floor_div(j0 + j, period);
-            const double b = fade(static_cast<double>(j0 + j - r * period) / static_cast<double>(period));
+            const double b =
+                fade(static_cast<double>(j0 + j - r * period) / static_cast<double>(period));
             const double* top = &lat[static_cast<std::size_t>(r - lj0) * nli];
             const double* bot = top + nli;
             double* row = &acc[static_cast<std::size_t>(j) * ni];
@@ -242,11 +261,11 @@ void generate_texels(const SurfacePlane& pl, std::int64_t i0, std::int64_t j0, i
             }
         }
     }
-    // A shape reaches less than one cell from its centre, so only the cells around the block count.
-    const std::int64_t ci0 = floor_div(i0, kCellTexels) - 1;
-    const std::int64_t ci1 = floor_div(i0 + ni - 1, kCellTexels) + 1;
-    const std::int64_t cj0 = floor_div(j0, kCellTexels) - 1;
-    const std::int64_t cj1 = floor_div(j0 + nj - 1, kCellTexels) + 1;
+    // Only shapes centred within kMaxReach of the block can touch it.
+    const std::int64_t ci0 = floor_div(i0 - kMaxReachTexels, kCellTexels);
+    const std::int64_t ci1 = floor_div(i0 + ni - 1 + kMaxReachTexels, kCellTexels);
+    const std::int64_t cj0 = floor_div(j0 - kMaxReachTexels, kCellTexels);
+    const std::int64_t cj1 = floor_div(j0 + nj - 1 + kMaxReachTexels, kCellTexels);
     for (std::int64_t cj = cj0; cj <= cj1; ++cj)
         for (std::int64_t ci = ci0; ci <= ci1; ++ci)
             for (const Shape& sh : cells(ci, cj)) paint(sh, i0, j0, ni, nj, acc.data());
@@ -294,11 +313,13 @@ public:
         if (!e.tile) {
             auto tile = std::make_shared<Tile>(static_cast<std::size_t>(kStride) * kStride);
             std::vector<Shape> shapes;
-            generate_texels(pl, a * kTile, b * kTile, kStride, kStride, tile->data(), kStride,
-                            [&](std::int64_t ci, std::int64_t cj) -> const std::vector<Shape>& {
-                                shapes = cell_shapes(pl.salt, ci, cj);
-                                return shapes;
-                            });
+            generate_texels(
+                pl, a * kTile, b * kTile, kStride, kStride, tile->data(), kStride,
+                [&](std::int64_t ci, std::int64_t cj) -> const std::vector<Shape>& {
+                    shapes = cell_shapes(pl.salt, ci, cj);
+                    return shapes;
+                },
+                scratch_);
             e.tile = std::move(tile);
         }
         e.stamp = clock_;
@@ -322,6 +343,7 @@ private:
         std::uint64_t stamp = 0;
     };
     std::unordered_map<TileKey, Entry, TileKeyHash> tiles_;
+    TexelScratch scratch_;
     std::size_t budget_;
     std::uint64_t clock_ = 0;
 };
@@ -333,7 +355,8 @@ public:
 
     const std::vector<Shape>& get(std::int64_t i, std::int64_t j) {
         auto it = cells_.find({i, j});
-        if (it == cells_.end()) it = cells_.emplace(std::make_pair(i, j), cell_shapes(salt_, i, j)).first;
+        if (it == cells_.end())
+            it = cells_.emplace(std::make_pair(i, j), cell_shapes(salt_, i, j)).first;
         return it->second;
     }
 
@@ -417,24 +440,29 @@ int first_true(Pred pred, double guess, int n) {
     return lo;
 }
 
-// The integers x in [0, n) with lo <= f(x) < hi (<= hi if `closed`). f(x) is monotonic in x, so
-// they form a span.
-Span solve(const Affine& f, double lo, double hi, bool closed, int n) {
+// The integers x in [0, n) with lo <= f(x) < hi (<= hi if `closed`), where f(x) evaluates the
+// affine function c0 + c1 x up to rounding, so that they form a span.
+template <typename F>
+Span solve(F f, double c0, double c1, double lo, double hi, bool closed, int n) {
     auto below = [&](double v) { return closed ? v <= hi : v < hi; };
     if (n <= 0) return {};
-    if (!(f.c1 > 0) && !(f.c1 < 0)) {
-        const double v = f.at(0);
+    if (!(c1 > 0) && !(c1 < 0)) {
+        const double v = f(0);
         return v >= lo && below(v) ? Span{0, n} : Span{};
     }
     int begin, end;
-    if (f.c1 > 0) {
-        begin = first_true([&](int x) { return f.at(x) >= lo; }, (lo - f.c0) / f.c1, n);
-        end = first_true([&](int x) { return !below(f.at(x)); }, (hi - f.c0) / f.c1, n);
+    if (c1 > 0) {
+        begin = first_true([&](int x) { return f(x) >= lo; }, (lo - c0) / c1, n);
+        end = first_true([&](int x) { return !below(f(x)); }, (hi - c0) / c1, n);
     } else {
-        begin = first_true([&](int x) { return below(f.at(x)); }, (hi - f.c0) / f.c1, n);
-        end = first_true([&](int x) { return !(f.at(x) >= lo); }, (lo - f.c0) / f.c1, n);
+        begin = first_true([&](int x) { return below(f(x)); }, (hi - c0) / c1, n);
+        end = first_true([&](int x) { return !(f(x) >= lo); }, (lo - c0) / c1, n);
     }
     return {begin, std::max(begin, end)};
+}
+
+Span solve(const Affine& a, double lo, double hi, bool closed, int n) {
+    return solve([&](int x) { return a.at(x); }, a.c0, a.c1, lo, hi, closed, n);
 }
 
 // World X, Y where the ray through pixel (x, y) meets a plane: affine in (x, y), since the plane is
@@ -516,18 +544,49 @@ void for_uncovered(Span s, std::vector<Span>& cover, Fn fn) {
     if (x < s.end) fn(x, s.end);
 }
 
-// Samples pixels [b, e) of a row at local texel coordinates (u(x), v(x)) from the tiles.
+// Samples pixels [b, e) of a row at local texel coordinates (u(x), v(x)) from the tiles. The
+// texels a few pixels ahead are prefetched: tiles are short runs for the hardware prefetcher.
 void sample_tiles(const Grid& g, const Affine& u, const Affine& v, int b, int e, float* row) {
+    constexpr int kAhead = 16;  // pixels
     const float* const* tiles = g.tiles.data();
     const int ntu = g.ntu;
     const double umax = g.umax, vmax = g.vmax;
-    for (int x = b; x < e; ++x) {
-        const double uu = std::min(std::max(u.at(x), 0.0), umax);
-        const double vv = std::min(std::max(v.at(x), 0.0), vmax);
+    auto clamp_u = [&](double x) { return std::min(std::max(x, 0.0), umax); };
+    auto clamp_v = [&](double y) { return std::min(std::max(y, 0.0), vmax); };
+    if (v.c1 == 0) {  // a row of a camera without roll: one row of texels
+        const double vv = clamp_v(v.c0);
+        const int iv = static_cast<int>(vv);
+        const auto fv = static_cast<float>(vv - iv);
+        const float* const* tile_row = tiles + (iv >> kTileBits) * ntu;
+        const int offset = (iv & (kTile - 1)) * kStride;
+        auto texel = [&](int iu) {
+            return tile_row[iu >> kTileBits] + offset + (iu & (kTile - 1));
+        };
+        for (int x = b; x < e; ++x) {
+            if ((x & 7) == 0) {
+                const float* ahead = texel(static_cast<int>(clamp_u(u.at(x + kAhead))));
+                __builtin_prefetch(ahead);
+                __builtin_prefetch(ahead + kStride);
+            }
+            const double uu = clamp_u(u.at(x));
+            const int iu = static_cast<int>(uu);
+            row[x] = bilerp(texel(iu), kStride, static_cast<float>(uu - iu), fv);
+        }
+        return;
+    }
+    auto texel = [&](int iu, int iv) {
+        return tiles[(iv >> kTileBits) * ntu + (iu >> kTileBits)] + (iv & (kTile - 1)) * kStride +
+               (iu & (kTile - 1));
+    };
+    for (int x = b; x < e; ++x) {  // the rows of texels run obliquely: prefetch every pixel
+        const float* ahead = texel(static_cast<int>(clamp_u(u.at(x + kAhead))),
+                                   static_cast<int>(clamp_v(v.at(x + kAhead))));
+        __builtin_prefetch(ahead);
+        __builtin_prefetch(ahead + kStride);
+        const double uu = clamp_u(u.at(x)), vv = clamp_v(v.at(x));
         const int iu = static_cast<int>(uu), iv = static_cast<int>(vv);
-        const float* t = tiles[(iv >> kTileBits) * ntu + (iu >> kTileBits)] +
-                         (iv & (kTile - 1)) * kStride + (iu & (kTile - 1));
-        row[x] = bilerp(t, kStride, static_cast<float>(uu - iu), static_cast<float>(vv - iv));
+        row[x] = bilerp(texel(iu, iv), kStride, static_cast<float>(uu - iu),
+                        static_cast<float>(vv - iv));
     }
 }
 
@@ -536,6 +595,7 @@ void sample_tiles(const Grid& g, const Affine& u, const Affine& v, int b, int e,
 void sample_direct(const SurfacePlane& pl, const Affine& u, const Affine& v, int b, int e,
                    float* row, CellCache& cells) {
     float t[4];
+    TexelScratch scratch;
     auto shapes = [&](std::int64_t ci, std::int64_t cj) -> const std::vector<Shape>& {
         return cells.get(ci, cj);
     };
@@ -545,7 +605,7 @@ void sample_direct(const SurfacePlane& pl, const Affine& u, const Affine& v, int
         const double fu = std::floor(uu), fv = std::floor(vv);
         cells.trim();
         generate_texels(pl, static_cast<std::int64_t>(fu), static_cast<std::int64_t>(fv), 2, 2, t,
-                        2, shapes);
+                        2, shapes, scratch);
         row[x] = bilerp(t, 2, static_cast<float>(uu - fu), static_cast<float>(vv - fv));
     }
 }
@@ -569,17 +629,22 @@ void segment_truth(const std::vector<SurfacePlane>& planes, const PlaneMap& map,
     const int w = gt.disparity->width, h = gt.disparity->height;
     const Affine X = map.row_x(y), Y = map.row_y(y);
     // Same depth for both cameras of the rectified rig, so the shift is f * B / depth; the right
-    // camera's ray through (x - d, y) reaches P.
+    // camera's ray through (x - d, y) reaches P. The rays are evaluated exactly as render_view
+    // evaluates them, so that where x - d is a whole pixel the two agree even at an edge.
     const double d = gt.left->f * gt.baseline / (pl.z - gt.left->cz);
-    const Span s = intersect({b, e}, solve({-d, 1.0}, 0.0, std::numeric_limits<double>::infinity(),
-                                           false, w));
+    const double inf = std::numeric_limits<double>::infinity();
+    const Span s =
+        intersect({b, e}, solve([&](int x) { return x - d; }, -d, 1.0, 0.0, inf, false, w));
     cover.clear();
     for (int j = 0; j < i; ++j) {
-        const PlaneMap& r = gt.right[j];
-        if (!planes[j].bounded || !r.front) continue;
-        const Affine rx{r.x00 + y * r.xy - d * r.xx, r.xx};
-        const Affine ry{r.y00 + y * r.yy - d * r.yx, r.yx};
-        cover.push_back(intersect(s, rect_span(rx, ry, planes[j], w)));
+        if (!planes[j].bounded || !gt.right[j].front) continue;
+        const Affine rx = gt.right[j].row_x(y), ry = gt.right[j].row_y(y);
+        const SurfacePlane& q = planes[j];
+        const Span sx = solve([&](int x) { return rx.at(x - d); }, rx.c0 - d * rx.c1, rx.c1, q.x0,
+                              q.x1, false, w);
+        const Span sy = solve([&](int x) { return ry.at(x - d); }, ry.c0 - d * ry.c1, ry.c1, q.y0,
+                              q.y1, false, w);
+        cover.push_back(intersect(s, intersect(sx, sy)));
     }
     float* disparity = gt.disparity->row(y);
     const auto df = static_cast<float>(d);
@@ -599,9 +664,14 @@ void segment_truth(const std::vector<SurfacePlane>& planes, const PlaneMap& map,
     for (int j = 0; j < i; ++j) {
         const PlaneMap& q = gt.prev_maps[j];
         if (!planes[j].bounded || !q.front) continue;
-        const Affine qx{q.x00 + u.c0 * q.xx + v.c0 * q.xy, u.c1 * q.xx + v.c1 * q.xy};
-        const Affine qy{q.y00 + u.c0 * q.yx + v.c0 * q.yy, u.c1 * q.yx + v.c1 * q.yy};
-        cover.push_back(intersect(t, rect_span(qx, qy, planes[j], w)));
+        // As PlaneMap::row_x(v).at(u): the previous frame's render at whole pixels (u, v).
+        const Span sx = solve([&](int x) { return (q.x00 + v.at(x) * q.xy) + u.at(x) * q.xx; },
+                              q.x00 + u.c0 * q.xx + v.c0 * q.xy, u.c1 * q.xx + v.c1 * q.xy,
+                              planes[j].x0, planes[j].x1, false, w);
+        const Span sy = solve([&](int x) { return (q.y00 + v.at(x) * q.yy) + u.at(x) * q.yx; },
+                              q.y00 + u.c0 * q.yx + v.c0 * q.yy, u.c1 * q.yx + v.c1 * q.yy,
+                              planes[j].y0, planes[j].y1, false, w);
+        cover.push_back(intersect(t, intersect(sx, sy)));
     }
     float* prev_x = gt.prev_x->row(y);
     float* prev_y = gt.prev_y->row(y);
@@ -613,11 +683,28 @@ void segment_truth(const std::vector<SurfacePlane>& planes, const PlaneMap& map,
     });
 }
 
+// Rounds n intensities plus `offset` to 8 bits, saturating.
+void quantize(const float* in, std::uint8_t* out, int n, float offset) {
+    for (int i = 0; i < n; ++i) {
+        const float v = std::min(std::max(in[i] + offset, 0.0f), 255.0f);
+        out[i] = static_cast<std::uint8_t>(static_cast<int>(v + 0.5f));
+    }
+}
+
+// Where render_view writes a view: into `grey`, or quantised (plus `offset`) row by row into
+// `bytes`.
+struct ViewOut {
+    Plane<float>* grey = nullptr;
+    ImageU8* bytes = nullptr;
+    float offset = 0;
+};
+
 // Renders one view: per row, the span of pixels whose ray hits each plane, the nearest plane's
 // texture sampled over each run, and (for the left view) the ground truth.
 void render_view(const std::vector<SurfacePlane>& planes, const FramePlan& plan, const Camera& cam,
-                 Plane<float>& img, GroundTruth* gt) {
-    const int n = static_cast<int>(planes.size()), w = img.width;
+                 int w, int h, ViewOut out, GroundTruth* gt) {
+    const int n = static_cast<int>(planes.size());
+    std::vector<float> scratch(out.grey ? 0 : w);
     std::vector<PlaneMap> maps(n);
     std::vector<double> scale(n), ou(n), ov(n);
     std::vector<std::unique_ptr<CellCache>> cells(n);
@@ -632,7 +719,7 @@ void render_view(const std::vector<SurfacePlane>& planes, const FramePlan& plan,
     std::vector<Span> spans(n), cover;
     std::vector<int> cuts;
     std::vector<Segment> segments;
-    for (int y = 0; y < img.height; ++y) {
+    for (int y = 0; y < h; ++y) {
         for (int i = 0; i < n; ++i) {
             if (!maps[i].front || !plan.grids[i].visible) {
                 spans[i] = {};
@@ -643,7 +730,7 @@ void render_view(const std::vector<SurfacePlane>& planes, const FramePlan& plan,
             }
         }
         row_segments(spans, w, cuts, segments);
-        float* row = img.row(y);
+        float* row = out.grey ? out.grey->row(y) : scratch.data();
         for (const Segment& s : segments) {
             const int i = s.plane;
             if (i < 0) {
@@ -660,14 +747,26 @@ void render_view(const std::vector<SurfacePlane>& planes, const FramePlan& plan,
             }
             if (gt) segment_truth(planes, maps[i], i, y, s.begin, s.end, *gt, cover);
         }
+        if (out.bytes) quantize(row, out.bytes->row(y), w, out.offset);
     }
 }
 
-// Brightness, blur, noise, quantisation and JPEG, in that order.
+void jpeg_round_trip(ImageU8& img, int quality) {
+    cv::Mat m(img.height, img.width, CV_8U, img.data.data());
+    std::vector<std::uint8_t> buf;
+    cv::imencode(".jpg", m, buf, {cv::IMWRITE_JPEG_QUALITY, quality});
+    cv::Mat dec = cv::imdecode(buf, cv::IMREAD_GRAYSCALE);
+    if (dec.rows != img.height || dec.cols != img.width || dec.type() != CV_8U)
+        throw std::runtime_error("scene: JPEG round trip failed");
+    for (int y = 0; y < img.height; ++y)
+        std::copy(dec.ptr<std::uint8_t>(y), dec.ptr<std::uint8_t>(y) + img.width, img.row(y));
+}
+
+// Brightness, blur, noise and quantisation, in that order, for views that need the whole float
+// image (blur or noise); the others are quantised row by row as they are rendered. JPEG follows.
 ImageU8 degrade(Plane<float>& img, const SceneParams& p, int frame, int view) {
     const float offset = static_cast<float>(frame * p.brightness_step);
-    if (offset != 0)
-        for (float& v : img.data) v += offset;
+    for (float& v : img.data) v += offset;
     if (p.blur_sigma > 0) {
         cv::Mat m(img.height, img.width, CV_32F, img.data.data());
         cv::GaussianBlur(m.clone(), m, cv::Size(0, 0), p.blur_sigma, p.blur_sigma,
@@ -683,19 +782,7 @@ ImageU8 degrade(Plane<float>& img, const SceneParams& p, int frame, int view) {
         }
     }
     ImageU8 out(img.width, img.height);
-    for (std::size_t i = 0; i < img.data.size(); ++i)  // rounds half up, like std::lround here
-        out.data[i] = static_cast<std::uint8_t>(
-            std::clamp(static_cast<double>(img.data[i]), 0.0, 255.0) + 0.5);
-    if (p.jpeg_quality > 0) {
-        cv::Mat m(out.height, out.width, CV_8U, out.data.data());
-        std::vector<std::uint8_t> buf;
-        cv::imencode(".jpg", m, buf, {cv::IMWRITE_JPEG_QUALITY, p.jpeg_quality});
-        cv::Mat dec = cv::imdecode(buf, cv::IMREAD_GRAYSCALE);
-        if (dec.rows != out.height || dec.cols != out.width || dec.type() != CV_8U)
-            throw std::runtime_error("scene: JPEG round trip failed");
-        for (int y = 0; y < out.height; ++y)
-            std::copy(dec.ptr<std::uint8_t>(y), dec.ptr<std::uint8_t>(y) + out.width, out.row(y));
-    }
+    quantize(img.data.data(), out.data.data(), static_cast<int>(img.data.size()), 0.0f);
     return out;
 }
 
@@ -859,11 +946,24 @@ SceneFrame SceneGenerator::render(int frame, bool with_ground_truth) const {
         gt.prev_x = &out.prev_x;
         gt.prev_y = &out.prev_y;
     }
-    Plane<float> lf(w, h), rf(w, h);
-    render_view(planes, plan, left, lf, with_ground_truth ? &gt : nullptr);
-    render_view(planes, plan, right, rf, nullptr);
-    out.left = degrade(lf, p, frame, 0);
-    out.right = degrade(rf, p, frame, 1);
+    GroundTruth* truth = with_ground_truth ? &gt : nullptr;
+    if (p.blur_sigma > 0 || p.noise_sigma > 0) {
+        Plane<float> lf(w, h), rf(w, h);
+        render_view(planes, plan, left, w, h, {&lf, nullptr, 0.0f}, truth);
+        render_view(planes, plan, right, w, h, {&rf, nullptr, 0.0f}, nullptr);
+        out.left = degrade(lf, p, frame, 0);
+        out.right = degrade(rf, p, frame, 1);
+    } else {
+        const auto offset = static_cast<float>(frame * p.brightness_step);
+        out.left = ImageU8(w, h);
+        out.right = ImageU8(w, h);
+        render_view(planes, plan, left, w, h, {nullptr, &out.left, offset}, truth);
+        render_view(planes, plan, right, w, h, {nullptr, &out.right, offset}, nullptr);
+    }
+    if (p.jpeg_quality > 0) {
+        jpeg_round_trip(out.left, p.jpeg_quality);
+        jpeg_round_trip(out.right, p.jpeg_quality);
+    }
     return out;
 }
 

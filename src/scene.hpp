@@ -60,7 +60,7 @@ public:
 
     // Deterministic: the same parameters and frame give the same bytes, whatever was rendered
     // before. Without ground truth the disparity and prev planes are left empty, which saves
-    // about a third of the time. Throws std::out_of_range unless 0 <= frame < frames.
+    // about half the time. Throws std::out_of_range unless 0 <= frame < frames.
     SceneFrame render(int frame, bool with_ground_truth = true) const;
 
     const SceneParams& params() const { return params_; }

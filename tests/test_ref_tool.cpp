@@ -41,7 +41,8 @@ bool exists(const std::string& path) {
 
 TEST(RefTool, WritesTheThreeFilesForAStereoPair) {
     std::system("rm -rf ref_pair");
-    ASSERT_EQ(0, run("--left " + kData + "/left01.jpg --right " + kData + "/right01.jpg --out ref_pair"));
+    ASSERT_EQ(0, run("--left " + kData + "/left01.jpg --right " + kData +
+                     "/right01.jpg --calib " BINOFEAT_SOURCE_DIR "/configs/opencv_stereo_calib.yml --out ref_pair"));
     const auto f = lines("ref_pair/features.csv");
     ASSERT_FALSE(f.empty());
     EXPECT_EQ("frame,camera,x,y,scale,response,descriptor", f[0]);
@@ -55,7 +56,7 @@ TEST(RefTool, WritesTheThreeFilesForAStereoPair) {
     const auto m = lines("ref_pair/matches.csv");
     ASSERT_FALSE(m.empty());
     EXPECT_EQ("frame,kind,x0,y0,x1,y1,distance", m[0]);
-    EXPECT_GT(m.size(), 10u);
+    EXPECT_GT(m.size(), 50u) << "rectified pair: stereo matches pass the parallel check";
     std::ifstream s("ref_pair/summary.json");
     std::stringstream ss;
     ss << s.rdbuf();

@@ -112,6 +112,43 @@ TEST(Scene, Deterministic) {
     EXPECT_NE(a.left.data, SceneGenerator(p).render(3).left.data);
 }
 
+TEST(Scene, ImagesDoNotDependOnHistoryOrGroundTruth) {
+    SceneParams p;
+    p.width = 128;
+    p.height = 96;
+    p.frames = 100;
+    p.motion_z = 0;
+    p.motion_x = 20;  // several new texture tiles per frame, so old ones get dropped
+    p.rotation_deg = 0.5;
+    const SceneGenerator fresh(p);
+    const SceneFrame a = fresh.render(1);
+    const SceneGenerator used(p);
+    for (int k = 99; k >= 0; --k) (void)used.render(k, false);
+    const SceneFrame b = used.render(1, false);
+    EXPECT_EQ(a.left.data, b.left.data);
+    EXPECT_EQ(a.right.data, b.right.data);
+    EXPECT_TRUE(b.disparity.empty());
+    EXPECT_TRUE(b.prev_x.empty());
+    EXPECT_TRUE(b.prev_y.empty());
+    const SceneGenerator copy = used;  // shares the texture cache
+    EXPECT_EQ(copy.render(1).left.data, a.left.data);
+}
+
+TEST(Scene, MaxFrames) {
+    SceneParams p;  // motion_z = 0.05: the nearest plane reaches 128 px after frame 13
+    EXPECT_EQ(SceneGenerator::max_frames(p), 14);
+    p.frames = 14;
+    EXPECT_NO_THROW(SceneGenerator{p});
+    p.frames = 15;
+    EXPECT_THROW(SceneGenerator{p}, std::invalid_argument);
+    p.motion_z = 0;
+    EXPECT_EQ(SceneGenerator::max_frames(p), 1000000);
+    p.zoom = 0.5;  // the focal length falls below 1 px after frame 8
+    EXPECT_EQ(SceneGenerator::max_frames(p), 9);
+    p.focal_px = 0.5;
+    EXPECT_EQ(SceneGenerator::max_frames(p), 0);
+}
+
 TEST(Scene, Sizes) {
     SceneParams p;
     p.width = 100;
