@@ -14,6 +14,7 @@ Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const C
       buffers_(buffers), maps_{maps[0], maps[1]}, stats_(stats) {
     for (int c = 0; c < cfg.cameras(); ++c) {
         const int h = cfg.height;
+        identity_[c] = maps_[c]->is_identity();
         need_[c].assign(static_cast<std::size_t>(h), -1);
         keep_from_[c].assign(static_cast<std::size_t>(h) + 1, h);
         for (int y = 0; y < h; ++y) {
@@ -119,7 +120,7 @@ void Rectifier::writer() {
             if (y == 0) image_start = sc_core::sc_time_stamp();
             line_.set(static_cast<std::uint64_t>(y));
             busy_.set(1);
-            if (maps_[c]->is_identity()) {
+            if (identity_[c]) {
                 std::copy_n(job->source.row(y), w, row.begin());
             } else {
                 remap_row(job->source, *maps_[c], y, row.data());

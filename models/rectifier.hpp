@@ -44,6 +44,7 @@ private:
     AddressMap map_;
     FrameBuffers& buffers_;
     const RectifyMap* maps_[2];
+    bool identity_[2] = {true, true};  // an identity map is a plain copy
     std::vector<int> need_[2];       // last source row each output row needs (-1: none)
     std::vector<int> keep_from_[2];  // smallest source row output rows >= y still need
     Stats& stats_;

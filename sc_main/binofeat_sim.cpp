@@ -1,6 +1,7 @@
 // binofeat-sim: builds the SoC from a configuration, runs it for --frames processed frames and
 // writes stats.json, features.csv, matches.csv, ethernet.pcap (and trace.vcd) into --out DIR.
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -58,6 +59,7 @@ void register_scene(ParamTable& t, SceneParams& s, int& seed) {
 
 int sc_main(int argc, char** argv) {
     const char* prog = "binofeat-sim";
+    setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
     Options o;
     try {
         ParamTable table;
@@ -147,9 +149,26 @@ int sc_main(int argc, char** argv) {
         const auto wall0 = std::chrono::steady_clock::now();
         // Run in slices so that long runs show progress.
         const sc_core::sc_time slice = pl_period * 5e6;
+        // A configuration in which no frame can complete (every frame loses data, say) must not
+        // run forever: give up after a simulated second without a finished frame.
+        const sc_core::sc_time patience(1, sc_core::SC_SEC);
+        int last_done = 0;
+        sc_core::sc_time last_progress = sc_core::SC_ZERO_TIME;
         while (soc.stats.frames_done() < o.frames) {
             sc_core::sc_start(slice);
             if (sc_core::sc_get_status() == sc_core::SC_STOPPED) break;
+            if (soc.stats.frames_done() != last_done) {
+                last_done = soc.stats.frames_done();
+                last_progress = sc_core::sc_time_stamp();
+            } else if (sc_core::sc_time_stamp() - last_progress > patience) {
+                throw InputError("no frame completed in 1 s of simulated time (" +
+                                 std::to_string(soc.stats.counter("frames_dropped") +
+                                                soc.stats.counter("frames_dropped_overflow")) +
+                                 " frames dropped, " +
+                                 std::to_string(soc.stats.counter("capture_L.lost_lines") +
+                                                soc.stats.counter("capture_R.lost_lines")) +
+                                 " capture lines lost): the configuration cannot sustain a frame");
+            }
             if (!o.quiet) {
                 std::fprintf(stderr, "\r%s: %d/%d frames, %.1f ms simulated", prog, soc.stats.frames_done(),
                              o.frames, sc_core::sc_time_stamp().to_seconds() * 1e3);

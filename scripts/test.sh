@@ -4,5 +4,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j2
-# test_soc (label "system") is run by hand until its DDR-starved case is settled: ctest -L system
-ctest --test-dir build --output-on-failure -j2 -LE system
+ctest --test-dir build --output-on-failure -j2

@@ -62,14 +62,21 @@ TEST(Soc, PaperPresetsGiveThePaperFigures) {
 }
 
 TEST(Soc, FiguresMoveAsTheHardwareWould) {
-    const std::string small = "--set soc.width=320 --set soc.height=240 --set camera.pclk_mhz=40 ";
+    // 320x240 with a camera fast enough for 651 fps (1428 fps at 120 MHz pclk).
+    const std::string small = "--set soc.width=320 --set soc.height=240 --set camera.pclk_mhz=120 ";
+    const double full = fps("soc_full", "");
     const double base = fps("soc_base", small);
-    EXPECT_NEAR(1.0e8 / (2.0 * 320 * 240), base, base * 0.01) << "extractor-bound at 1 px/clock";
+    EXPECT_NEAR(4.0, base / full, 0.02) << "a quarter of the pixels, extractor-bound";
     EXPECT_NEAR(0.5, fps("soc_half", small + "--set soc.pl_clock_mhz=50") / base, 0.005) << "half clock";
     EXPECT_NEAR(60.0, fps("soc_cam60", small + "--set camera.fps=60"), 0.1) << "camera-bound";
-    const double starved = fps("soc_ddr", small + "--set ddr.bytes_per_cycle=0.6");
-    EXPECT_LT(starved, base * 0.8);
-    EXPECT_GT(number(slurp("soc_ddr/stats.json"), "utilisation"), 0.9);
+    // A starved DDR: the capture FIFOs hold a frame so that capture survives, and the
+    // rectifier's reads set the pace.
+    const double starved =
+        fps("soc_ddr", small + "--set ddr.bytes_per_cycle=0.3 --set capture.fifo_lines=240");
+    EXPECT_LT(starved, base * 0.5);
+    const std::string js = slurp("soc_ddr/stats.json");
+    const double util = number(js.substr(js.find("\"ddr\": {\"bytes_read\"")), "utilisation");
+    EXPECT_GT(util, 0.9);
 }
 
 TEST(Soc, BadConfigurationFailsWithOneLine) {
