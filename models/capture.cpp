@@ -67,8 +67,11 @@ void Capture::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     if (!ext->eol) return;
     const sc_core::sc_time now = sc_core::sc_time_stamp();
     const std::uint64_t ready = pl_.edge_at_or_after(now) + static_cast<std::uint64_t>(cfg_.capture.cdc_cycles);
-    if (lines_ >= cfg_.capture.fifo_lines) {
+    if (!ok_) {
+        // The frame is already lost: its remaining lines are not written.
+    } else if (lines_ >= cfg_.capture.fifo_lines) {
         ok_ = false;
+        aborted_frame_ = frame_;
         stats_.count(name_ + ".lost_lines");
         regfile_.set("LOST_LINES", regfile_.read("LOST_LINES") + 1);
     } else {
@@ -93,10 +96,19 @@ void Capture::writer() {
             buffers_.complete(camera_, job.frame, job.bank, job.ok, first_write, sc_core::sc_time_stamp());
             continue;
         }
+        if (job.frame == aborted_frame_) {  // a lost frame's queued lines are flushed unwritten
+            fifo_.pop_front();
+            --lines_;
+            level(sc_core::sc_time_stamp());
+            continue;
+        }
         const sc_core::sc_time begin = sc_core::sc_time_stamp();
         if (job.y == 0) first_write = begin;
         writing_.set(1);
         const std::uint64_t base = map_.bank(camera_, job.bank) + static_cast<std::uint64_t>(job.y) * cfg_.width;
+        // The line's bursts are issued back to back (AXI allows that many outstanding writes);
+        // the controller serialises them and the line is done at the last write response.
+        sc_core::sc_time last = sc_core::SC_ZERO_TIME;
         for (unsigned off = 0; off < job.bytes.size(); off += burst) {
             const unsigned len = std::min<unsigned>(burst, static_cast<unsigned>(job.bytes.size()) - off);
             tlm::tlm_generic_payload p;
@@ -108,8 +120,9 @@ void Capture::writer() {
             p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
             sc_core::sc_time d = sc_core::SC_ZERO_TIME;
             cap2ddr->b_transport(p, d);
-            sc_core::wait(d);  // the write response
+            last = std::max(last, d);
         }
+        sc_core::wait(last);
         writing_.set(0);
         fifo_.pop_front();
         --lines_;

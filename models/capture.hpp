@@ -1,6 +1,7 @@
 // Image capture: DVP in, AXI4 bursts out. At VSYNC it asks the ping-pong buffers for a bank;
 // each complete line crosses into the PL clock and waits in a line FIFO until it has been
-// written to DDR. A line that finds the FIFO full is lost and the frame is not handed on.
+// written to DDR. A line that finds the FIFO full is lost: the frame is aborted (its queued
+// lines are flushed unwritten) and its bank freed, and the loss is counted.
 #pragma once
 
 #include <deque>
@@ -57,6 +58,7 @@ private:
     std::vector<std::uint8_t> line_;
     std::deque<LineJob> fifo_;
     sc_core::sc_event pushed_;
+    int aborted_frame_ = -1;  // camera frame that lost a line
     int lines_ = 0;  // line jobs in the FIFO (markers take no space)
     Probe fifo_level_, bank_probe_, writing_;
 };

@@ -26,6 +26,8 @@ Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const C
             const int first = rows.second >= rows.first ? rows.first : h;
             keep_from_[c][static_cast<std::size_t>(y)] = std::min(first, keep_from_[c][static_cast<std::size_t>(y) + 1]);
         }
+        first_row_[c] = keep_from_[c][0];
+        last_row_[c] = *std::max_element(need_[c].begin(), need_[c].end());
         // The buffer must hold every row from the oldest still needed to the newest needed.
         int span = 1;
         for (int y = 0; y < h; ++y) span = std::max(span, need_[c][static_cast<std::size_t>(y)] - keep_from_[c][static_cast<std::size_t>(y)] + 1);
@@ -59,12 +61,16 @@ void Rectifier::reader() {
             job->camera = c;
             job->bank = pair.bank[c];
             job->source = ImageU8(cfg_.width, cfg_.height);
+            job->loaded = job->evicted = first_row_[c];
             jobs_.push_back(job);
             changed_.notify(sc_core::SC_ZERO_TIME);
-            for (int r = 0; r < cfg_.height; ++r) {
+            for (int r = first_row_[c]; r <= last_row_[c]; ++r) {
                 while (used_ >= cfg_.rect.line_buffer_lines) sc_core::wait(changed_);
                 const sc_core::sc_time begin = sc_core::sc_time_stamp();
                 const std::uint64_t base = map_.bank(c, job->bank) + static_cast<std::uint64_t>(r) * cfg_.width;
+                // A row's bursts are issued back to back (outstanding reads); the row is in the
+                // buffer when the last one returns.
+                sc_core::sc_time last = sc_core::SC_ZERO_TIME;
                 for (unsigned off = 0; off < static_cast<unsigned>(cfg_.width); off += burst) {
                     const unsigned len = std::min<unsigned>(burst, static_cast<unsigned>(cfg_.width) - off);
                     tlm::tlm_generic_payload p;
@@ -76,8 +82,9 @@ void Rectifier::reader() {
                     p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
                     sc_core::sc_time d = sc_core::SC_ZERO_TIME;
                     rect2ddr->b_transport(p, d);
-                    sc_core::wait(d);
+                    last = std::max(last, d);
                 }
+                sc_core::wait(last);
                 stats_.busy(name + ".read", sc_core::sc_time_stamp() - begin);
                 job->loaded = r + 1;
                 ++used_;

@@ -1,7 +1,7 @@
 // Image rectification: a read engine fills a line buffer with source rows from the ping-pong
 // bank (AXI4 bursts); an output engine emits each rectified row, 1 pixel per clock, as soon as
 // the source rows its LUT entries need are in the buffer. The bank is freed once its last row
-// has been read. Left then right image of each frame.
+// has been read. Only the rows the map reads are fetched. Left then right image of each frame.
 #pragma once
 
 #include <deque>
@@ -31,8 +31,8 @@ public:
 private:
     struct Job {
         int frame, camera, bank;
-        int loaded = 0;   // source rows in the line buffer
-        int evicted = 0;  // source rows dropped from it
+        int loaded = 0;   // source rows below this have been read
+        int evicted = 0;  // source rows below this have left the buffer
         ImageU8 source;   // the rows read so far (the line buffer's contents)
     };
     void reader();
@@ -47,6 +47,7 @@ private:
     bool identity_[2] = {true, true};  // an identity map is a plain copy
     std::vector<int> need_[2];       // last source row each output row needs (-1: none)
     std::vector<int> keep_from_[2];  // smallest source row output rows >= y still need
+    int first_row_[2] = {0, 0}, last_row_[2] = {-1, -1};  // the source rows the map reads at all
     Stats& stats_;
     std::deque<std::shared_ptr<Job>> jobs_;
     int used_ = 0;  // rows in the line buffer

@@ -161,6 +161,7 @@ int sc_main(int argc, char** argv) {
                 last_done = soc.stats.frames_done();
                 last_progress = sc_core::sc_time_stamp();
             } else if (sc_core::sc_time_stamp() - last_progress > patience) {
+                if (getenv("BINOFEAT_DEBUG_VCD")) tracer.write(getenv("BINOFEAT_DEBUG_VCD"));
                 throw InputError("no frame completed in 1 s of simulated time (" +
                                  std::to_string(soc.stats.counter("frames_dropped") +
                                                 soc.stats.counter("frames_dropped_overflow")) +

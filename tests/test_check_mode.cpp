@@ -1,0 +1,86 @@
+// The cycle-stepped check mode (one stream beat per transaction, one wait per matcher cycle)
+// and the default mode (a line per transaction) give the same start and end cycle for every
+// stage of every frame, and the same results; turning the VCD on changes no figure.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+const std::string kSim = BINOFEAT_BINARY_DIR "/binofeat-sim";
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// The per-frame records of stats.json: cycles of every stage, latency, counts.
+std::string frames_of(const std::string& dir) {
+    const std::string js = slurp(dir + "/stats.json");
+    const auto a = js.find("\"frames\": [");
+    const auto b = js.find("\"ddr_timeline\"");
+    EXPECT_NE(std::string::npos, a);
+    return a == std::string::npos ? "" : js.substr(a, b - a);
+}
+
+void run(const std::string& dir, const std::string& args) {
+    std::system(("rm -rf " + dir).c_str());
+    ASSERT_EQ(0, std::system((kSim + " --quiet --out " + dir + " " + args + " >/dev/null 2>&1").c_str())) << args;
+}
+
+void expect_same(const std::string& name, const std::string& args) {
+    run(name + "_line", args);
+    run(name + "_beat", args + " --set soc.check_mode=true");
+    const std::string a = frames_of(name + "_line"), b = frames_of(name + "_beat");
+    EXPECT_GT(a.size(), 200u);
+    EXPECT_EQ(a, b) << args;
+    EXPECT_EQ(slurp(name + "_line/features.csv"), slurp(name + "_beat/features.csv"));
+    EXPECT_EQ(slurp(name + "_line/matches.csv"), slurp(name + "_beat/matches.csv"));
+}
+
+const std::string kSmall = "--frames 4 --set soc.width=160 --set soc.height=120 --set camera.pclk_mhz=120 ";
+
+}  // namespace
+
+TEST(CheckMode, ExtractorBound) { expect_same("cm_fe", kSmall); }
+
+TEST(CheckMode, MatcherBoundWithOneCore) {
+    expect_same("cm_me", kSmall + "--set me.cores=1 --set algo.threshold=20");
+}
+
+TEST(CheckMode, StarvedDdrWithRectification) {
+    // 640x480 with a real rectification map: the DDR, shared by both captures and the
+    // rectifier, sets the pace.
+    expect_same("cm_ddr", "--frames 4 --set camera.pclk_mhz=24 --set ddr.bytes_per_cycle=0.6 "
+                          "--set rect.calib=" BINOFEAT_SOURCE_DIR "/configs/opencv_stereo_calib.yml");
+}
+
+TEST(CheckMode, MonocularCameraBound) {
+    expect_same("cm_mono", kSmall + "--set soc.mode=monocular --set camera.fps=500");
+}
+
+TEST(Vcd, TracingChangesNoFigure) {
+    run("vcd_off", kSmall);
+    run("vcd_on", kSmall + "--vcd");
+    EXPECT_EQ(frames_of("vcd_off"), frames_of("vcd_on"));
+    const std::string vcd = slurp("vcd_on/trace.vcd");
+    for (const char* sig : {"fsm_state", "line_buffer_rows", "section0_records", "busy", "irq", "tx", "vsync"}) {
+        EXPECT_NE(std::string::npos, vcd.find(std::string(" ") + sig + " $end")) << sig;
+    }
+    if (std::system("command -v vcd2fst >/dev/null 2>&1") == 0) {
+        EXPECT_EQ(0, std::system("vcd2fst vcd_on/trace.vcd vcd_on/trace.fst >/dev/null 2>&1"));
+    }
+}
+
+TEST(Vcd, WindowAndBlockFilter) {
+    run("vcd_win", kSmall + "--vcd --vcd-blocks me,dma --vcd-start 100000 --vcd-end 200000");
+    const std::string vcd = slurp("vcd_win/trace.vcd");
+    EXPECT_NE(std::string::npos, vcd.find("fsm_state"));
+    EXPECT_EQ(std::string::npos, vcd.find("vsync")) << "camera filtered out";
+    EXPECT_EQ(std::string::npos, vcd.find("\n#2000000001")) << "nothing after the window";
+    EXPECT_NE(std::string::npos, vcd.find("#1000000000\n")) << "starts at cycle 100000 (10 ns cycles, ps)";
+}
