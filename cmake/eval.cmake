@@ -1,0 +1,1 @@
+# binofeat-eval targets (issue 4); filled in by the evaluation work.
