@@ -2,7 +2,10 @@
 // on the same frames, byte for byte, and the fps moves as the hardware would.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
+#include <set>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -92,4 +95,58 @@ TEST(Soc, BadConfigurationFailsWithOneLine) {
         EXPECT_NE(std::string::npos, err.find("binofeat-sim: error: ")) << c << ": " << err;
         EXPECT_EQ(std::string::npos, slurp("soc_bad/stats.json").find("fps")) << c;
     }
+}
+
+// One match-core group and full sections: the matcher is the bottleneck, and every frame's
+// matching takes exactly the FSM's documented cycles (docs/timing.md), summed over iterations:
+// LOAD g + RUNNING (max(|RR|, |RP|) + core_latency) + TRANSPORT (g x enabled kinds) + CLEAR.
+TEST(Soc, OneMatchCoreMakesTheMatcherTheBottleneck) {
+    const double f = fps("soc_me1", "--frames 6 --set me.cores=1 --set algo.threshold=5");
+    const std::string js = slurp("soc_me1/stats.json");
+    const std::regex frame_re("\\{\"frame\": (\\d+),[^\\n]*\"features_L\": (\\d+), \"features_R\": (\\d+)[^\\n]*"
+                              "\"match\": \\{\"start\": (\\d+), \"end\": (\\d+)\\}");
+    std::vector<std::array<double, 5>> frames;
+    for (std::sregex_iterator it(js.begin(), js.end(), frame_re), end; it != end; ++it) {
+        frames.push_back({std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3]),
+                          std::stod((*it)[4]), std::stod((*it)[5])});
+    }
+    ASSERT_GE(frames.size(), 5u);
+    const double latency = 2, clear = 1;  // me.core_latency, me.clear_cycles defaults
+    double sum = 0;
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+        const double nl = frames[k][1], nr = frames[k][2];
+        const double np = k > 0 ? frames[k - 1][1] : 0;
+        const double kinds = k > 0 ? 2 : 1;
+        const double expected = nl * (1 + std::max(nr, np) + latency + kinds + clear);
+        EXPECT_EQ(expected, frames[k][4] - frames[k][3]) << "frame " << k;
+        if (k >= 2) sum += expected;
+    }
+    EXPECT_GT(frames[2][1], 1000) << "sections nearly full";
+    const double period = sum / static_cast<double>(frames.size() - 2);
+    EXPECT_NEAR(1e8 / period, f, f * 0.01) << "fps follows the FSM";
+    EXPECT_LT(f, 162.0 * 0.7);
+}
+
+TEST(Soc, EthernetPcapDecodesAsOneUdpStreamCarryingEveryMatch) {
+    std::system("rm -rf soc_pcap");
+    ASSERT_EQ(0, std::system((kSim + " --quiet --frames 4 --out soc_pcap >/dev/null 2>&1").c_str()));
+    const std::string csv = slurp("soc_pcap/matches.csv");
+    const long matches = std::count(csv.begin(), csv.end(), '\n') - 1;
+    ASSERT_GT(matches, 100);
+    if (std::system("command -v tshark >/dev/null 2>&1") != 0) GTEST_SKIP() << "tshark not installed";
+    ASSERT_EQ(0, std::system("tshark -r soc_pcap/ethernet.pcap -T fields -e udp.srcport -e udp.dstport "
+                             "-e data.len > soc_pcap/fields.txt 2>/dev/null"));
+    std::istringstream in(slurp("soc_pcap/fields.txt"));
+    long results = 0, packets = 0;
+    std::set<std::string> streams;
+    for (std::string src, dst; in >> src >> dst;) {
+        long len = 0;
+        in >> len;
+        streams.insert(src + ">" + dst);
+        results += (len - 10) / 8;  // 10-byte payload header, 8 bytes per result
+        ++packets;
+    }
+    EXPECT_GE(packets, 4);
+    EXPECT_EQ(1u, streams.size());
+    EXPECT_EQ(matches, results);
 }

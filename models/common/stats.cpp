@@ -63,9 +63,9 @@ Stats::Summary Stats::summary(double pl_mhz) const {
     Summary s;
     // Throughput is measured where every frame passes at the bottleneck's pace without the
     // jitter of later stages: the start of each frame's left-image extraction (a stalled
-    // extractor, a slow camera or a slow matcher all show there). Frame 0 fills the pipeline
-    // and frame 1 is the first with trace matching, so frames 2 .. n-1 are used when there are
-    // enough of them.
+    // extractor, a slow camera or a slow matcher all show there). The steady-state period is
+    // the median of the spacings from frame 1 on, so the pipeline's fill (frame 0) and any
+    // transient while a bottleneck settles do not count.
     std::vector<std::uint64_t> starts;
     std::vector<double> lat;
     for (const auto& f : frames_) {
@@ -74,10 +74,14 @@ Stats::Summary Stats::summary(double pl_mhz) const {
         if (it != f.stages.end()) starts.push_back(it->second.start_ps);
         lat.push_back(static_cast<double>(f.done_ps - f.first_pixel_ps) / pl_ps_);
     }
-    const std::size_t first = starts.size() >= 4 ? 2 : (starts.size() >= 3 ? 1 : 0);
-    if (starts.size() >= 2) {
-        s.frame_period_cycles = static_cast<double>(starts.back() - starts[first]) / pl_ps_ /
-                                static_cast<double>(starts.size() - 1 - first);
+    std::vector<double> gaps;
+    for (std::size_t i = starts.size() > 2 ? 2 : 1; i < starts.size(); ++i) {
+        gaps.push_back(static_cast<double>(starts[i] - starts[i - 1]) / pl_ps_);
+    }
+    if (!gaps.empty()) {
+        std::sort(gaps.begin(), gaps.end());
+        const std::size_t m = gaps.size() / 2;
+        s.frame_period_cycles = gaps.size() % 2 ? gaps[m] : (gaps[m - 1] + gaps[m]) / 2;
         s.fps = pl_mhz * 1e6 / s.frame_period_cycles;
     }
     if (!lat.empty()) {
