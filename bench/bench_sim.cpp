@@ -1,0 +1,77 @@
+// Simulator speed: simulated binocular frames per wall-clock second for the paper preset (VCD
+// off), beside the reference tool alone on the same frames, in the same run. Each program runs
+// as a whole process (a SystemC kernel cannot be elaborated twice), `repetitions` times; the
+// medians and their ratio are printed. Input: opencv-doc's 14 stereo pairs (docs/benchmarks.md).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+double seconds(const std::string& cmd) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (std::system(cmd.c_str()) != 0) {
+        std::fprintf(stderr, "bench_sim: failed: %s\n", cmd.c_str());
+        std::exit(1);
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::string bin = argc > 1 ? argv[1] : ".";
+    const std::string src = argc > 2 ? argv[2] : "..";
+    const int frames = argc > 3 ? std::atoi(argv[3]) : 20;
+    const int reps = argc > 4 ? std::atoi(argv[4]) : 5;
+    const std::string data = "/usr/share/doc/opencv-doc/examples/data";
+    const int pairs[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14};
+    std::string left, right;
+    for (int p : pairs) {
+        char buf[16];
+        std::snprintf(buf, sizeof buf, "%02d.jpg", p);
+        left += " " + data + "/left" + buf;
+        right += " " + data + "/right" + buf;
+    }
+    const std::string sim = bin + "/binofeat-sim --quiet --config " + src + "/configs/paper.cfg --frames " +
+                            std::to_string(frames) + " --left" + left + " --right" + right +
+                            " --out bench_sim_out >/dev/null 2>&1";
+    std::vector<double> t_sim;
+    for (int i = 0; i < reps; ++i) t_sim.push_back(seconds(sim));
+    // The frames the model processed (cameras free-run, so some are dropped), in order.
+    std::ifstream in("bench_sim_out/stats.json");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string js = ss.str();
+    const std::regex re("\"camera_frame\": (\\d+)");
+    const int n = static_cast<int>(sizeof pairs / sizeof pairs[0]);
+    std::string rl, rr;
+    int processed = 0;
+    for (std::sregex_iterator it(js.begin(), js.end(), re), end; it != end && processed < frames; ++it) {
+        char buf[16];
+        std::snprintf(buf, sizeof buf, "%02d.jpg", pairs[std::stoi((*it)[1]) % n]);
+        rl += " " + data + "/left" + buf;
+        rr += " " + data + "/right" + buf;
+        ++processed;
+    }
+    const std::string ref = bin + "/binofeat-ref --left" + rl + " --right" + rr + " --out bench_ref_out >/dev/null 2>&1";
+    std::vector<double> t_ref;
+    for (int i = 0; i < reps; ++i) t_ref.push_back(seconds(ref));
+    const double ms = median(t_sim), mr = median(t_ref);
+    std::printf("frames processed          %d\n", processed);
+    std::printf("binofeat-sim (median)     %.3f s  %.1f frames/s\n", ms, processed / ms);
+    std::printf("binofeat-ref (median)     %.3f s  %.1f frames/s\n", mr, processed / mr);
+    std::printf("sim / ref                 %.2f\n", ms / mr);
+    return 0;
+}
