@@ -44,8 +44,9 @@ void Capture::reg_access(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
 }
 
 void Capture::level(const sc_core::sc_time& t) {
-    fifo_level_.set(fifo_.size(), t);
-    stats_.level(name_ + ".fifo", static_cast<std::uint64_t>(cfg_.capture.fifo_lines), fifo_.size(), t);
+    fifo_level_.set(static_cast<std::uint64_t>(lines_), t);
+    stats_.level(name_ + ".fifo", static_cast<std::uint64_t>(cfg_.capture.fifo_lines),
+                 static_cast<std::uint64_t>(lines_), t);
 }
 
 void Capture::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
