@@ -1,5 +1,6 @@
-// Reference-algorithm speed, beside OpenCV ORB on the same image in the same run (docs/benchmarks.md).
-// Google Benchmark reports the median over repetitions; compare ratios, not absolute times.
+// Reference-algorithm speed, beside OpenCV ORB on the same image in the same run
+// (docs/benchmarks.md). Google Benchmark reports the median over repetitions; compare ratios, not
+// absolute times.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/features2d.hpp>
@@ -42,7 +43,8 @@ void BM_ExtractFloat(benchmark::State& state) {
 BENCHMARK(BM_ExtractFloat)->Unit(benchmark::kMillisecond);
 
 void BM_OrbDetectAndCompute(benchmark::State& state) {
-    const cv::Mat m(image().height, image().width, CV_8U, const_cast<std::uint8_t*>(image().data.data()));
+    const cv::Mat m(image().height, image().width, CV_8U,
+                    const_cast<std::uint8_t*>(image().data.data()));
     auto orb = cv::ORB::create(1000);
     std::vector<cv::KeyPoint> kps;
     cv::Mat desc;

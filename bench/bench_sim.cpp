@@ -44,9 +44,9 @@ int main(int argc, char** argv) {
         left += " " + data + "/left" + buf;
         right += " " + data + "/right" + buf;
     }
-    const std::string sim = bin + "/binofeat-sim --quiet --config " + src + "/configs/paper.cfg --frames " +
-                            std::to_string(frames) + " --left" + left + " --right" + right +
-                            " --out bench_sim_out >/dev/null 2>&1";
+    const std::string sim = bin + "/binofeat-sim --quiet --config " + src +
+                            "/configs/paper.cfg --frames " + std::to_string(frames) + " --left" +
+                            left + " --right" + right + " --out bench_sim_out >/dev/null 2>&1";
     std::vector<double> t_sim;
     for (int i = 0; i < reps; ++i) t_sim.push_back(seconds(sim));
     // The frames the model processed (cameras free-run, so some are dropped), in order.
@@ -58,14 +58,16 @@ int main(int argc, char** argv) {
     const int n = static_cast<int>(sizeof pairs / sizeof pairs[0]);
     std::string rl, rr;
     int processed = 0;
-    for (std::sregex_iterator it(js.begin(), js.end(), re), end; it != end && processed < frames; ++it) {
+    for (std::sregex_iterator it(js.begin(), js.end(), re), end; it != end && processed < frames;
+         ++it) {
         char buf[16];
         std::snprintf(buf, sizeof buf, "%02d.jpg", pairs[std::stoi((*it)[1]) % n]);
         rl += " " + data + "/left" + buf;
         rr += " " + data + "/right" + buf;
         ++processed;
     }
-    const std::string ref = bin + "/binofeat-ref --left" + rl + " --right" + rr + " --out bench_ref_out >/dev/null 2>&1";
+    const std::string ref = bin + "/binofeat-ref --left" + rl + " --right" + rr +
+                            " --out bench_ref_out >/dev/null 2>&1";
     std::vector<double> t_ref;
     for (int i = 0; i < reps; ++i) t_ref.push_back(seconds(ref));
     const double ms = median(t_sim), mr = median(t_ref);

@@ -5,9 +5,19 @@
 
 namespace binofeat::model {
 
-Arm::Arm(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, Stats& stats, Tracer& tracer)
-    : sc_module(name), arm2ddr("arm2ddr"), arm2dma("arm2dma"), arm2cap_l("arm2cap_l"), arm2cap_r("arm2cap_r"),
-      arm2eth("arm2eth"), irq("irq"), cfg_(cfg), pl_(pl), cpu_(cfg.arm.clock_mhz), stats_(stats) {
+Arm::Arm(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, Stats& stats,
+         Tracer& tracer)
+    : sc_module(name),
+      arm2ddr("arm2ddr"),
+      arm2dma("arm2dma"),
+      arm2cap_l("arm2cap_l"),
+      arm2cap_r("arm2cap_r"),
+      arm2eth("arm2eth"),
+      irq("irq"),
+      cfg_(cfg),
+      pl_(pl),
+      cpu_(cfg.arm.clock_mhz),
+      stats_(stats) {
     busy_ = tracer.probe(basename(), "busy", 1);
     frame_ = tracer.probe(basename(), "frame", 16);
     SC_HAS_PROCESS(Arm);
@@ -33,7 +43,8 @@ std::uint32_t Arm::reg(tlm_utils::simple_initiator_socket<Arm>& s, std::uint32_t
 void Arm::run() {
     reg(arm2cap_l, 0x0, true, 1);
     if (cfg_.binocular()) reg(arm2cap_r, 0x0, true, 1);
-    const std::size_t per_packet = static_cast<std::size_t>(cfg_.eth.max_payload - static_cast<int>(kPayloadHeader)) / 8;
+    const std::size_t per_packet =
+        static_cast<std::size_t>(cfg_.eth.max_payload - static_cast<int>(kPayloadHeader)) / 8;
     const unsigned burst = static_cast<unsigned>(cfg_.ddr.beat_bytes * cfg_.ddr.burst_beats);
     std::vector<std::uint8_t> bytes;
     std::vector<std::uint64_t> words;
@@ -48,10 +59,12 @@ void Arm::run() {
         frame_.set(frame);
         bytes.assign(count * 8u, 0);
         for (unsigned off = 0; off < bytes.size(); off += burst) {
-            const unsigned len = std::min<unsigned>(burst, static_cast<unsigned>(bytes.size()) - off);
+            const unsigned len =
+                std::min<unsigned>(burst, static_cast<unsigned>(bytes.size()) - off);
             tlm::tlm_generic_payload p;
             p.set_command(tlm::TLM_READ_COMMAND);
-            p.set_address(AddressMap::kResultBase + (addr - AddressMap::kResultBase + off) % AddressMap::kResultBytes);
+            p.set_address(AddressMap::kResultBase +
+                          (addr - AddressMap::kResultBase + off) % AddressMap::kResultBytes);
             p.set_data_ptr(bytes.data() + off);
             p.set_data_length(len);
             p.set_streaming_width(len);
@@ -62,17 +75,19 @@ void Arm::run() {
         }
         words.assign(count, 0);
         for (std::size_t i = 0; i < count; ++i) {
-            for (int b = 0; b < 8; ++b) words[i] = (words[i] << 8) | bytes[i * 8 + static_cast<std::size_t>(b)];
+            for (int b = 0; b < 8; ++b)
+                words[i] = (words[i] << 8) | bytes[i * 8 + static_cast<std::size_t>(b)];
         }
         // At least one packet per frame, so the PC sees every frame end.
         std::size_t sent = 0;
         int seq = 0;
         do {
             const std::size_t n = std::min(per_packet, words.size() - sent);
-            cpu_.wait_until(cpu_.now_edge() + static_cast<std::uint64_t>(cfg_.arm.per_packet_cycles) +
+            cpu_.wait_until(cpu_.now_edge() +
+                            static_cast<std::uint64_t>(cfg_.arm.per_packet_cycles) +
                             static_cast<std::uint64_t>(cfg_.arm.per_result_cycles) * n);
-            std::vector<std::uint8_t> payload =
-                make_payload(static_cast<int>(frame), seq++, sent + n == words.size(), words.data() + sent, n);
+            std::vector<std::uint8_t> payload = make_payload(
+                static_cast<int>(frame), seq++, sent + n == words.size(), words.data() + sent, n);
             tlm::tlm_generic_payload p;
             p.set_command(tlm::TLM_WRITE_COMMAND);
             p.set_address(frame);

@@ -4,9 +4,10 @@
 // acknowledges the descriptor. Software costs are cycles of the processor clock.
 #pragma once
 
+#include <tlm_utils/simple_initiator_socket.h>
+
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_initiator_socket.h>
 
 #include "common/clock.hpp"
 #include "common/stats.hpp"
@@ -16,16 +17,17 @@
 namespace binofeat::model {
 
 class Arm : public sc_core::sc_module {
-public:
+  public:
     tlm_utils::simple_initiator_socket<Arm> arm2ddr;
-    tlm_utils::simple_initiator_socket<Arm> arm2dma;  // AXI-Lite
+    tlm_utils::simple_initiator_socket<Arm> arm2dma;               // AXI-Lite
     tlm_utils::simple_initiator_socket<Arm> arm2cap_l, arm2cap_r;  // AXI-Lite
     tlm_utils::simple_initiator_socket<Arm> arm2eth;
     sc_core::sc_in<bool> irq;
 
-    Arm(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, Stats& stats, Tracer& tracer);
+    Arm(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, Stats& stats,
+        Tracer& tracer);
 
-private:
+  private:
     void run();
     std::uint32_t reg(tlm_utils::simple_initiator_socket<Arm>& s, std::uint32_t offset, bool write,
                       std::uint32_t value = 0);

@@ -20,7 +20,8 @@ Camera::Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, Fr
     line_period_ = static_cast<std::uint64_t>(cfg.width + cfg.camera.hblank);
     frame_period_ = line_period_ * static_cast<std::uint64_t>(cfg.height + cfg.camera.vblank);
     if (cfg.camera.fps > 0) {
-        const auto wanted = static_cast<std::uint64_t>(std::llround(cfg.camera.pclk_mhz * 1e6 / cfg.camera.fps));
+        const auto wanted =
+            static_cast<std::uint64_t>(std::llround(cfg.camera.pclk_mhz * 1e6 / cfg.camera.fps));
         if (wanted < frame_period_) {
             throw ParamError("camera.fps=" + std::to_string(cfg.camera.fps) +
                              " is faster than the pixel clock and blanking allow (" +

@@ -3,13 +3,14 @@
 // capture block. It cannot be stalled: DVP has no back-pressure.
 #pragma once
 
-#include <systemc>
-#include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
 
+#include <systemc>
+#include <tlm>
+
 #include "common/clock.hpp"
-#include "common/stream.hpp"
 #include "common/stats.hpp"
+#include "common/stream.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
 #include "frame_source.hpp"
@@ -17,7 +18,7 @@
 namespace binofeat::model {
 
 class Camera : public sc_core::sc_module {
-public:
+  public:
     tlm_utils::simple_initiator_socket<Camera> cam2cap;
 
     Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, FrameSource& source,
@@ -27,7 +28,7 @@ public:
     // Pixel clocks from one VSYNC to the next.
     std::uint64_t frame_period_pclk() const { return frame_period_; }
 
-private:
+  private:
     void run();
     void send(std::uint8_t* data, unsigned beats, StreamExt& ext);
 

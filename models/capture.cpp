@@ -67,7 +67,8 @@ void Capture::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     std::memcpy(line_.data() + ext->first_beat, p.get_data_ptr(), p.get_data_length());
     if (!ext->eol) return;
     const sc_core::sc_time now = sc_core::sc_time_stamp();
-    const std::uint64_t ready = pl_.edge_at_or_after(now) + static_cast<std::uint64_t>(cfg_.capture.cdc_cycles);
+    const std::uint64_t ready =
+        pl_.edge_at_or_after(now) + static_cast<std::uint64_t>(cfg_.capture.cdc_cycles);
     if (!ok_) {
         // The frame is already lost: its remaining lines are not written.
     } else if (lines_ >= cfg_.capture.fifo_lines) {
@@ -94,7 +95,8 @@ void Capture::writer() {
         if (job.y < 0) {
             fifo_.pop_front();
             if (job.ok) regfile_.set("FRAMES", regfile_.read("FRAMES") + 1);
-            buffers_.complete(camera_, job.frame, job.bank, job.ok, first_write, sc_core::sc_time_stamp());
+            buffers_.complete(camera_, job.frame, job.bank, job.ok, first_write,
+                              sc_core::sc_time_stamp());
             continue;
         }
         if (job.frame == aborted_frame_) {  // a lost frame's queued lines are flushed unwritten
@@ -106,12 +108,14 @@ void Capture::writer() {
         const sc_core::sc_time begin = sc_core::sc_time_stamp();
         if (job.y == 0) first_write = begin;
         writing_.set(1);
-        const std::uint64_t base = map_.bank(camera_, job.bank) + static_cast<std::uint64_t>(job.y) * cfg_.width;
+        const std::uint64_t base =
+            map_.bank(camera_, job.bank) + static_cast<std::uint64_t>(job.y) * cfg_.width;
         // The line's bursts are issued back to back (AXI allows that many outstanding writes);
         // the controller serialises them and the line is done at the last write response.
         sc_core::sc_time last = sc_core::SC_ZERO_TIME;
         for (unsigned off = 0; off < job.bytes.size(); off += burst) {
-            const unsigned len = std::min<unsigned>(burst, static_cast<unsigned>(job.bytes.size()) - off);
+            const unsigned len =
+                std::min<unsigned>(burst, static_cast<unsigned>(job.bytes.size()) - off);
             tlm::tlm_generic_payload p;
             p.set_command(tlm::TLM_WRITE_COMMAND);
             p.set_address(base + off);

@@ -4,12 +4,13 @@
 // lines are flushed unwritten) and its bank freed, and the loss is counted.
 #pragma once
 
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/simple_target_socket.h>
+
 #include <deque>
 #include <functional>
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_initiator_socket.h>
-#include <tlm_utils/simple_target_socket.h>
 #include <vector>
 
 #include "common/clock.hpp"
@@ -22,7 +23,7 @@
 namespace binofeat::model {
 
 class Capture : public sc_core::sc_module {
-public:
+  public:
     tlm_utils::simple_target_socket<Capture> cam2cap;
     tlm_utils::simple_initiator_socket<Capture> cap2ddr;
     tlm_utils::simple_target_socket<Capture> regs;  // AXI-Lite
@@ -32,7 +33,7 @@ public:
     // Called when CTRL.ENABLE is written: the sensor-enable line to the camera.
     std::function<void()> on_enable;
 
-private:
+  private:
     struct LineJob {
         int frame, bank, y;
         std::uint64_t ready_cycle;
@@ -59,7 +60,7 @@ private:
     std::deque<LineJob> fifo_;
     sc_core::sc_event pushed_;
     int aborted_frame_ = -1;  // camera frame that lost a line
-    int lines_ = 0;  // line jobs in the FIFO (markers take no space)
+    int lines_ = 0;           // line jobs in the FIFO (markers take no space)
     Probe fifo_level_, bank_probe_, writing_;
 };
 

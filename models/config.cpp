@@ -27,8 +27,10 @@ void register_params(ParamTable& t, SocConfig& c) {
     t.add("ddr.latency_cycles", &c.ddr.latency_cycles, 0, 100000, "cycles", "DDR access latency");
     t.add("rect.line_buffer_lines", &c.rect.line_buffer_lines, 1, 1024, "lines",
           "source rows the rectifier's line buffer holds");
-    t.add("rect.calib", &c.rect.calib, {}, "stereo calibration file (OpenCV YAML/XML); empty: identity");
-    t.add("rect.frac_bits", &c.rect.frac_bits, 0, 8, "bits", "fraction bits of the rectification LUT");
+    t.add("rect.calib", &c.rect.calib, {},
+          "stereo calibration file (OpenCV YAML/XML); empty: identity");
+    t.add("rect.frac_bits", &c.rect.frac_bits, 0, 8, "bits",
+          "fraction bits of the rectification LUT");
     t.add("fe.pipeline_cycles", &c.fe.pipeline_cycles, 0, 100000, "cycles",
           "feature extractor pipeline depth after the window that completes a key point");
     t.add("me.cores", &c.me.cores, 0, 4096, "groups",
@@ -55,7 +57,8 @@ void register_params(ParamTable& t, SocConfig& c) {
 void validate(SocConfig& c) {
     c.algo.extractor.datapath = c.datapath_text == "float" ? Datapath::Float : Datapath::Fixed;
     binofeat::validate(c.algo, c.width, c.height);
-    if (c.me.cores < 1) throw ParamError("me.cores must be at least 1 (got " + std::to_string(c.me.cores) + ")");
+    if (c.me.cores < 1)
+        throw ParamError("me.cores must be at least 1 (got " + std::to_string(c.me.cores) + ")");
     const int per_packet = (c.eth.max_payload - 8) / 8;
     if (per_packet < 1) throw ParamError("eth.max_payload is too small for one result");
 }

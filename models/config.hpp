@@ -14,22 +14,22 @@ class ParamTable;
 namespace binofeat::model {
 
 struct CameraConfig {
-    double pclk_mhz = 250;   // DVP pixel clock
-    int hblank = 16;         // pclk cycles of horizontal blanking per line
-    int vblank = 10;         // blank lines per frame (at least)
-    double fps = 0;          // 0: free running; else the frame period is stretched to this rate
+    double pclk_mhz = 250;  // DVP pixel clock
+    int hblank = 16;        // pclk cycles of horizontal blanking per line
+    int vblank = 10;        // blank lines per frame (at least)
+    double fps = 0;         // 0: free running; else the frame period is stretched to this rate
 };
 
 struct CaptureConfig {
-    int fifo_lines = 2;      // line FIFO between DVP and AXI
-    int cdc_cycles = 2;      // PL cycles to cross from the pixel clock
+    int fifo_lines = 2;  // line FIFO between DVP and AXI
+    int cdc_cycles = 2;  // PL cycles to cross from the pixel clock
 };
 
 struct AxiDdrConfig {
-    int beat_bytes = 8;          // AXI data width
-    int burst_beats = 16;        // AXI burst length
-    double bytes_per_cycle = 16; // DDR controller bandwidth at the PL clock
-    int latency_cycles = 30;     // DDR access latency (PL cycles)
+    int beat_bytes = 8;           // AXI data width
+    int burst_beats = 16;         // AXI burst length
+    double bytes_per_cycle = 16;  // DDR controller bandwidth at the PL clock
+    int latency_cycles = 30;      // DDR access latency (PL cycles)
 };
 
 struct RectifierConfig {
@@ -39,28 +39,28 @@ struct RectifierConfig {
 };
 
 struct ExtractorConfig {
-    int pipeline_cycles = 20;    // Hessian cores + NMS + compare pipeline depth
+    int pipeline_cycles = 20;  // Hessian cores + NMS + compare pipeline depth
 };
 
 struct MatcherConfig {
-    int cores = 8;               // match-core groups (one T and one S core each)
-    int core_latency = 2;        // XOR/popcount tree + compare, after the last candidate
+    int cores = 8;         // match-core groups (one T and one S core each)
+    int core_latency = 2;  // XOR/popcount tree + compare, after the last candidate
     int clear_cycles = 1;
-    int tx_fifo_depth = 512;     // 64-bit result words
+    int tx_fifo_depth = 512;  // 64-bit result words
 };
 
 struct ArmConfig {
     double clock_mhz = 667;
-    int irq_latency_cycles = 300;    // interrupt entry, ARM cycles
-    int per_packet_cycles = 1500;    // software cost per UDP packet, ARM cycles
-    int per_result_cycles = 4;       // per result word copied into a packet, ARM cycles
-    int reg_access_cycles = 8;       // AXI-Lite access, PL cycles
+    int irq_latency_cycles = 300;  // interrupt entry, ARM cycles
+    int per_packet_cycles = 1500;  // software cost per UDP packet, ARM cycles
+    int per_result_cycles = 4;     // per result word copied into a packet, ARM cycles
+    int reg_access_cycles = 8;     // AXI-Lite access, PL cycles
 };
 
 struct EthernetConfig {
     double rate_mbps = 1000;
-    int max_payload = 1472;          // UDP payload bytes per packet
-    int queue_packets = 16;          // MAC transmit queue
+    int max_payload = 1472;  // UDP payload bytes per packet
+    int queue_packets = 16;  // MAC transmit queue
 };
 
 struct SocConfig {
@@ -68,7 +68,7 @@ struct SocConfig {
     int width = 640;
     int height = 480;
     double pl_clock_mhz = 100;
-    bool check_mode = false;         // one transaction per beat, one wait per cycle
+    bool check_mode = false;  // one transaction per beat, one wait per cycle
     CameraConfig camera;
     CaptureConfig capture;
     AxiDdrConfig ddr;
@@ -77,7 +77,7 @@ struct SocConfig {
     MatcherConfig me;
     ArmConfig arm;
     EthernetConfig eth;
-    AlgoParams algo;                 // algo.max_records is the multi-buffer section size
+    AlgoParams algo;  // algo.max_records is the multi-buffer section size
     std::string datapath_text = "fixed";
 
     bool binocular() const { return mode == "binocular"; }

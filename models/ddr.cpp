@@ -61,7 +61,8 @@ FrameBuffers::FrameBuffers(sc_core::sc_module_name name, int cameras, Stats& sta
     : sc_module(name), cameras_(cameras), stats_(stats) {
     for (int c = 0; c < cameras_; ++c) {
         for (int b = 0; b < 2; ++b) {
-            probe_[c][b] = tracer.probe(basename(), std::string(c ? "R" : "L") + "_bank" + std::to_string(b), 2);
+            probe_[c][b] = tracer.probe(
+                basename(), std::string(c ? "R" : "L") + "_bank" + std::to_string(b), 2);
         }
     }
 }
@@ -130,6 +131,8 @@ FrameBuffers::Pair FrameBuffers::wait_pair() {
     }
 }
 
-void FrameBuffers::release(int camera, int bank) { set_state(camera, bank, State::Free); }
+void FrameBuffers::release(int camera, int bank) {
+    set_state(camera, bank, State::Free);
+}
 
 }  // namespace binofeat::model

@@ -5,10 +5,11 @@
 // returned in the TLM call and the initiator waits for it. The memory holds real bytes.
 #pragma once
 
+#include <tlm_utils/multi_passthrough_target_socket.h>
+
 #include <cstdint>
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/multi_passthrough_target_socket.h>
 #include <vector>
 
 #include "common/clock.hpp"
@@ -21,13 +22,15 @@ namespace binofeat::model {
 // Address map: four frame banks (two per camera) from 0, the result ring at kResultBase.
 struct AddressMap {
     std::uint64_t frame_bytes = 0;
-    std::uint64_t bank(int camera, int b) const { return (static_cast<std::uint64_t>(camera) * 2 + b) * frame_bytes; }
+    std::uint64_t bank(int camera, int b) const {
+        return (static_cast<std::uint64_t>(camera) * 2 + b) * frame_bytes;
+    }
     static constexpr std::uint64_t kResultBase = 0x10000000;
     static constexpr std::uint64_t kResultBytes = 1 << 20;
 };
 
 class Ddr : public sc_core::sc_module {
-public:
+  public:
     tlm_utils::multi_passthrough_target_socket<Ddr> axi;
 
     Ddr(sc_core::sc_module_name name, const Clock& pl, const AxiDdrConfig& cfg,
@@ -37,7 +40,7 @@ public:
     std::uint64_t bytes_written() const { return bytes_written_; }
     std::uint64_t busy_cycles() const { return busy_cycles_; }
 
-private:
+  private:
     void b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
     std::uint8_t* locate(std::uint64_t address, unsigned length);
 
@@ -55,7 +58,7 @@ private:
 // gets a bank in every camera or in none (the pair is dropped and counted), so left and right
 // stay paired. A bank is written by capture, then read by the rectifier, then free again.
 class FrameBuffers : public sc_core::sc_module {
-public:
+  public:
     enum class State { Free, Writing, Ready, Reading };
     struct Pair {
         int camera_frame = 0;
@@ -75,7 +78,7 @@ public:
     Pair wait_pair();
     void release(int camera, int bank);
 
-private:
+  private:
     struct Pending {
         Pair pair;
         int done = 0;

@@ -6,12 +6,20 @@ namespace binofeat::model {
 
 Dma::Dma(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, TxFifo& tx,
          Stats& stats, Tracer& tracer)
-    : sc_module(name), dma2ddr("dma2ddr"), regs("regs"), irq("irq"), cfg_(cfg), pl_(pl), tx_(tx), stats_(stats),
-      regfile_({{0x00, "STATUS", Access::RO, 0, "bit 0: a finished frame is waiting (the interrupt)"},
-                {0x04, "FRAME", Access::RO, 0, "frame of the oldest waiting descriptor"},
-                {0x08, "COUNT", Access::RO, 0, "its result words"},
-                {0x0C, "ADDR", Access::RO, 0, "its first word's DDR address"},
-                {0x10, "ACK", Access::WO, 0, "write 1: retire the descriptor"}}) {
+    : sc_module(name),
+      dma2ddr("dma2ddr"),
+      regs("regs"),
+      irq("irq"),
+      cfg_(cfg),
+      pl_(pl),
+      tx_(tx),
+      stats_(stats),
+      regfile_(
+          {{0x00, "STATUS", Access::RO, 0, "bit 0: a finished frame is waiting (the interrupt)"},
+           {0x04, "FRAME", Access::RO, 0, "frame of the oldest waiting descriptor"},
+           {0x08, "COUNT", Access::RO, 0, "its result words"},
+           {0x0C, "ADDR", Access::RO, 0, "its first word's DDR address"},
+           {0x10, "ACK", Access::WO, 0, "write 1: retire the descriptor"}}) {
     regs.register_b_transport(this, &Dma::reg_access);
     regfile_.on_write([this](const std::string& reg, std::uint32_t v) {
         if (reg == "ACK" && (v & 1) && !done_.empty()) {
@@ -61,7 +69,8 @@ void Dma::burst(std::vector<std::uint8_t>& bytes) {
 }
 
 void Dma::run() {
-    const std::size_t burst_bytes = static_cast<std::size_t>(cfg_.ddr.beat_bytes * cfg_.ddr.burst_beats);
+    const std::size_t burst_bytes =
+        static_cast<std::size_t>(cfg_.ddr.beat_bytes * cfg_.ddr.burst_beats);
     const std::size_t beat = static_cast<std::size_t>(cfg_.ddr.beat_bytes);
     std::vector<std::uint8_t> bytes;
     std::uint32_t count = 0;
@@ -79,7 +88,8 @@ void Dma::run() {
         busy_.set(1);
         if (!w.eof) {
             // A 64-bit word per beat (narrower buses take several beats).
-            for (int b = 7; b >= 0; --b) bytes.push_back(static_cast<std::uint8_t>(w.word >> (8 * b)));
+            for (int b = 7; b >= 0; --b)
+                bytes.push_back(static_cast<std::uint8_t>(w.word >> (8 * b)));
             ++count;
             pl_.wait_until(cycle + (8 + beat - 1) / beat);
             if (bytes.size() >= burst_bytes) burst(bytes);
@@ -87,9 +97,11 @@ void Dma::run() {
         }
         burst(bytes);
         // Each frame starts on a burst boundary of the ring.
-        const auto address = static_cast<std::uint32_t>(AddressMap::kResultBase + frame_offset % AddressMap::kResultBytes);
+        const auto address = static_cast<std::uint32_t>(AddressMap::kResultBase +
+                                                        frame_offset % AddressMap::kResultBytes);
         offset_ = (offset_ + burst_bytes - 1) / burst_bytes * burst_bytes;
-        while (done_.size() >= 4) sc_core::wait(irq.value_changed_event());  // descriptor queue full
+        while (done_.size() >= 4)
+            sc_core::wait(irq.value_changed_event());  // descriptor queue full
         done_.push_back({static_cast<std::uint32_t>(w.frame), count, address});
         publish();
         busy_.set(0);

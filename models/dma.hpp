@@ -3,11 +3,12 @@
 // and raises the interrupt. Registers (AXI-Lite): STATUS, FRAME, COUNT, ADDR, ACK.
 #pragma once
 
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/simple_target_socket.h>
+
 #include <deque>
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_initiator_socket.h>
-#include <tlm_utils/simple_target_socket.h>
 
 #include "common/clock.hpp"
 #include "common/registers.hpp"
@@ -19,7 +20,7 @@
 namespace binofeat::model {
 
 class Dma : public sc_core::sc_module {
-public:
+  public:
     tlm_utils::simple_initiator_socket<Dma> dma2ddr;
     tlm_utils::simple_target_socket<Dma> regs;
     sc_core::sc_out<bool> irq;
@@ -27,7 +28,7 @@ public:
     Dma(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, TxFifo& tx,
         Stats& stats, Tracer& tracer);
 
-private:
+  private:
     struct Descriptor {
         std::uint32_t frame, count, address;
     };

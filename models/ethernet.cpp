@@ -4,7 +4,11 @@ namespace binofeat::model {
 
 EthernetMac::EthernetMac(sc_core::sc_module_name name, const SocConfig& cfg, int stop_after_frames,
                          Stats& stats, Tracer& tracer)
-    : sc_module(name), arm2eth("arm2eth"), cfg_(cfg), stop_after_(stop_after_frames), stats_(stats),
+    : sc_module(name),
+      arm2eth("arm2eth"),
+      cfg_(cfg),
+      stop_after_(stop_after_frames),
+      stats_(stats),
       byte_time_(sc_core::sc_time(8e6 / cfg.eth.rate_mbps, sc_core::SC_PS)) {
     arm2eth.register_b_transport(this, &EthernetMac::accept);
     tx_ = tracer.probe(basename(), "tx", 1);
@@ -20,8 +24,9 @@ void EthernetMac::accept(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     while (static_cast<int>(queue_.size()) >= cfg_.eth.queue_packets) sc_core::wait(popped_);
     queue_.emplace_back(p.get_data_ptr(), p.get_data_ptr() + p.get_data_length());
     queue_probe_.set(queue_.size());
-    stats_.level(std::string(basename()) + ".queue", static_cast<std::uint64_t>(cfg_.eth.queue_packets),
-                 queue_.size(), sc_core::sc_time_stamp());
+    stats_.level(std::string(basename()) + ".queue",
+                 static_cast<std::uint64_t>(cfg_.eth.queue_packets), queue_.size(),
+                 sc_core::sc_time_stamp());
     pushed_.notify(sc_core::SC_ZERO_TIME);
     p.set_response_status(tlm::TLM_OK_RESPONSE);
 }
@@ -33,10 +38,12 @@ void EthernetMac::run() {
         std::vector<std::uint8_t> payload = std::move(queue_.front());
         queue_.pop_front();
         queue_probe_.set(queue_.size());
-        stats_.level(std::string(basename()) + ".queue", static_cast<std::uint64_t>(cfg_.eth.queue_packets),
-                     queue_.size(), sc_core::sc_time_stamp());
+        stats_.level(std::string(basename()) + ".queue",
+                     static_cast<std::uint64_t>(cfg_.eth.queue_packets), queue_.size(),
+                     sc_core::sc_time_stamp());
         popped_.notify(sc_core::SC_ZERO_TIME);
-        if (line_free > sc_core::sc_time_stamp()) sc_core::wait(line_free - sc_core::sc_time_stamp());
+        if (line_free > sc_core::sc_time_stamp())
+            sc_core::wait(line_free - sc_core::sc_time_stamp());
         const sc_core::sc_time start = sc_core::sc_time_stamp();
         std::vector<std::uint8_t> frame = udp_frame(payload, ip_id_++);
         const std::size_t wire = 8 + std::max<std::size_t>(frame.size(), 60) + 4;

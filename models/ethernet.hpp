@@ -4,10 +4,11 @@
 // When the last packet of the run's last frame has left, the simulation stops.
 #pragma once
 
+#include <tlm_utils/simple_target_socket.h>
+
 #include <deque>
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_target_socket.h>
 
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
@@ -17,14 +18,14 @@
 namespace binofeat::model {
 
 class EthernetMac : public sc_core::sc_module {
-public:
+  public:
     tlm_utils::simple_target_socket<EthernetMac> arm2eth;
 
     EthernetMac(sc_core::sc_module_name name, const SocConfig& cfg, int stop_after_frames,
                 Stats& stats, Tracer& tracer);
     const std::vector<PcapRecord>& sent() const { return sent_; }
 
-private:
+  private:
     void accept(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
     void run();
 

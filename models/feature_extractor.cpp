@@ -8,7 +8,13 @@ namespace binofeat::model {
 
 FeatureExtractor::FeatureExtractor(sc_core::sc_module_name name, const SocConfig& cfg,
                                    const Clock& pl, MultiBuffer& mb, Stats& stats, Tracer& tracer)
-    : sc_module(name), rect2fe("rect2fe"), fe2mb("fe2mb"), cfg_(cfg), pl_(pl), mb_(mb), stats_(stats),
+    : sc_module(name),
+      rect2fe("rect2fe"),
+      fe2mb("fe2mb"),
+      cfg_(cfg),
+      pl_(pl),
+      mb_(mb),
+      stats_(stats),
       extractor_(cfg.width, cfg.height, cfg.algo.extractor),
       row_(static_cast<std::size_t>(cfg.width)) {
     rect2fe.register_b_transport(this, &FeatureExtractor::stream);
@@ -50,13 +56,15 @@ void FeatureExtractor::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& del
     const auto pipe = static_cast<std::uint64_t>(cfg_.fe.pipeline_cycles);
     const auto reach = static_cast<std::uint64_t>(Extractor::emit_delay_rows());
     for (const Feature& f : found_) {
-        out_.push_back({row_start_ + static_cast<std::uint64_t>(f.x) + reach + pipe, section_, false, f});
+        out_.push_back(
+            {row_start_ + static_cast<std::uint64_t>(f.x) + reach + pipe, section_, false, f});
     }
     if (ext->eof) {
         const std::uint64_t end = first + beats + pipe;
         out_.push_back({end, section_, true, {}});
         busy_.set(0, pl_.at(end));
-        stats_.stage(ext->camera ? "extract_R" : "extract_L", ext->frame, pl_.at(image_start_), pl_.at(end));
+        stats_.stage(ext->camera ? "extract_R" : "extract_L", ext->frame, pl_.at(image_start_),
+                     pl_.at(end));
         stats_.busy(basename(), pl_.at(end - image_start_));
     }
     if (!out_.empty()) posted_.notify(sc_core::SC_ZERO_TIME);

@@ -5,12 +5,13 @@
 // the next image enters. At start of image it waits for a free multi-buffer section (stall).
 #pragma once
 
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/simple_target_socket.h>
+
 #include <deque>
 #include <memory>
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_initiator_socket.h>
-#include <tlm_utils/simple_target_socket.h>
 
 #include "common/clock.hpp"
 #include "common/stats.hpp"
@@ -22,14 +23,14 @@
 namespace binofeat::model {
 
 class FeatureExtractor : public sc_core::sc_module {
-public:
+  public:
     tlm_utils::simple_target_socket<FeatureExtractor> rect2fe;
     tlm_utils::simple_initiator_socket<FeatureExtractor> fe2mb;
 
     FeatureExtractor(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
                      MultiBuffer& mb, Stats& stats, Tracer& tracer);
 
-private:
+  private:
     struct Out {
         std::uint64_t cycle;
         int section;

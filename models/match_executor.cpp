@@ -55,7 +55,8 @@ void MatchExecutor::run() {
     const std::string name = basename();
     const MatchParams& mp = cfg_.algo.match;
     const int groups = cfg_.me.cores;
-    std::vector<MatchCore> trace(static_cast<std::size_t>(groups)), stereo(static_cast<std::size_t>(groups));
+    std::vector<MatchCore> trace(static_cast<std::size_t>(groups)),
+        stereo(static_cast<std::size_t>(groups));
     for (int k = 0;; ++k) {
         state(Fsm::Idle);
         const MultiBuffer::FrameSections secs = mb_.wait_frame(k);
@@ -66,7 +67,8 @@ void MatchExecutor::run() {
         std::uint64_t cycle = pl_.now_edge();
         pl_.wait_until(cycle);
         const sc_core::sc_time start = sc_core::sc_time_stamp();
-        const std::size_t candidates = std::max(do_stereo ? rr.size() : 0, do_trace ? rp.size() : 0);
+        const std::size_t candidates =
+            std::max(do_stereo ? rr.size() : 0, do_trace ? rp.size() : 0);
         int iteration = 0;
         const std::size_t queries = do_trace || do_stereo ? rl.size() : 0;
         for (std::size_t q0 = 0; q0 < queries; q0 += static_cast<std::size_t>(groups)) {
@@ -97,8 +99,9 @@ void MatchExecutor::run() {
                     const bool enabled = kind == 0 ? do_trace : do_stereo;
                     if (!enabled) continue;
                     Match m;
-                    const bool pass = kind == 0 ? core_result(trace[j], MatchKind::Trace, k, query, mp, m)
-                                                : core_result(stereo[j], MatchKind::Stereo, k, query, mp, m);
+                    const bool pass =
+                        kind == 0 ? core_result(trace[j], MatchKind::Trace, k, query, mp, m)
+                                  : core_result(stereo[j], MatchKind::Stereo, k, query, mp, m);
                     if (pass) {
                         tx_.push({pack_result(m), k, false});  // may stall on a full FIFO
                         cycle = std::max(cycle, pl_.now_edge());

@@ -7,9 +7,10 @@
 // The cores are binofeat::MatchCore, so the results are the reference's.
 #pragma once
 
+#include <tlm_utils/simple_initiator_socket.h>
+
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_initiator_socket.h>
 
 #include "common/clock.hpp"
 #include "common/stats.hpp"
@@ -26,15 +27,17 @@ struct TxWord {
     int frame = 0;
     bool eof = false;
 };
-inline std::ostream& operator<<(std::ostream& os, const TxWord& w) { return os << w.word; }
+inline std::ostream& operator<<(std::ostream& os, const TxWord& w) {
+    return os << w.word;
+}
 
 class TxFifo : public sc_core::sc_fifo<TxWord> {
-public:
+  public:
     TxFifo(const char* name, int depth, Stats& stats, Tracer& tracer);
     void push(const TxWord& w);  // blocking
     TxWord pop();                // blocking
 
-private:
+  private:
     Stats& stats_;
     int depth_;
     std::uint64_t level_ = 0;
@@ -42,14 +45,14 @@ private:
 };
 
 class MatchExecutor : public sc_core::sc_module {
-public:
+  public:
     enum class Fsm { Idle, Load, Running, Transport, Clear };
     tlm_utils::simple_initiator_socket<MatchExecutor> mb2me;
 
     MatchExecutor(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
                   MultiBuffer& mb, TxFifo& tx, Stats& stats, Tracer& tracer);
 
-private:
+  private:
     void run();
     std::vector<Feature> fetch(int section);
     void state(Fsm s) { fsm_.set(static_cast<std::uint64_t>(s)); }

@@ -4,9 +4,10 @@
 // capacity are dropped and counted. Writes come over fe2mb, reads over mb2me.
 #pragma once
 
+#include <tlm_utils/simple_target_socket.h>
+
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_target_socket.h>
 #include <vector>
 
 #include "common/stats.hpp"
@@ -19,7 +20,7 @@ namespace binofeat::model {
 constexpr int kSections = 5;
 
 class MultiBuffer : public sc_core::sc_module {
-public:
+  public:
     enum class State { Free, Writing, Full, Reading };
     tlm_utils::simple_target_socket<MultiBuffer> fe2mb;  // address = section; length 0 closes
     tlm_utils::simple_target_socket<MultiBuffer> mb2me;  // address = section; reads its records
@@ -37,7 +38,7 @@ public:
     void release(int section);
     std::size_t records(int section) const { return sections_[section].records.size(); }
 
-private:
+  private:
     struct Section {
         State state = State::Free;
         int frame = -1, camera = -1;

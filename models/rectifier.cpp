@@ -10,8 +10,15 @@ namespace binofeat::model {
 Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
                      const AddressMap& map, FrameBuffers& buffers, const RectifyMap* maps[2],
                      Stats& stats, Tracer& tracer)
-    : sc_module(name), rect2ddr("rect2ddr"), rect2fe("rect2fe"), cfg_(cfg), pl_(pl), map_(map),
-      buffers_(buffers), maps_{maps[0], maps[1]}, stats_(stats) {
+    : sc_module(name),
+      rect2ddr("rect2ddr"),
+      rect2fe("rect2fe"),
+      cfg_(cfg),
+      pl_(pl),
+      map_(map),
+      buffers_(buffers),
+      maps_{maps[0], maps[1]},
+      stats_(stats) {
     for (int c = 0; c < cfg.cameras(); ++c) {
         const int h = cfg.height;
         identity_[c] = maps_[c]->is_identity();
@@ -24,17 +31,21 @@ Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const C
         for (int y = h - 1; y >= 0; --y) {
             const auto rows = maps_[c]->source_rows(y);
             const int first = rows.second >= rows.first ? rows.first : h;
-            keep_from_[c][static_cast<std::size_t>(y)] = std::min(first, keep_from_[c][static_cast<std::size_t>(y) + 1]);
+            keep_from_[c][static_cast<std::size_t>(y)] =
+                std::min(first, keep_from_[c][static_cast<std::size_t>(y) + 1]);
         }
         first_row_[c] = keep_from_[c][0];
         last_row_[c] = *std::max_element(need_[c].begin(), need_[c].end());
         // The buffer must hold every row from the oldest still needed to the newest needed.
         int span = 1;
-        for (int y = 0; y < h; ++y) span = std::max(span, need_[c][static_cast<std::size_t>(y)] - keep_from_[c][static_cast<std::size_t>(y)] + 1);
+        for (int y = 0; y < h; ++y)
+            span = std::max(span, need_[c][static_cast<std::size_t>(y)] -
+                                      keep_from_[c][static_cast<std::size_t>(y)] + 1);
         if (span > cfg.rect.line_buffer_lines) {
-            throw ParamError("rect.line_buffer_lines=" + std::to_string(cfg.rect.line_buffer_lines) +
-                             " is smaller than the " + std::to_string(span) +
-                             " source rows the rectification map needs at once");
+            throw ParamError(
+                "rect.line_buffer_lines=" + std::to_string(cfg.rect.line_buffer_lines) +
+                " is smaller than the " + std::to_string(span) +
+                " source rows the rectification map needs at once");
         }
     }
     used_probe_ = tracer.probe(basename(), "line_buffer_rows", 11);
@@ -53,7 +64,8 @@ void Rectifier::reader() {
         const FrameBuffers::Pair pair = buffers_.wait_pair();
         stats_.frame_source(k, pair.camera_frame, pair.first_pixel);
         for (int c = 0; c < cfg_.cameras(); ++c) {
-            stats_.stage(c ? "capture_R" : "capture_L", k, pair.capture_start[c], pair.capture_end[c]);
+            stats_.stage(c ? "capture_R" : "capture_L", k, pair.capture_start[c],
+                         pair.capture_end[c]);
         }
         for (int c = 0; c < cfg_.cameras(); ++c) {
             auto job = std::make_shared<Job>();
@@ -67,12 +79,14 @@ void Rectifier::reader() {
             for (int r = first_row_[c]; r <= last_row_[c]; ++r) {
                 while (used_ >= cfg_.rect.line_buffer_lines) sc_core::wait(changed_);
                 const sc_core::sc_time begin = sc_core::sc_time_stamp();
-                const std::uint64_t base = map_.bank(c, job->bank) + static_cast<std::uint64_t>(r) * cfg_.width;
+                const std::uint64_t base =
+                    map_.bank(c, job->bank) + static_cast<std::uint64_t>(r) * cfg_.width;
                 // A row's bursts are issued back to back (outstanding reads); the row is in the
                 // buffer when the last one returns.
                 sc_core::sc_time last = sc_core::SC_ZERO_TIME;
                 for (unsigned off = 0; off < static_cast<unsigned>(cfg_.width); off += burst) {
-                    const unsigned len = std::min<unsigned>(burst, static_cast<unsigned>(cfg_.width) - off);
+                    const unsigned len =
+                        std::min<unsigned>(burst, static_cast<unsigned>(cfg_.width) - off);
                     tlm::tlm_generic_payload p;
                     p.set_command(tlm::TLM_READ_COMMAND);
                     p.set_address(base + off);
@@ -89,7 +103,8 @@ void Rectifier::reader() {
                 job->loaded = r + 1;
                 ++used_;
                 used_probe_.set(static_cast<std::uint64_t>(used_));
-                stats_.level(name + ".line_buffer", static_cast<std::uint64_t>(cfg_.rect.line_buffer_lines),
+                stats_.level(name + ".line_buffer",
+                             static_cast<std::uint64_t>(cfg_.rect.line_buffer_lines),
                              static_cast<std::uint64_t>(used_), sc_core::sc_time_stamp());
                 changed_.notify(sc_core::SC_ZERO_TIME);
             }
@@ -104,7 +119,8 @@ void Rectifier::evict(Job& job, int below) {
     job.evicted += n;
     used_ -= n;
     used_probe_.set(static_cast<std::uint64_t>(used_));
-    stats_.level(std::string(basename()) + ".line_buffer", static_cast<std::uint64_t>(cfg_.rect.line_buffer_lines),
+    stats_.level(std::string(basename()) + ".line_buffer",
+                 static_cast<std::uint64_t>(cfg_.rect.line_buffer_lines),
                  static_cast<std::uint64_t>(used_), sc_core::sc_time_stamp());
     changed_.notify(sc_core::SC_ZERO_TIME);
 }
@@ -154,7 +170,8 @@ void Rectifier::writer() {
             evict(*job, keep_from_[c][static_cast<std::size_t>(y) + 1]);
         }
         evict(*job, h);
-        stats_.stage(stage_prefix + (c ? "R" : "L"), job->frame, image_start, sc_core::sc_time_stamp());
+        stats_.stage(stage_prefix + (c ? "R" : "L"), job->frame, image_start,
+                     sc_core::sc_time_stamp());
         stats_.busy(std::string(basename()), sc_core::sc_time_stamp() - image_start);
         jobs_.pop_front();
     }

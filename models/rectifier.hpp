@@ -4,11 +4,12 @@
 // has been read. Only the rows the map reads are fetched. Left then right image of each frame.
 #pragma once
 
+#include <tlm_utils/simple_initiator_socket.h>
+
 #include <deque>
 #include <memory>
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_initiator_socket.h>
 
 #include "common/clock.hpp"
 #include "common/stats.hpp"
@@ -20,15 +21,15 @@
 namespace binofeat::model {
 
 class Rectifier : public sc_core::sc_module {
-public:
+  public:
     tlm_utils::simple_initiator_socket<Rectifier> rect2ddr;
     tlm_utils::simple_initiator_socket<Rectifier> rect2fe;
 
     Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
-              const AddressMap& map, FrameBuffers& buffers, const RectifyMap* maps[2],
-              Stats& stats, Tracer& tracer);
+              const AddressMap& map, FrameBuffers& buffers, const RectifyMap* maps[2], Stats& stats,
+              Tracer& tracer);
 
-private:
+  private:
     struct Job {
         int frame, camera, bank;
         int loaded = 0;   // source rows below this have been read
@@ -45,8 +46,8 @@ private:
     FrameBuffers& buffers_;
     const RectifyMap* maps_[2];
     bool identity_[2] = {true, true};  // an identity map is a plain copy
-    std::vector<int> need_[2];       // last source row each output row needs (-1: none)
-    std::vector<int> keep_from_[2];  // smallest source row output rows >= y still need
+    std::vector<int> need_[2];         // last source row each output row needs (-1: none)
+    std::vector<int> keep_from_[2];    // smallest source row output rows >= y still need
     int first_row_[2] = {0, 0}, last_row_[2] = {-1, -1};  // the source rows the map reads at all
     Stats& stats_;
     std::deque<std::shared_ptr<Job>> jobs_;

@@ -1,8 +1,8 @@
 // binofeat-sim: builds the SoC from a configuration, runs it for --frames processed frames and
 // writes stats.json, features.csv, matches.csv, ethernet.pcap (and trace.vcd) into --out DIR.
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -45,15 +45,18 @@ void register_scene(ParamTable& t, SceneParams& s, int& seed) {
     t.add("scene.motion_x", &s.motion_x, -10, 10, "m/frame", "generated scene: camera motion in x");
     t.add("scene.motion_y", &s.motion_y, -10, 10, "m/frame", "generated scene: camera motion in y");
     t.add("scene.motion_z", &s.motion_z, -10, 10, "m/frame", "generated scene: camera motion in z");
-    t.add("scene.rotation_deg", &s.rotation_deg, -180, 180, "deg/frame", "generated scene: camera roll");
-    t.add("scene.zoom", &s.zoom, 0.5, 2, "x/frame", "generated scene: focal-length factor per frame");
+    t.add("scene.rotation_deg", &s.rotation_deg, -180, 180, "deg/frame",
+          "generated scene: camera roll");
+    t.add("scene.zoom", &s.zoom, 0.5, 2, "x/frame",
+          "generated scene: focal-length factor per frame");
     t.add("scene.blur_sigma", &s.blur_sigma, 0, 20, "px", "generated scene: Gaussian blur");
     t.add("scene.noise_sigma", &s.noise_sigma, 0, 100, "grey", "generated scene: additive noise");
-    t.add("scene.brightness_step", &s.brightness_step, -50, 50, "grey/frame", "generated scene: brightness change");
-    t.add("scene.jpeg_quality", &s.jpeg_quality, 0, 100, "", "generated scene: JPEG quality (0 off)");
+    t.add("scene.brightness_step", &s.brightness_step, -50, 50, "grey/frame",
+          "generated scene: brightness change");
+    t.add("scene.jpeg_quality", &s.jpeg_quality, 0, 100, "",
+          "generated scene: JPEG quality (0 off)");
     t.add("scene.seed", &seed, 0, 2147483647, "", "generated scene: texture seed");
 }
-
 
 }  // namespace
 
@@ -78,7 +81,8 @@ int sc_main(int argc, char** argv) {
                 char* end = nullptr;
                 const long n = std::strtol(v.c_str(), &end, 10);
                 if (v.empty() || *end != '\0' || n < 1 || n > 1000000) {
-                    throw ParamError("--frames needs a whole number of frames >= 1, got '" + v + "'");
+                    throw ParamError("--frames needs a whole number of frames >= 1, got '" + v +
+                                     "'");
                 }
                 o.frames = static_cast<int>(n);
             } else if (opt == "--out") {
@@ -116,8 +120,10 @@ int sc_main(int argc, char** argv) {
         // Inputs decide the mode where they say it.
         if (!o.images.empty()) table.set("soc.mode", "monocular");
         if (o.videos.size() == 1) table.set("soc.mode", "monocular");
-        if (!o.left.empty() && o.right.empty()) throw ParamError("--left needs --right (or use --image)");
-        if (o.videos.size() > 2) throw ParamError("--video takes one (monocular) or two (left right) files");
+        if (!o.left.empty() && o.right.empty())
+            throw ParamError("--left needs --right (or use --image)");
+        if (o.videos.size() > 2)
+            throw ParamError("--video takes one (monocular) or two (left right) files");
         std::unique_ptr<FrameSource> source;
         if (!o.images.empty()) {
             source = make_file_source(o.images, {});
@@ -143,7 +149,8 @@ int sc_main(int argc, char** argv) {
             if (o.vcd_end != ~std::uint64_t{0}) w.end = pl_period * static_cast<double>(o.vcd_end);
             tracer.enable(o.vcd_blocks, w);
         }
-        sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
+        sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated",
+                                                sc_core::SC_DO_NOTHING);
         Soc soc("soc", o.cfg, *source, o.frames, tracer);
 
         const auto wall0 = std::chrono::steady_clock::now();
@@ -171,34 +178,41 @@ int sc_main(int argc, char** argv) {
                                  " capture lines lost): the configuration cannot sustain a frame");
             }
             if (!o.quiet) {
-                std::fprintf(stderr, "\r%s: %d/%d frames, %.1f ms simulated", prog, soc.stats.frames_done(),
-                             o.frames, sc_core::sc_time_stamp().to_seconds() * 1e3);
+                std::fprintf(stderr, "\r%s: %d/%d frames, %.1f ms simulated", prog,
+                             soc.stats.frames_done(), o.frames,
+                             sc_core::sc_time_stamp().to_seconds() * 1e3);
             }
         }
         if (!o.quiet) std::fprintf(stderr, "\n");
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
         const sc_core::sc_time end = sc_core::sc_time_stamp();
         const std::uint64_t cycles = soc.stats.cycles(end);
         const auto summary = soc.stats.summary(o.cfg.pl_clock_mhz);
 
         const std::vector<Match> matches = soc.received_matches();
         std::vector<ImageFeatures> feats = soc.features;
-        std::stable_sort(feats.begin(), feats.end(), [](const ImageFeatures& a, const ImageFeatures& b) {
-            return a.frame != b.frame ? a.frame < b.frame : a.camera < b.camera;
-        });
+        std::stable_sort(feats.begin(), feats.end(),
+                         [](const ImageFeatures& a, const ImageFeatures& b) {
+                             return a.frame != b.frame ? a.frame < b.frame : a.camera < b.camera;
+                         });
         std::ostringstream js;
         js << std::setprecision(12) << "{\n" << soc.stats.json(o.cfg.pl_clock_mhz, end, 2) << ",\n";
-        js << "  \"ddr\": {\"bytes_read\": " << soc.ddr_bytes_read() << ", \"bytes_written\": " << soc.ddr_bytes_written()
-           << ", \"busy_cycles\": " << soc.ddr_busy_cycles()
-           << ", \"utilisation\": " << (cycles ? static_cast<double>(soc.ddr_busy_cycles()) / cycles : 0) << "},\n";
+        js << "  \"ddr\": {\"bytes_read\": " << soc.ddr_bytes_read()
+           << ", \"bytes_written\": " << soc.ddr_bytes_written()
+           << ", \"busy_cycles\": " << soc.ddr_busy_cycles() << ", \"utilisation\": "
+           << (cycles ? static_cast<double>(soc.ddr_busy_cycles()) / cycles : 0) << "},\n";
         js << "  \"frames_processed\": " << soc.stats.frames_done() << ",\n";
-        js << "  \"frames_dropped\": " << soc.stats.counter("frames_dropped") + soc.stats.counter("frames_dropped_overflow") << ",\n";
+        js << "  \"frames_dropped\": "
+           << soc.stats.counter("frames_dropped") + soc.stats.counter("frames_dropped_overflow")
+           << ",\n";
         js << "  \"records_dropped\": " << soc.stats.counter("records_dropped") << ",\n";
         js << "  \"matches\": " << matches.size() << ",\n";
         js << "  \"input\": \"" << json_escape(source->describe()) << "\",\n";
-        js << "  \"simulator\": {\"wall_seconds\": " << wall << ", \"simulated_cycles_per_second\": "
-           << (wall > 0 ? cycles / wall : 0) << ", \"frames_per_wall_second\": "
-           << (wall > 0 ? soc.stats.frames_done() / wall : 0) << "},\n";
+        js << "  \"simulator\": {\"wall_seconds\": " << wall
+           << ", \"simulated_cycles_per_second\": " << (wall > 0 ? cycles / wall : 0)
+           << ", \"frames_per_wall_second\": " << (wall > 0 ? soc.stats.frames_done() / wall : 0)
+           << "},\n";
         js << "  \"config\": " << table.to_json(2) << "\n}\n";
         out.write("stats.json", js.str());
         out.write("features.csv", features_csv(feats));
@@ -207,13 +221,15 @@ int sc_main(int argc, char** argv) {
         if (o.vcd) tracer.write(out.file("trace.vcd"));
 
         std::printf("%-28s %s\n", "input", source->describe().c_str());
-        std::printf("%-28s %d processed, %llu dropped at the cameras\n", "frames", soc.stats.frames_done(),
+        std::printf("%-28s %d processed, %llu dropped at the cameras\n", "frames",
+                    soc.stats.frames_done(),
                     static_cast<unsigned long long>(soc.stats.counter("frames_dropped")));
         std::printf("%-28s %.3f\n", "fps (steady state)", summary.fps);
         std::printf("%-28s %.1f\n", "frame period [cycles]", summary.frame_period_cycles);
         std::printf("%-28s %.0f / %.0f / %.0f\n", "latency min/mean/max [cyc]", summary.latency_min,
                     summary.latency_mean, summary.latency_max);
-        std::printf("%-28s %.1f %%\n", "DDR utilisation", cycles ? 100.0 * soc.ddr_busy_cycles() / cycles : 0);
+        std::printf("%-28s %.1f %%\n", "DDR utilisation",
+                    cycles ? 100.0 * soc.ddr_busy_cycles() / cycles : 0);
         std::printf("%-28s %zu\n", "matches sent", matches.size());
         std::printf("%-28s %.2f s wall, %.2f frames/s, %.3g cycles/s\n", "simulator", wall,
                     soc.stats.frames_done() / wall, cycles / wall);

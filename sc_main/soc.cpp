@@ -9,13 +9,16 @@ namespace binofeat::model {
 
 Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source, int frames,
          Tracer& tracer)
-    : sc_module(name), stats(sc_core::sc_time(1e6 / cfg.pl_clock_mhz, sc_core::SC_PS)), cfg_(cfg),
-      pl_(cfg.pl_clock_mhz), irq_("irq") {
+    : sc_module(name),
+      stats(sc_core::sc_time(1e6 / cfg.pl_clock_mhz, sc_core::SC_PS)),
+      cfg_(cfg),
+      pl_(cfg.pl_clock_mhz),
+      irq_("irq") {
     if (source.width() != cfg.width || source.height() != cfg.height) {
-        throw InputError("input is " + std::to_string(source.width()) + "x" + std::to_string(source.height()) +
-                         " but soc.width x soc.height is " + std::to_string(cfg.width) + "x" +
-                         std::to_string(cfg.height) + " (" + source.describe() +
-                         "; set soc.width and soc.height to match)");
+        throw InputError("input is " + std::to_string(source.width()) + "x" +
+                         std::to_string(source.height()) + " but soc.width x soc.height is " +
+                         std::to_string(cfg.width) + "x" + std::to_string(cfg.height) + " (" +
+                         source.describe() + "; set soc.width and soc.height to match)");
     }
     if (source.cameras() < cfg.cameras()) {
         throw InputError("binocular mode needs a right camera input (" + source.describe() + ")");
@@ -34,15 +37,16 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     for (int c = 0; c < cams; ++c) {
         const std::string side = c ? "R" : "L";
         camera[c] = std::make_unique<Camera>(("camera_" + side).c_str(), c, cfg_, source, tracer);
-        capture[c] = std::make_unique<Capture>(("capture_" + side).c_str(), c, cfg_, pl_, address_map_,
-                                               *frame_buffers, stats, tracer);
+        capture[c] = std::make_unique<Capture>(("capture_" + side).c_str(), c, cfg_, pl_,
+                                               address_map_, *frame_buffers, stats, tracer);
         camera[c]->cam2cap.bind(capture[c]->cam2cap);
         capture[c]->cap2ddr.bind(ddr->axi);
         Camera* cam = camera[c].get();
         capture[c]->on_enable = [cam] { cam->enable(); };
     }
     const RectifyMap* maps[2] = {&maps_[0], &maps_[1]};
-    rect = std::make_unique<Rectifier>("rect", cfg_, pl_, address_map_, *frame_buffers, maps, stats, tracer);
+    rect = std::make_unique<Rectifier>("rect", cfg_, pl_, address_map_, *frame_buffers, maps, stats,
+                                       tracer);
     mb = std::make_unique<MultiBuffer>("mb", cfg_, stats, tracer, features);
     fe = std::make_unique<FeatureExtractor>("fe", cfg_, pl_, *mb, stats, tracer);
     tx_fifo = std::make_unique<TxFifo>("tx_fifo", cfg.me.tx_fifo_depth, stats, tracer);
@@ -75,7 +79,8 @@ std::vector<Match> Soc::received_matches() const {
     std::vector<std::uint8_t> payload;
     for (const auto& r : eth->sent()) {
         PayloadView v;
-        if (!udp_payload(r.frame, payload) || !parse_payload(payload.data(), payload.size(), v)) continue;
+        if (!udp_payload(r.frame, payload) || !parse_payload(payload.data(), payload.size(), v))
+            continue;
         for (std::uint64_t w : v.words) out.push_back(unpack_result(w, v.frame));
     }
     std::stable_sort(out.begin(), out.end(), [](const Match& a, const Match& b) {

@@ -28,7 +28,7 @@
 namespace binofeat::model {
 
 class Soc : public sc_core::sc_module {
-public:
+  public:
     // `frames`: processed frames after which the simulation stops.
     Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source, int frames,
         Tracer& tracer);
@@ -43,19 +43,20 @@ public:
     std::uint64_t ddr_busy_cycles() const { return ddr->busy_cycles(); }
     const RectifyMap& map(int camera) const { return maps_[camera]; }
 
-private:
+  private:
     SocConfig cfg_;
     Clock pl_;
     AddressMap address_map_;
     RectifyMap maps_[2];
-    sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS> irq_;  // DMA sets it, a register write clears it
+    sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS>
+        irq_;  // DMA sets it, a register write clears it
     // Stands in for the right capture's registers in monocular mode: every access fails.
     std::unique_ptr<tlm_utils::simple_target_socket<Soc>> no_regs_;
     void no_regs(tlm::tlm_generic_payload& p, sc_core::sc_time&) {
         p.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
     }
 
-public:
+  public:
     std::unique_ptr<Ddr> ddr;
     std::unique_ptr<FrameBuffers> frame_buffers;
     std::unique_ptr<Camera> camera[2];

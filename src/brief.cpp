@@ -6,8 +6,8 @@
 //   - Box-Muller with two uniforms: z = sqrt(-2 ln u1) * cos(2 pi u2), one normal per two draws;
 //   - offset = round(sigma * z), clipped to [-24, 24]; drawn in the order x1, y1, x2, y2;
 //   - a pair whose two points coincide is drawn again (its bit would always be 0).
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "feature.hpp"

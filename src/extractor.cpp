@@ -10,7 +10,7 @@ namespace binofeat {
 
 namespace {
 
-constexpr int kIntegralRows = kMaxFilterSide + 1;  // the 52-row integral window
+constexpr int kIntegralRows = kMaxFilterSide + 1;     // the 52-row integral window
 constexpr int kDetMargin = (kMaxFilterSide - 1) / 2;  // det(H) exists 25 pixels from the edge
 
 // det(H) of one row at one scale, for x in [x0, x1). Fixed and float differ only here.
@@ -19,7 +19,9 @@ struct FixedDet {
     FixedConstants k;
     explicit FixedDet(const ExtractorParams& p) : k(fixed_constants(p)) {}
     Value threshold() const { return k.threshold_q; }
-    double to_response(Value v) const { return std::ldexp(static_cast<double>(v), -k.det_frac_bits); }
+    double to_response(Value v) const {
+        return std::ldexp(static_cast<double>(v), -k.det_frac_bits);
+    }
     Value det(const RawResponse& r, int scale) const { return fixed_det(r, scale, k); }
 };
 
@@ -45,7 +47,7 @@ template <typename Policy>
 class ExtractorImpl final : public Extractor::Impl {
     using Value = typename Policy::Value;
 
-public:
+  public:
     ExtractorImpl(int w, int h, const ExtractorParams& p, const BriefPattern& pattern)
         : w_(w), h_(h), policy_(p), pattern_(pattern), mask_(integral_mask(p.fx.integral_bits)) {
         integral_.assign(static_cast<std::size_t>(kIntegralRows) * (w + 1), 0u);
@@ -73,7 +75,7 @@ public:
         if (rows_ == h_) reset();
     }
 
-private:
+  private:
     void reset() {
         rows_ = 0;
         pending_.clear();

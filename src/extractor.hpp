@@ -16,7 +16,7 @@
 namespace binofeat {
 
 class Extractor {
-public:
+  public:
     Extractor(int width, int height, const ExtractorParams& params,
               const BriefPattern& pattern = default_brief_pattern());
     ~Extractor();
@@ -37,7 +37,7 @@ public:
 
     struct Impl;
 
-private:
+  private:
     int width_, height_;
     std::unique_ptr<Impl> impl_;
 };

@@ -11,10 +11,10 @@ namespace binofeat {
 
 class ParamTable;
 
-constexpr int kScales = 8;          // L = 9, 15, ..., 51
-constexpr int kMaxFilterSide = 51;  // largest box filter; the integral window is 52x52
-constexpr int kBriefPairs = 128;    // M
-constexpr int kBriefWindow = 49;    // N
+constexpr int kScales = 8;                      // L = 9, 15, ..., 51
+constexpr int kMaxFilterSide = 51;              // largest box filter; the integral window is 52x52
+constexpr int kBriefPairs = 128;                // M
+constexpr int kBriefWindow = 49;                // N
 constexpr int kBriefRadius = kBriefWindow / 2;  // offsets lie in [-24, 24]
 constexpr int kSmoothSide = 9;                  // the averaging filter
 constexpr int kSmoothRadius = kSmoothSide / 2;
@@ -26,29 +26,31 @@ constexpr int kDescribeReach = kBriefRadius + kSmoothRadius;  // 28
 // Only pixels whose every window fits inside the image can be key points.
 constexpr int kBorder = kDescribeReach > kDetectReach ? kDescribeReach : kDetectReach;
 
-inline constexpr int filter_side(int scale) { return 9 + 6 * scale; }
+inline constexpr int filter_side(int scale) {
+    return 9 + 6 * scale;
+}
 
 enum class Datapath { Fixed, Float };
 
 // Widths of the fixed-point datapath (docs/fixed_point.md). All values are configurable.
 struct FixedPointFormat {
-    int integral_bits = 28;       // integral image word, wraps modulo 2^bits
-    int inv_area_shift = 24;      // 1/L^2 as round(2^shift / L^2)
-    int response_frac_bits = 8;   // fraction bits of Dxx/L^2, Dyy/L^2, Dxy/L^2
-    int omega_frac_bits = 10;     // omega as round(omega * 2^bits)
+    int integral_bits = 28;      // integral image word, wraps modulo 2^bits
+    int inv_area_shift = 24;     // 1/L^2 as round(2^shift / L^2)
+    int response_frac_bits = 8;  // fraction bits of Dxx/L^2, Dyy/L^2, Dxy/L^2
+    int omega_frac_bits = 10;    // omega as round(omega * 2^bits)
 };
 
 struct ExtractorParams {
     Datapath datapath = Datapath::Fixed;
     double threshold = 150.0;  // det(H) of the area-normalised responses, intensities 0..255
-    double omega = 0.9;       // Eq. 3 weight (Bay et al.)
+    double omega = 0.9;        // Eq. 3 weight (Bay et al.)
     FixedPointFormat fx;
 };
 
 struct MatchParams {
-    int hamming_threshold = 24;   // distance <= threshold passes
-    int parallel_tolerance = 2;   // stereo: |yL - yR| <= tolerance
-    int max_disparity = 128;      // stereo: 0 <= xL - xR <= max_disparity
+    int hamming_threshold = 24;  // distance <= threshold passes
+    int parallel_tolerance = 2;  // stereo: |yL - yR| <= tolerance
+    int max_disparity = 128;     // stereo: 0 <= xL - xR <= max_disparity
 };
 
 struct AlgoParams {
@@ -89,8 +91,8 @@ inline int hamming(const Descriptor& a, const Descriptor& b) {
 struct Feature {
     int x = 0;
     int y = 0;
-    int scale = 0;          // 0..7, the scale at which det(H) is the largest local maximum
-    double response = 0;    // det(H) in the normalised units of the threshold
+    int scale = 0;        // 0..7, the scale at which det(H) is the largest local maximum
+    double response = 0;  // det(H) in the normalised units of the threshold
     Descriptor descriptor;
     bool operator==(const Feature& o) const {
         return x == o.x && y == o.y && scale == o.scale && response == o.response &&

@@ -38,7 +38,7 @@ void check_request(const FrameSource& source, int camera, int n) {
 }
 
 class SceneSource final : public FrameSource {
-public:
+  public:
     SceneSource(const SceneParams& p, int cameras) : gen_(longest(p, cameras)), cameras_(cameras) {}
 
     int width() const override { return gen_.params().width; }
@@ -65,7 +65,7 @@ public:
                std::to_string(gen_.params().seed);
     }
 
-private:
+  private:
     struct Entry {
         int frame;
         ImageU8 left, right;
@@ -87,7 +87,7 @@ private:
 };
 
 class FileSource final : public FrameSource {
-public:
+  public:
     FileSource(const std::vector<std::string>& left, const std::vector<std::string>& right) {
         if (left.empty()) throw InputError("no input images");
         if (!right.empty() && right.size() != left.size()) {
@@ -129,14 +129,14 @@ public:
 
     std::string describe() const override { return describe_; }
 
-private:
+  private:
     std::vector<ImageU8> images_[2];
     std::string describe_;
 };
 
 // One video file, decoded in order.
 class VideoStream {
-public:
+  public:
     explicit VideoStream(std::string path) : path_(std::move(path)) { rewind(); }
 
     const std::string& path() const { return path_; }
@@ -191,7 +191,7 @@ public:
         return true;
     }
 
-private:
+  private:
     std::string path_;
     cv::VideoCapture cap_;
     cv::Mat frame_, grey_;
@@ -199,7 +199,7 @@ private:
 };
 
 class VideoSource final : public FrameSource {
-public:
+  public:
     VideoSource(const std::string& left, const std::string& right, std::size_t cache_bytes) {
         streams_.push_back(std::make_unique<VideoStream>(left));
         if (!right.empty()) streams_.push_back(std::make_unique<VideoStream>(right));
@@ -234,7 +234,7 @@ public:
         return s;
     }
 
-private:
+  private:
     struct Cached {
         ImageU8 image;
         std::uint64_t used;  // 0 for frames decoded on the way to another

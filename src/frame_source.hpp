@@ -18,7 +18,7 @@ namespace binofeat {
 // a read problem and std::out_of_range for a camera outside 0..cameras()-1 or a negative n. Not
 // thread-safe.
 class FrameSource {
-public:
+  public:
     virtual ~FrameSource() = default;
     virtual int width() const = 0;
     virtual int height() const = 0;

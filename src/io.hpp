@@ -14,7 +14,7 @@ namespace binofeat {
 
 // Any input problem; the message is one line and names the file.
 class InputError : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
@@ -26,7 +26,7 @@ std::vector<std::string> expand_globs(const std::vector<std::string>& args);
 
 // A destination directory; created on first write.
 class OutputDir {
-public:
+  public:
     explicit OutputDir(std::string path) : path_(std::move(path)) {}
     // Writes `content` to DIR/name via a temporary file and an atomic rename.
     void write(const std::string& name, const std::string& content) const;
@@ -35,7 +35,7 @@ public:
     // Checks now that the directory can be created and written, before any work is done.
     void check_writable() const;
 
-private:
+  private:
     std::string path_;
 };
 

@@ -42,8 +42,7 @@ HessianGeometry hessian_geometry(int scale) {
 }
 
 namespace {
-std::int32_t box_at(const Plane<std::uint32_t>& I, int x, int y, const Box& b,
-                    std::uint32_t mask) {
+std::int32_t box_at(const Plane<std::uint32_t>& I, int x, int y, const Box& b, std::uint32_t mask) {
     return static_cast<std::int32_t>(
         box_sum(I.row(y + b.y0), I.row(y + b.y1), x + b.x0, x + b.x1, mask));
 }

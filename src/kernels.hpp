@@ -33,13 +33,13 @@ struct Box {
 
 // Geometry of the three SURF box filters at one scale (SPEC.md, "Box filters").
 struct HessianGeometry {
-    int side = 0;   // L
-    int lobe = 0;   // l = L / 3
-    Box dxx_all;    // Dxx = all - 3 * middle (weights +1, -2, +1)
+    int side = 0;  // L
+    int lobe = 0;  // l = L / 3
+    Box dxx_all;   // Dxx = all - 3 * middle (weights +1, -2, +1)
     Box dxx_mid;
     Box dyy_all;
     Box dyy_mid;
-    Box dxy[4];     // weights +1, +1, -1, -1
+    Box dxy[4];  // weights +1, +1, -1, -1
     int area() const { return side * side; }
 };
 
@@ -59,7 +59,7 @@ struct FixedConstants {
     int norm_shift = 0;              // inv_area_shift - response_frac_bits
     std::int64_t omega_q = 0;        // round(omega * 2^omega_frac_bits)
     int omega_shift = 0;
-    std::int64_t threshold_q = 0;    // round(threshold * 2^(2 * response_frac_bits))
+    std::int64_t threshold_q = 0;  // round(threshold * 2^(2 * response_frac_bits))
     int det_frac_bits = 0;
 };
 FixedConstants fixed_constants(const ExtractorParams& p);

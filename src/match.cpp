@@ -4,7 +4,9 @@
 
 namespace binofeat {
 
-const char* to_string(MatchKind k) { return k == MatchKind::Stereo ? "stereo" : "trace"; }
+const char* to_string(MatchKind k) {
+    return k == MatchKind::Stereo ? "stereo" : "trace";
+}
 
 bool passes_threshold(int distance, const MatchParams& p) {
     return distance <= p.hamming_threshold;

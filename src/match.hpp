@@ -18,7 +18,7 @@ const char* to_string(MatchKind k);
 // Hamming distance register is replaced only by a strictly smaller distance, so among equal
 // distances the earliest candidate wins.
 class MatchCore {
-public:
+  public:
     void load(const Feature& query) {
         query_ = query;
         best_ = -1;
@@ -44,7 +44,7 @@ public:
 
     static constexpr int kNoDistance = 1 << 30;
 
-private:
+  private:
     Feature query_;
     int best_ = -1;
     int best_distance_ = kNoDistance;
@@ -59,8 +59,8 @@ struct Match {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     int distance = 0;
     bool operator==(const Match& o) const {
-        return frame == o.frame && kind == o.kind && query == o.query && x0 == o.x0 &&
-               y0 == o.y0 && x1 == o.x1 && y1 == o.y1 && distance == o.distance;
+        return frame == o.frame && kind == o.kind && query == o.query && x0 == o.x0 && y0 == o.y0 &&
+               x1 == o.x1 && y1 == o.y1 && distance == o.distance;
     }
 };
 

@@ -43,8 +43,8 @@ void ParamTable::push(Entry e) {
     entries_.push_back(std::move(e));
 }
 
-void ParamTable::add(const std::string& name, int* field, double min, double max,
-                     std::string unit, std::string help) {
+void ParamTable::add(const std::string& name, int* field, double min, double max, std::string unit,
+                     std::string help) {
     push({name, field, min, max, {}, std::move(unit), std::move(help), {}});
 }
 
@@ -168,7 +168,9 @@ std::string ParamTable::value_text(const Entry& e) const {
         e.field);
 }
 
-bool ParamTable::is_numeric(const Entry& e) { return !std::holds_alternative<std::string*>(e.field); }
+bool ParamTable::is_numeric(const Entry& e) {
+    return !std::holds_alternative<std::string*>(e.field);
+}
 
 std::string ParamTable::describe() const {
     std::ostringstream os;

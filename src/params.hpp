@@ -13,14 +13,13 @@ namespace binofeat {
 
 // Raised for any bad parameter; the message is one line and names the parameter.
 class ParamError : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
 class ParamTable {
-public:
-    using Field =
-        std::variant<int*, std::int64_t*, double*, bool*, std::string*>;
+  public:
+    using Field = std::variant<int*, std::int64_t*, double*, bool*, std::string*>;
 
     struct Entry {
         std::string name;
@@ -35,8 +34,8 @@ public:
 
     void add(const std::string& name, int* field, double min, double max, std::string unit,
              std::string help);
-    void add(const std::string& name, std::int64_t* field, double min, double max,
-             std::string unit, std::string help);
+    void add(const std::string& name, std::int64_t* field, double min, double max, std::string unit,
+             std::string help);
     void add(const std::string& name, double* field, double min, double max, std::string unit,
              std::string help);
     void add(const std::string& name, bool* field, std::string help);
@@ -61,7 +60,7 @@ public:
     // {"name": value, ...} with the current values.
     std::string to_json(int indent) const;
 
-private:
+  private:
     const Entry* find(const std::string& key) const;
     void push(Entry e);
     std::vector<Entry> entries_;

@@ -50,8 +50,8 @@ FrameResult ReferenceChain::process(const ImageU8& left, const ImageU8* right, b
         check(*right, "right");
         ImageU8 rr = rectify(*right, 'R');
         r.right = extract_capped(rr, frame_, 'R');
-        r.stereo = match_all(r.left.features, r.right.features, MatchKind::Stereo, frame_,
-                             params_.match);
+        r.stereo =
+            match_all(r.left.features, r.right.features, MatchKind::Stereo, frame_, params_.match);
         if (keep_images) r.rect_right = std::move(rr);
     }
     if (prev_left_) {

@@ -17,12 +17,12 @@ namespace binofeat {
 struct FrameResult {
     int frame = 0;
     ImageU8 rect_left, rect_right;  // rectification stage output (kept when asked)
-    ImageFeatures left, right;       // after the record cap
+    ImageFeatures left, right;      // after the record cap
     std::vector<Match> stereo, trace;
 };
 
 class ReferenceChain {
-public:
+  public:
     // Monocular when `binocular` is false: only the left camera, trace matching between
     // consecutive images. Maps absent mean the identity.
     ReferenceChain(int width, int height, const AlgoParams& params, bool binocular,
@@ -36,7 +36,7 @@ public:
     ImageU8 rectify(const ImageU8& img, char camera) const;
     ImageFeatures extract_capped(const ImageU8& rectified, int frame, char camera) const;
 
-private:
+  private:
     int width_, height_;
     AlgoParams params_;
     bool binocular_;

@@ -32,9 +32,12 @@ void put16(std::vector<std::uint8_t>& b, std::uint32_t v) {
 void put32le(std::string& s, std::uint32_t v) {
     for (int i = 0; i < 4; ++i) s += static_cast<char>((v >> (8 * i)) & 0xFF);
 }
-std::uint32_t get16(const std::uint8_t* p) { return (std::uint32_t{p[0]} << 8) | p[1]; }
+std::uint32_t get16(const std::uint8_t* p) {
+    return (std::uint32_t{p[0]} << 8) | p[1];
+}
 std::uint32_t get32le(const unsigned char* p) {
-    return p[0] | (std::uint32_t{p[1]} << 8) | (std::uint32_t{p[2]} << 16) | (std::uint32_t{p[3]} << 24);
+    return p[0] | (std::uint32_t{p[1]} << 8) | (std::uint32_t{p[2]} << 16) |
+           (std::uint32_t{p[3]} << 24);
 }
 }  // namespace
 
@@ -137,7 +140,8 @@ bool read_pcap(const std::string& path, std::vector<PcapRecord>& out) {
         const std::uint32_t len = get32le(p + pos + 8);
         pos += 16;
         if (pos + len > s.size()) return false;
-        out.push_back({(sec * 1000000000u + ns) * 1000u, std::vector<std::uint8_t>(p + pos, p + pos + len)});
+        out.push_back(
+            {(sec * 1000000000u + ns) * 1000u, std::vector<std::uint8_t>(p + pos, p + pos + len)});
         pos += len;
     }
     return pos == s.size();

@@ -300,7 +300,7 @@ struct TileKeyHash {
 // The texture tiles generated so far; beyond `budget` tiles the least recently used are dropped
 // (they are regenerated identically when needed again). Callers hold `mutex`.
 class TileCache {
-public:
+  public:
     std::mutex mutex;
 
     explicit TileCache(std::size_t budget) : budget_(budget) {}
@@ -337,7 +337,7 @@ public:
         for (std::size_t k = 0; k < old.size() && k < excess; ++k) tiles_.erase(old[k].second);
     }
 
-private:
+  private:
     struct Entry {
         TilePtr tile;
         std::uint64_t stamp = 0;
@@ -350,7 +350,7 @@ private:
 
 // Shapes of the cells the direct (tile-less) path has visited, per plane and render.
 class CellCache {
-public:
+  public:
     explicit CellCache(std::uint64_t salt) : salt_(salt) {}
 
     const std::vector<Shape>& get(std::int64_t i, std::int64_t j) {
@@ -365,7 +365,7 @@ public:
         if (cells_.size() > 100000) cells_.clear();
     }
 
-private:
+  private:
     struct KeyHash {
         std::size_t operator()(const std::pair<std::int64_t, std::int64_t>& k) const {
             return static_cast<std::size_t>(hash(0, k.first, k.second));

@@ -52,7 +52,7 @@ struct SceneFrame {
 // constructor), so rendering costs a few milliseconds per 640x480 frame. The cache is shared by
 // copies of a generator and guarded by a mutex: render() may be called from several threads.
 class SceneGenerator {
-public:
+  public:
     // Throws std::invalid_argument with a one-line message for impossible parameters, including
     // motion or zoom that would push the nearest plane above 128 px of disparity or move the
     // camera past it within the sequence.
@@ -69,7 +69,7 @@ public:
     // (p.frames is ignored); 0 if not even frame 0 is possible.
     static int max_frames(const SceneParams& p);
 
-private:
+  private:
     struct Impl;
     SceneParams params_;
     std::shared_ptr<Impl> impl_;

@@ -23,7 +23,9 @@ namespace {
 
 const std::string kData = BINOFEAT_DATA;
 
-ImageU8 left01() { return load_grey(kData + "/left01.jpg"); }
+ImageU8 left01() {
+    return load_grey(kData + "/left01.jpg");
+}
 
 cv::Mat as_mat(const ImageU8& img) {
     return cv::Mat(img.height, img.width, CV_8U, const_cast<std::uint8_t*>(img.data.data()));
@@ -31,7 +33,9 @@ cv::Mat as_mat(const ImageU8& img) {
 
 // Weight of pixel offset (dx, dy) in a filter, straight from SPEC.md's box definitions.
 int weight(const HessianGeometry& g, int which, int dx, int dy) {
-    auto in = [](const Box& b, int x, int y) { return x >= b.x0 && x < b.x1 && y >= b.y0 && y < b.y1; };
+    auto in = [](const Box& b, int x, int y) {
+        return x >= b.x0 && x < b.x1 && y >= b.y0 && y < b.y1;
+    };
     const int L = g.side, l = g.lobe, c = (L - 1) / 2;
     if (which == 0 || which == 1) {  // Dxx, Dyy (Dyy: exchange x and y)
         const int u = which == 0 ? dx : dy, v = which == 0 ? dy : dx;
@@ -86,7 +90,8 @@ TEST(Hessian, BoxResponsesEqualDirectSums) {
             std::int64_t direct[3] = {0, 0, 0};
             for (int dy = -c; dy <= c; ++dy) {
                 for (int dx = -c; dx <= c; ++dx) {
-                    for (int k = 0; k < 3; ++k) direct[k] += weight(g, k, dx, dy) * img.at(x + dx, y + dy);
+                    for (int k = 0; k < 3; ++k)
+                        direct[k] += weight(g, k, dx, dy) * img.at(x + dx, y + dy);
                 }
             }
             const RawResponse r = raw_response(I, x, y, g, integral_mask(28));
@@ -129,7 +134,9 @@ TEST_P(KeyPointRule, KeyPointsAreExactlyTheThresholdedLocalMaxima) {
     const FixedConstants k = fixed_constants(p);
     const int W = img.width, H = img.height, m = (kMaxFilterSide - 1) / 2;
     std::vector<double> det(static_cast<std::size_t>(kScales) * W * H, 0.0);
-    auto at = [&](int s, int x, int y) -> double& { return det[(static_cast<std::size_t>(s) * H + y) * W + x]; };
+    auto at = [&](int s, int x, int y) -> double& {
+        return det[(static_cast<std::size_t>(s) * H + y) * W + x];
+    };
     for (int s = 0; s < kScales; ++s) {
         const HessianGeometry g = hessian_geometry(s);
         for (int y = m; y < H - m; ++y) {
@@ -141,7 +148,8 @@ TEST_P(KeyPointRule, KeyPointsAreExactlyTheThresholdedLocalMaxima) {
             }
         }
     }
-    const double thr = p.datapath == Datapath::Fixed ? static_cast<double>(k.threshold_q) : p.threshold;
+    const double thr =
+        p.datapath == Datapath::Fixed ? static_cast<double>(k.threshold_q) : p.threshold;
     std::set<std::pair<int, int>> expected;
     for (int y = kBorder; y < H - kBorder; ++y) {
         for (int x = kBorder; x < W - kBorder; ++x) {
@@ -171,7 +179,8 @@ TEST_P(KeyPointRule, KeyPointsAreExactlyTheThresholdedLocalMaxima) {
     EXPECT_EQ(expected, got);
 }
 
-INSTANTIATE_TEST_SUITE_P(Datapaths, KeyPointRule, ::testing::Values(Datapath::Fixed, Datapath::Float));
+INSTANTIATE_TEST_SUITE_P(Datapaths, KeyPointRule,
+                         ::testing::Values(Datapath::Fixed, Datapath::Float));
 
 TEST(Extractor, NarrowIntegralWordWrapsWithoutChangingResults) {
     const ImageU8 img = left01();
@@ -240,8 +249,10 @@ TEST(Match, DistancesAndIndicesEqualBfMatcher) {
         cv::Mat m(static_cast<int>(fs.size()), 16, CV_8U);
         for (int i = 0; i < m.rows; ++i) {
             for (int j = 0; j < 8; ++j) {
-                m.at<std::uint8_t>(i, j) = static_cast<std::uint8_t>(fs[i].descriptor.hi >> (56 - 8 * j));
-                m.at<std::uint8_t>(i, 8 + j) = static_cast<std::uint8_t>(fs[i].descriptor.lo >> (56 - 8 * j));
+                m.at<std::uint8_t>(i, j) =
+                    static_cast<std::uint8_t>(fs[i].descriptor.hi >> (56 - 8 * j));
+                m.at<std::uint8_t>(i, 8 + j) =
+                    static_cast<std::uint8_t>(fs[i].descriptor.lo >> (56 - 8 * j));
             }
         }
         return m;

@@ -29,7 +29,9 @@ std::string frames_of(const std::string& dir) {
 
 void run(const std::string& dir, const std::string& args) {
     std::system(("rm -rf " + dir).c_str());
-    ASSERT_EQ(0, std::system((kSim + " --quiet --out " + dir + " " + args + " >/dev/null 2>&1").c_str())) << args;
+    ASSERT_EQ(
+        0, std::system((kSim + " --quiet --out " + dir + " " + args + " >/dev/null 2>&1").c_str()))
+        << args;
 }
 
 void expect_same(const std::string& name, const std::string& args) {
@@ -42,11 +44,14 @@ void expect_same(const std::string& name, const std::string& args) {
     EXPECT_EQ(slurp(name + "_line/matches.csv"), slurp(name + "_beat/matches.csv"));
 }
 
-const std::string kSmall = "--frames 4 --set soc.width=160 --set soc.height=120 --set camera.pclk_mhz=120 ";
+const std::string kSmall =
+    "--frames 4 --set soc.width=160 --set soc.height=120 --set camera.pclk_mhz=120 ";
 
 }  // namespace
 
-TEST(CheckMode, ExtractorBound) { expect_same("cm_fe", kSmall); }
+TEST(CheckMode, ExtractorBound) {
+    expect_same("cm_fe", kSmall);
+}
 
 TEST(CheckMode, MatcherBoundWithOneCore) {
     expect_same("cm_me", kSmall + "--set me.cores=1 --set algo.threshold=20");
@@ -55,8 +60,9 @@ TEST(CheckMode, MatcherBoundWithOneCore) {
 TEST(CheckMode, StarvedDdrWithRectification) {
     // 640x480 with a real rectification map: the DDR, shared by both captures and the
     // rectifier, sets the pace.
-    expect_same("cm_ddr", "--frames 4 --set camera.pclk_mhz=24 --set ddr.bytes_per_cycle=0.6 "
-                          "--set rect.calib=" BINOFEAT_SOURCE_DIR "/configs/opencv_stereo_calib.yml");
+    expect_same("cm_ddr",
+                "--frames 4 --set camera.pclk_mhz=24 --set ddr.bytes_per_cycle=0.6 "
+                "--set rect.calib=" BINOFEAT_SOURCE_DIR "/configs/opencv_stereo_calib.yml");
 }
 
 TEST(CheckMode, MonocularCameraBound) {
@@ -68,7 +74,8 @@ TEST(Vcd, TracingChangesNoFigure) {
     run("vcd_on", kSmall + "--vcd");
     EXPECT_EQ(frames_of("vcd_off"), frames_of("vcd_on"));
     const std::string vcd = slurp("vcd_on/trace.vcd");
-    for (const char* sig : {"fsm_state", "line_buffer_rows", "section0_records", "busy", "irq", "tx", "vsync"}) {
+    for (const char* sig :
+         {"fsm_state", "line_buffer_rows", "section0_records", "busy", "irq", "tx", "vsync"}) {
         EXPECT_NE(std::string::npos, vcd.find(std::string(" ") + sig + " $end")) << sig;
     }
     if (std::system("command -v vcd2fst >/dev/null 2>&1") == 0) {
@@ -82,5 +89,6 @@ TEST(Vcd, WindowAndBlockFilter) {
     EXPECT_NE(std::string::npos, vcd.find("fsm_state"));
     EXPECT_EQ(std::string::npos, vcd.find("vsync")) << "camera filtered out";
     EXPECT_EQ(std::string::npos, vcd.find("\n#2000000001")) << "nothing after the window";
-    EXPECT_NE(std::string::npos, vcd.find("#1000000000\n")) << "starts at cycle 100000 (10 ns cycles, ps)";
+    EXPECT_NE(std::string::npos, vcd.find("#1000000000\n"))
+        << "starts at cycle 100000 (10 ns cycles, ps)";
 }

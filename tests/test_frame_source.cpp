@@ -49,7 +49,7 @@ std::vector<ImageU8> decode_all(const std::string& path, int limit = 1 << 30) {
 
 // A small grey MJPEG video of `frames` distinct 64x48 frames in the test's temporary directory.
 class TinyVideo {
-public:
+  public:
     TinyVideo(const std::string& name, int frames, int seed)
         : path_(testing::TempDir() + "binofeat_" + std::to_string(getpid()) + "_" + name) {
         cv::VideoWriter w(path_, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(64, 48),
@@ -68,7 +68,7 @@ public:
     ~TinyVideo() { std::remove(path_.c_str()); }
     const std::string& path() const { return path_; }
 
-private:
+  private:
     std::string path_;
 };
 

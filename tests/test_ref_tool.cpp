@@ -42,7 +42,8 @@ bool exists(const std::string& path) {
 TEST(RefTool, WritesTheThreeFilesForAStereoPair) {
     std::system("rm -rf ref_pair");
     ASSERT_EQ(0, run("--left " + kData + "/left01.jpg --right " + kData +
-                     "/right01.jpg --calib " BINOFEAT_SOURCE_DIR "/configs/opencv_stereo_calib.yml --out ref_pair"));
+                     "/right01.jpg --calib " BINOFEAT_SOURCE_DIR
+                     "/configs/opencv_stereo_calib.yml --out ref_pair"));
     const auto f = lines("ref_pair/features.csv");
     ASSERT_FALSE(f.empty());
     EXPECT_EQ("frame,camera,x,y,scale,response,descriptor", f[0]);

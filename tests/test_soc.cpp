@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cstdlib>
-#include <set>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 
 namespace {
@@ -32,7 +32,8 @@ double number(const std::string& json, const std::string& key) {
 
 double fps(const std::string& dir, const std::string& sets) {
     std::system(("rm -rf " + dir).c_str());
-    const int rc = std::system((kSim + " --quiet --frames 6 --out " + dir + " " + sets + " >/dev/null 2>&1").c_str());
+    const int rc = std::system(
+        (kSim + " --quiet --frames 6 --out " + dir + " " + sets + " >/dev/null 2>&1").c_str());
     EXPECT_EQ(0, rc) << sets;
     return number(slurp(dir + "/stats.json"), "fps");
 }
@@ -40,13 +41,19 @@ double fps(const std::string& dir, const std::string& sets) {
 }  // namespace
 
 TEST(Soc, FeaturesAndMatchesEqualTheReference) {
-    const std::string left = kData + "/left01.jpg " + kData + "/left02.jpg " + kData + "/left03.jpg";
-    const std::string right = kData + "/right01.jpg " + kData + "/right02.jpg " + kData + "/right03.jpg";
+    const std::string left =
+        kData + "/left01.jpg " + kData + "/left02.jpg " + kData + "/left03.jpg";
+    const std::string right =
+        kData + "/right01.jpg " + kData + "/right02.jpg " + kData + "/right03.jpg";
     std::system("rm -rf soc_eq sim_eq ref_eq");
     // A camera slow enough that no frame is dropped: processed frame k is input pair k.
     ASSERT_EQ(0, std::system((kSim + " --quiet --frames 3 --set camera.fps=60 --left " + left +
-                              " --right " + right + " --out sim_eq >/dev/null 2>&1").c_str()));
-    ASSERT_EQ(0, std::system((kRef + " --left " + left + " --right " + right + " --out ref_eq >/dev/null").c_str()));
+                              " --right " + right + " --out sim_eq >/dev/null 2>&1")
+                                 .c_str()));
+    ASSERT_EQ(
+        0,
+        std::system(
+            (kRef + " --left " + left + " --right " + right + " --out ref_eq >/dev/null").c_str()));
     const std::string sf = slurp("sim_eq/features.csv"), rf = slurp("ref_eq/features.csv");
     EXPECT_GT(std::count(rf.begin(), rf.end(), '\n'), 1000);
     EXPECT_EQ(rf, sf);
@@ -70,7 +77,8 @@ TEST(Soc, FiguresMoveAsTheHardwareWould) {
     const double full = fps("soc_full", "");
     const double base = fps("soc_base", small);
     EXPECT_NEAR(4.0, base / full, 0.02) << "a quarter of the pixels, extractor-bound";
-    EXPECT_NEAR(0.5, fps("soc_half", small + "--set soc.pl_clock_mhz=50") / base, 0.005) << "half clock";
+    EXPECT_NEAR(0.5, fps("soc_half", small + "--set soc.pl_clock_mhz=50") / base, 0.005)
+        << "half clock";
     EXPECT_NEAR(60.0, fps("soc_cam60", small + "--set camera.fps=60"), 0.1) << "camera-bound";
     // A starved DDR: the capture FIFOs hold a frame so that capture survives, and the
     // rectifier's reads set the pace.
@@ -83,13 +91,17 @@ TEST(Soc, FiguresMoveAsTheHardwareWould) {
 }
 
 TEST(Soc, BadConfigurationFailsWithOneLine) {
-    const char* cases[] = {"--set me.cores=0", "--set nope.key=1", "--set soc.width=40",
+    const char* cases[] = {"--set me.cores=0",
+                           "--set nope.key=1",
+                           "--set soc.width=40",
                            "--set rect.line_buffer_lines=1 --set rect.calib=" BINOFEAT_SOURCE_DIR
                            "/configs/opencv_stereo_calib.yml",
-                           "--left /nonexistent.png --right /nonexistent.png", "--frames 0"};
+                           "--left /nonexistent.png --right /nonexistent.png",
+                           "--frames 0"};
     for (const char* c : cases) {
         std::system("rm -rf soc_bad");
-        const int rc = std::system((kSim + " --quiet --out soc_bad " + c + " >/dev/null 2>soc_bad.txt").c_str());
+        const int rc = std::system(
+            (kSim + " --quiet --out soc_bad " + c + " >/dev/null 2>soc_bad.txt").c_str());
         EXPECT_NE(0, rc) << c;
         const std::string err = slurp("soc_bad.txt");
         EXPECT_NE(std::string::npos, err.find("binofeat-sim: error: ")) << c << ": " << err;
@@ -103,8 +115,9 @@ TEST(Soc, BadConfigurationFailsWithOneLine) {
 TEST(Soc, OneMatchCoreMakesTheMatcherTheBottleneck) {
     const double f = fps("soc_me1", "--frames 6 --set me.cores=1 --set algo.threshold=5");
     const std::string js = slurp("soc_me1/stats.json");
-    const std::regex frame_re("\\{\"frame\": (\\d+),[^\\n]*\"features_L\": (\\d+), \"features_R\": (\\d+)[^\\n]*"
-                              "\"match\": \\{\"start\": (\\d+), \"end\": (\\d+)\\}");
+    const std::regex frame_re(
+        "\\{\"frame\": (\\d+),[^\\n]*\"features_L\": (\\d+), \"features_R\": (\\d+)[^\\n]*"
+        "\"match\": \\{\"start\": (\\d+), \"end\": (\\d+)\\}");
     std::vector<std::array<double, 5>> frames;
     for (std::sregex_iterator it(js.begin(), js.end(), frame_re), end; it != end; ++it) {
         frames.push_back({std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3]),
@@ -129,13 +142,16 @@ TEST(Soc, OneMatchCoreMakesTheMatcherTheBottleneck) {
 
 TEST(Soc, EthernetPcapDecodesAsOneUdpStreamCarryingEveryMatch) {
     std::system("rm -rf soc_pcap");
-    ASSERT_EQ(0, std::system((kSim + " --quiet --frames 4 --out soc_pcap >/dev/null 2>&1").c_str()));
+    ASSERT_EQ(0,
+              std::system((kSim + " --quiet --frames 4 --out soc_pcap >/dev/null 2>&1").c_str()));
     const std::string csv = slurp("soc_pcap/matches.csv");
     const long matches = std::count(csv.begin(), csv.end(), '\n') - 1;
     ASSERT_GT(matches, 100);
-    if (std::system("command -v tshark >/dev/null 2>&1") != 0) GTEST_SKIP() << "tshark not installed";
-    ASSERT_EQ(0, std::system("tshark -r soc_pcap/ethernet.pcap -T fields -e udp.srcport -e udp.dstport "
-                             "-e data.len > soc_pcap/fields.txt 2>/dev/null"));
+    if (std::system("command -v tshark >/dev/null 2>&1") != 0)
+        GTEST_SKIP() << "tshark not installed";
+    ASSERT_EQ(
+        0, std::system("tshark -r soc_pcap/ethernet.pcap -T fields -e udp.srcport -e udp.dstport "
+                       "-e data.len > soc_pcap/fields.txt 2>/dev/null"));
     std::istringstream in(slurp("soc_pcap/fields.txt"));
     long results = 0, packets = 0;
     std::set<std::string> streams;

@@ -51,8 +51,8 @@ std::string summary_json(const ParamTable& table, const std::vector<FrameResult>
 }
 
 void write_pgm(const OutputDir& out, const std::string& name, const ImageU8& img) {
-    std::string s = "P5\n" + std::to_string(img.width) + " " + std::to_string(img.height) +
-                    "\n255\n";
+    std::string s =
+        "P5\n" + std::to_string(img.width) + " " + std::to_string(img.height) + "\n255\n";
     s.append(reinterpret_cast<const char*>(img.data.data()), img.data.size());
     out.write(name, s);
 }
@@ -99,7 +99,8 @@ int main(int argc, char** argv) {
                 const std::string path = args.value(opt);
                 const auto slash = path.rfind('/');
                 OutputDir dir(slash == std::string::npos ? "." : path.substr(0, slash));
-                dir.write(slash == std::string::npos ? path : path.substr(slash + 1), pattern_csv());
+                dir.write(slash == std::string::npos ? path : path.substr(slash + 1),
+                          pattern_csv());
                 return 0;
             } else if (opt == "--help" || opt == "-h") {
                 std::cout << kUsage;
@@ -154,15 +155,15 @@ int main(int argc, char** argv) {
         std::vector<ImageFeatures> feats;
         std::vector<Match> matches;
         for (std::size_t i = 0; i < left_imgs.size(); ++i) {
-            FrameResult r =
-                chain.process(left_imgs[i], binocular ? &right_imgs[i] : nullptr, dump);
+            FrameResult r = chain.process(left_imgs[i], binocular ? &right_imgs[i] : nullptr, dump);
             feats.push_back(r.left);
             if (binocular) feats.push_back(r.right);
             matches.insert(matches.end(), r.stereo.begin(), r.stereo.end());
             matches.insert(matches.end(), r.trace.begin(), r.trace.end());
             if (dump) {
                 write_pgm(out, "rectified_" + std::to_string(i) + "_L.pgm", r.rect_left);
-                if (binocular) write_pgm(out, "rectified_" + std::to_string(i) + "_R.pgm", r.rect_right);
+                if (binocular)
+                    write_pgm(out, "rectified_" + std::to_string(i) + "_R.pgm", r.rect_right);
                 r.rect_left = {};
                 r.rect_right = {};
             }

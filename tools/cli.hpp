@@ -9,14 +9,14 @@ namespace binofeat::cli {
 // Argument cursor: options take the next argument, list options take every argument up to the
 // next one that starts with "--".
 class Args {
-public:
+  public:
     Args(int argc, char** argv) : args_(argv + 1, argv + argc) {}
     bool done() const { return pos_ >= args_.size(); }
     std::string next_option() { return args_[pos_++]; }
     std::string value(const std::string& option);
     std::vector<std::string> values(const std::string& option);
 
-private:
+  private:
     std::vector<std::string> args_;
     std::size_t pos_ = 0;
 };

@@ -37,7 +37,7 @@ def main():
                 signals.setdefault(block, []).append((full, width))
             elif t[0] == "$enddefinitions":
                 break
-    out = ["[*] BinoFeat SoC: signals grouped by block", '[dumpfile] "trace.vcd"', "[timestart] 0"]
+    out = ["[*] BinoFeat SoC: signals grouped by block", '[dumpfile] "trace.vcd"', "[timestart] 0", "[size] 1600 1000", "[sst_width] 220", "[signals_width] 320"]
     for block in ORDER + sorted(set(signals) - set(ORDER)):
         if block not in signals:
             continue

@@ -8,7 +8,7 @@
 namespace binofeat::model {
 
 class Clock {
-public:
+  public:
     explicit Clock(double mhz = 100.0)
         : mhz_(mhz), period_(sc_core::sc_time(1e6 / mhz, sc_core::SC_PS)) {}
     double mhz() const { return mhz_; }
@@ -28,7 +28,7 @@ public:
     // Converts a time in another domain to this domain's cycles (rounded up to an edge).
     std::uint64_t cycles_of(const sc_core::sc_time& t) const { return edge_at_or_after(t); }
 
-private:
+  private:
     double mhz_;
     sc_core::sc_time period_;
 };

@@ -22,17 +22,19 @@ struct Register {
 };
 
 class RegisterFile {
-public:
+  public:
     explicit RegisterFile(std::vector<Register> regs);
     std::uint32_t read(const std::string& name) const;
     void set(const std::string& name, std::uint32_t v);  // the block's own update (e.g. status)
     // Called after a bus write with (name, value).
-    void on_write(std::function<void(const std::string&, std::uint32_t)> f) { on_write_ = std::move(f); }
+    void on_write(std::function<void(const std::string&, std::uint32_t)> f) {
+        on_write_ = std::move(f);
+    }
     // Serves one 32-bit AXI-Lite access; sets the response status.
     void access(tlm::tlm_generic_payload& p);
     const std::vector<Register>& table() const { return regs_; }
 
-private:
+  private:
     std::vector<Register> regs_;
     std::vector<std::uint32_t> values_;
     std::function<void(const std::string&, std::uint32_t)> on_write_;

@@ -7,7 +7,8 @@
 namespace binofeat::model {
 
 Stats::Frame& Stats::frame(int f) {
-    if (static_cast<std::size_t>(f) >= frames_.size()) frames_.resize(static_cast<std::size_t>(f) + 1);
+    if (static_cast<std::size_t>(f) >= frames_.size())
+        frames_.resize(static_cast<std::size_t>(f) + 1);
     return frames_[static_cast<std::size_t>(f)];
 }
 
@@ -18,7 +19,9 @@ void Stats::stage(const std::string& name, int f, const sc_core::sc_time& start,
     s.end_ps = std::max<std::uint64_t>(s.end_ps, end.value());
 }
 
-void Stats::busy(const std::string& name, const sc_core::sc_time& d) { busy_ps_[name] += d.value(); }
+void Stats::busy(const std::string& name, const sc_core::sc_time& d) {
+    busy_ps_[name] += d.value();
+}
 
 void Stats::level(const std::string& name, std::uint64_t capacity, std::uint64_t lvl,
                   const sc_core::sc_time& t) {
@@ -51,7 +54,9 @@ void Stats::frame_done(int f, const sc_core::sc_time& last_byte) {
     fr.done_ps = last_byte.value();
 }
 
-void Stats::frame_value(int f, const std::string& name, std::uint64_t v) { frame(f).values[name] = v; }
+void Stats::frame_value(int f, const std::string& name, std::uint64_t v) {
+    frame(f).values[name] = v;
+}
 
 void Stats::ddr_bytes(const sc_core::sc_time& t, std::uint64_t bytes) {
     const std::size_t bin = static_cast<std::size_t>(cycles(t) / kDdrBinCycles);
@@ -102,24 +107,28 @@ std::string Stats::json(double pl_mhz, const sc_core::sc_time& end, int indent) 
     os << std::setprecision(12);
     os << pad << "\"fps\": " << s.fps << ",\n";
     os << pad << "\"frame_period_cycles\": " << s.frame_period_cycles << ",\n";
-    os << pad << "\"latency_cycles\": {\"min\": " << s.latency_min << ", \"mean\": " << s.latency_mean
-       << ", \"max\": " << s.latency_max << "},\n";
+    os << pad << "\"latency_cycles\": {\"min\": " << s.latency_min
+       << ", \"mean\": " << s.latency_mean << ", \"max\": " << s.latency_max << "},\n";
     os << pad << "\"simulated_cycles\": " << end_cycles << ",\n";
     os << pad << "\"stages\": {";
     bool first = true;
     for (const auto& [name, ps] : busy_ps_) {
-        os << (first ? "" : ",") << "\n" << pad << "  \"" << name << "\": {\"busy_cycles\": " << ps / pl_ps_
-           << ", \"utilisation\": " << (end_cycles ? static_cast<double>(ps / pl_ps_) / end_cycles : 0) << "}";
+        os << (first ? "" : ",") << "\n"
+           << pad << "  \"" << name << "\": {\"busy_cycles\": " << ps / pl_ps_
+           << ", \"utilisation\": "
+           << (end_cycles ? static_cast<double>(ps / pl_ps_) / end_cycles : 0) << "}";
         first = false;
     }
     os << "\n" << pad << "},\n" << pad << "\"buffers\": {";
     first = true;
     for (const auto& [name, b] : buffers_) {
         long double weighted = b.weighted;
-        if (end.value() > b.last_ps) weighted += static_cast<long double>(b.last) * (end.value() - b.last_ps);
+        if (end.value() > b.last_ps)
+            weighted += static_cast<long double>(b.last) * (end.value() - b.last_ps);
         const double mean = end.value() ? static_cast<double>(weighted / end.value()) : 0;
-        os << (first ? "" : ",") << "\n" << pad << "  \"" << name << "\": {\"capacity\": " << b.capacity
-           << ", \"max\": " << b.max << ", \"mean\": " << mean << "}";
+        os << (first ? "" : ",") << "\n"
+           << pad << "  \"" << name << "\": {\"capacity\": " << b.capacity << ", \"max\": " << b.max
+           << ", \"mean\": " << mean << "}";
         first = false;
     }
     os << "\n" << pad << "},\n" << pad << "\"counters\": {";
@@ -131,7 +140,8 @@ std::string Stats::json(double pl_mhz, const sc_core::sc_time& end, int indent) 
     os << "\n" << pad << "},\n" << pad << "\"frames\": [";
     for (std::size_t i = 0; i < frames_.size(); ++i) {
         const Frame& f = frames_[i];
-        os << (i ? "," : "") << "\n" << pad << "  {\"frame\": " << i << ", \"camera_frame\": " << f.camera_frame
+        os << (i ? "," : "") << "\n"
+           << pad << "  {\"frame\": " << i << ", \"camera_frame\": " << f.camera_frame
            << ", \"first_pixel_cycle\": " << (f.first_pixel_ps + pl_ps_ - 1) / pl_ps_
            << ", \"done_cycle\": " << (f.done ? (f.done_ps + pl_ps_ - 1) / pl_ps_ : 0)
            << ", \"latency_cycles\": "
@@ -140,14 +150,16 @@ std::string Stats::json(double pl_mhz, const sc_core::sc_time& end, int indent) 
         os << ", \"stages\": {";
         bool fs = true;
         for (const auto& [name, sp] : f.stages) {
-            os << (fs ? "" : ", ") << "\"" << name << "\": {\"start\": " << (sp.start_ps + pl_ps_ - 1) / pl_ps_
+            os << (fs ? "" : ", ") << "\"" << name
+               << "\": {\"start\": " << (sp.start_ps + pl_ps_ - 1) / pl_ps_
                << ", \"end\": " << (sp.end_ps + pl_ps_ - 1) / pl_ps_ << "}";
             fs = false;
         }
         os << "}}";
     }
-    os << "\n" << pad << "],\n" << pad << "\"ddr_timeline\": {\"bin_cycles\": " << kDdrBinCycles
-       << ", \"bytes\": [";
+    os << "\n"
+       << pad << "],\n"
+       << pad << "\"ddr_timeline\": {\"bin_cycles\": " << kDdrBinCycles << ", \"bytes\": [";
     for (std::size_t i = 0; i < ddr_bins_.size(); ++i) os << (i ? "," : "") << ddr_bins_[i];
     os << "]}";
     return os.str();

@@ -11,7 +11,7 @@
 namespace binofeat::model {
 
 class Stats {
-public:
+  public:
     explicit Stats(sc_core::sc_time pl_period = sc_core::sc_time(10, sc_core::SC_NS))
         : pl_ps_(pl_period.value()) {}
 
@@ -43,11 +43,13 @@ public:
 
     // The "stats" object of stats.json, without the configuration and simulator-speed parts.
     std::string json(double pl_mhz, const sc_core::sc_time& end, int indent) const;
-    std::uint64_t cycles(const sc_core::sc_time& t) const { return (t.value() + pl_ps_ - 1) / pl_ps_; }
+    std::uint64_t cycles(const sc_core::sc_time& t) const {
+        return (t.value() + pl_ps_ - 1) / pl_ps_;
+    }
 
     static constexpr std::uint64_t kDdrBinCycles = 10000;
 
-private:
+  private:
     struct Span {
         std::uint64_t start_ps = ~std::uint64_t{0}, end_ps = 0;
     };

@@ -10,15 +10,15 @@
 namespace binofeat::model {
 
 struct StreamExt : tlm::tlm_extension<StreamExt> {
-    int frame = 0;          // processed-frame (or camera-frame) index
-    int camera = 0;         // 0 left, 1 right
-    int line = 0;           // row of the first beat
-    int first_beat = 0;     // column of the first beat
-    bool sof = false;       // first beat is the first pixel of a frame
-    bool eol = false;       // last beat is the last pixel of its line
-    bool eof = false;       // last beat is the last pixel of the frame
+    int frame = 0;                 // processed-frame (or camera-frame) index
+    int camera = 0;                // 0 left, 1 right
+    int line = 0;                  // row of the first beat
+    int first_beat = 0;            // column of the first beat
+    bool sof = false;              // first beat is the first pixel of a frame
+    bool eol = false;              // last beat is the last pixel of its line
+    bool eof = false;              // last beat is the last pixel of the frame
     sc_core::sc_time beat_period;  // beats are valid back to back, one per period, from now
-    bool wanted = true;     // target's reply on the SOF beat: false if it drops the frame
+    bool wanted = true;            // target's reply on the SOF beat: false if it drops the frame
 
     tlm_extension_base* clone() const override { return new StreamExt(*this); }
     void copy_from(const tlm_extension_base& other) override {

@@ -62,7 +62,8 @@ std::size_t Tracer::write(const std::string& path) const {
     out << "$date simulated $end\n$version binofeat-sim $end\n$timescale 1ps $end\n";
     // Scopes: block names split at '.'.
     std::map<std::string, std::vector<int>> by_block;
-    for (std::size_t i = 0; i < signals_.size(); ++i) by_block[signals_[i].block].push_back(static_cast<int>(i));
+    for (std::size_t i = 0; i < signals_.size(); ++i)
+        by_block[signals_[i].block].push_back(static_cast<int>(i));
     out << "$scope module soc $end\n";
     for (const auto& [block, ids] : by_block) {
         int depth = 0;
@@ -103,7 +104,8 @@ std::size_t Tracer::write(const std::string& path) const {
     };
     // Values before the window are folded into the window's first time stamp.
     std::size_t i = 0;
-    for (; i < sorted.size() && sorted[i].time_ps < lo; ++i) current[sorted[i].id] = sorted[i].value;
+    for (; i < sorted.size() && sorted[i].time_ps < lo; ++i)
+        current[sorted[i].id] = sorted[i].value;
     out << '#' << lo << "\n$dumpvars\n";
     for (std::size_t id = 0; id < signals_.size(); ++id) {
         emit(static_cast<int>(id), current[id] == ~std::uint64_t{0} ? 0 : current[id]);

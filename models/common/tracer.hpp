@@ -15,20 +15,20 @@ namespace binofeat::model {
 class Tracer;
 
 class Probe {
-public:
+  public:
     Probe() = default;
     // Records `value` from time `t` on (default: now).
     void set(std::uint64_t value, const sc_core::sc_time& t = sc_core::sc_time_stamp());
     explicit operator bool() const { return tracer_ != nullptr; }
 
-private:
+  private:
     friend class Tracer;
     Tracer* tracer_ = nullptr;
     int id_ = -1;
 };
 
 class Tracer {
-public:
+  public:
     struct Window {
         sc_core::sc_time start = sc_core::SC_ZERO_TIME;
         sc_core::sc_time end = sc_core::sc_max_time();
@@ -40,7 +40,7 @@ public:
     // Writes the VCD to `path` (via a temporary file); returns the number of changes written.
     std::size_t write(const std::string& path) const;
 
-private:
+  private:
     friend class Probe;
     struct Signal {
         std::string block, name;
