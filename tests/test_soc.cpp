@@ -166,3 +166,19 @@ TEST(Soc, EthernetPcapDecodesAsOneUdpStreamCarryingEveryMatch) {
     EXPECT_EQ(1u, streams.size());
     EXPECT_EQ(matches, results);
 }
+
+TEST(Soc, VideoInputRunsMonocularAndASizeMismatchIsNamed) {
+    const std::string video = kData + "/vtest.avi";
+    std::system("rm -rf soc_video");
+    ASSERT_EQ(0, std::system((kSim + " --quiet --frames 3 --video " + video +
+                              " --set soc.width=768 --set soc.height=576 --out soc_video >/dev/null 2>&1")
+                                 .c_str()));
+    const std::string js = slurp("soc_video/stats.json");
+    EXPECT_NE(std::string::npos, js.find("\"soc.mode\": \"monocular\""));
+    EXPECT_GT(number(js, "fps"), 0);
+    std::system("rm -rf soc_video_bad");
+    EXPECT_NE(0, std::system((kSim + " --quiet --frames 3 --video " + video +
+                              " --out soc_video_bad >/dev/null 2>soc_video_bad.txt")
+                                 .c_str()));
+    EXPECT_NE(std::string::npos, slurp("soc_video_bad.txt").find("768x576"));
+}
