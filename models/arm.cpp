@@ -1,5 +1,6 @@
 #include "arm.hpp"
 
+#include "common/axi.hpp"
 #include "ddr.hpp"
 #include "results.hpp"
 
@@ -26,17 +27,8 @@ Arm::Arm(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, St
 
 std::uint32_t Arm::reg(tlm_utils::simple_initiator_socket<Arm>& s, std::uint32_t offset, bool write,
                        std::uint32_t value) {
-    tlm::tlm_generic_payload p;
-    p.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
-    p.set_address(offset);
-    p.set_data_ptr(reinterpret_cast<unsigned char*>(&value));
-    p.set_data_length(4);
-    p.set_streaming_width(4);
-    p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-    sc_core::sc_time d = sc_core::SC_ZERO_TIME;
-    s->b_transport(p, d);
-    sc_core::wait(d);
-    if (!p.is_response_ok()) SC_REPORT_ERROR(basename(), "register access failed");
+    sc_core::wait(transact(s, write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND, offset,
+                           reinterpret_cast<std::uint8_t*>(&value), 4));
     return value;
 }
 
@@ -58,21 +50,16 @@ void Arm::run() {
         const std::uint32_t addr = reg(arm2dma, 0x0C, false);
         frame_.set(frame);
         bytes.assign(count * 8u, 0);
-        for (unsigned off = 0; off < bytes.size(); off += burst) {
-            const unsigned len =
-                std::min<unsigned>(burst, static_cast<unsigned>(bytes.size()) - off);
-            tlm::tlm_generic_payload p;
-            p.set_command(tlm::TLM_READ_COMMAND);
-            p.set_address(AddressMap::kResultBase +
-                          (addr - AddressMap::kResultBase + off) % AddressMap::kResultBytes);
-            p.set_data_ptr(bytes.data() + off);
-            p.set_data_length(len);
-            p.set_streaming_width(len);
-            p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-            sc_core::sc_time d = sc_core::SC_ZERO_TIME;
-            arm2ddr->b_transport(p, d);
-            sc_core::wait(d);
-        }
+        // The frame's words, as outstanding burst reads; a frame may wrap the result ring.
+        const std::uint64_t first = addr - AddressMap::kResultBase;
+        const std::size_t head =
+            std::min<std::size_t>(bytes.size(), AddressMap::kResultBytes - first);
+        const sc_core::sc_time d1 =
+            burst_run(arm2ddr, tlm::TLM_READ_COMMAND, addr, bytes.data(), head, burst);
+        const sc_core::sc_time d2 =
+            burst_run(arm2ddr, tlm::TLM_READ_COMMAND, AddressMap::kResultBase, bytes.data() + head,
+                      bytes.size() - head, burst);
+        sc_core::wait(std::max(d1, d2));
         words.assign(count, 0);
         for (std::size_t i = 0; i < count; ++i) {
             for (int b = 0; b < 8; ++b)
@@ -88,15 +75,9 @@ void Arm::run() {
                             static_cast<std::uint64_t>(cfg_.arm.per_result_cycles) * n);
             std::vector<std::uint8_t> payload = make_payload(
                 static_cast<int>(frame), seq++, sent + n == words.size(), words.data() + sent, n);
-            tlm::tlm_generic_payload p;
-            p.set_command(tlm::TLM_WRITE_COMMAND);
-            p.set_address(frame);
-            p.set_data_ptr(payload.data());
-            p.set_data_length(static_cast<unsigned>(payload.size()));
-            p.set_streaming_width(p.get_data_length());
-            p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-            sc_core::sc_time d = sc_core::SC_ZERO_TIME;
-            arm2eth->b_transport(p, d);  // blocks while the MAC queue is full
+            // The MAC's queue may be full: the call returns when the packet is taken.
+            sc_core::wait(transact(arm2eth, tlm::TLM_WRITE_COMMAND, frame, payload.data(),
+                                   static_cast<unsigned>(payload.size())));
             sent += n;
         } while (sent < words.size());
         reg(arm2dma, 0x10, true, 1);

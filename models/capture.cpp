@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "common/axi.hpp"
 #include "common/stream.hpp"
 
 namespace binofeat::model {
@@ -110,24 +111,10 @@ void Capture::writer() {
         writing_.set(1);
         const std::uint64_t base =
             map_.bank(camera_, job.bank) + static_cast<std::uint64_t>(job.y) * cfg_.width;
-        // The line's bursts are issued back to back (AXI allows that many outstanding writes);
-        // the controller serialises them and the line is done at the last write response.
-        sc_core::sc_time last = sc_core::SC_ZERO_TIME;
-        for (unsigned off = 0; off < job.bytes.size(); off += burst) {
-            const unsigned len =
-                std::min<unsigned>(burst, static_cast<unsigned>(job.bytes.size()) - off);
-            tlm::tlm_generic_payload p;
-            p.set_command(tlm::TLM_WRITE_COMMAND);
-            p.set_address(base + off);
-            p.set_data_ptr(job.bytes.data() + off);
-            p.set_data_length(len);
-            p.set_streaming_width(len);
-            p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-            sc_core::sc_time d = sc_core::SC_ZERO_TIME;
-            cap2ddr->b_transport(p, d);
-            last = std::max(last, d);
-        }
-        sc_core::wait(last);
+        // The line's bursts are outstanding together (AXI allows several outstanding writes);
+        // the line is done at the last write response.
+        sc_core::wait(burst_run(cap2ddr, tlm::TLM_WRITE_COMMAND, base, job.bytes.data(),
+                                job.bytes.size(), burst));
         writing_.set(0);
         fifo_.pop_front();
         --lines_;

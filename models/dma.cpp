@@ -1,5 +1,6 @@
 #include "dma.hpp"
 
+#include "common/axi.hpp"
 #include "ddr.hpp"
 
 namespace binofeat::model {
@@ -54,16 +55,9 @@ void Dma::publish() {
 
 void Dma::burst(std::vector<std::uint8_t>& bytes) {
     if (bytes.empty()) return;
-    tlm::tlm_generic_payload p;
-    p.set_command(tlm::TLM_WRITE_COMMAND);
-    p.set_address(AddressMap::kResultBase + offset_ % AddressMap::kResultBytes);
-    p.set_data_ptr(bytes.data());
-    p.set_data_length(static_cast<unsigned>(bytes.size()));
-    p.set_streaming_width(p.get_data_length());
-    p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-    sc_core::sc_time d = sc_core::SC_ZERO_TIME;
-    dma2ddr->b_transport(p, d);
-    sc_core::wait(d);
+    sc_core::wait(transact(dma2ddr, tlm::TLM_WRITE_COMMAND,
+                           AddressMap::kResultBase + offset_ % AddressMap::kResultBytes,
+                           bytes.data(), static_cast<unsigned>(bytes.size())));
     offset_ += bytes.size();
     bytes.clear();
 }

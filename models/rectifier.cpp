@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "common/axi.hpp"
 #include "common/stream.hpp"
 #include "params.hpp"
 
@@ -81,24 +82,10 @@ void Rectifier::reader() {
                 const sc_core::sc_time begin = sc_core::sc_time_stamp();
                 const std::uint64_t base =
                     map_.bank(c, job->bank) + static_cast<std::uint64_t>(r) * cfg_.width;
-                // A row's bursts are issued back to back (outstanding reads); the row is in the
-                // buffer when the last one returns.
-                sc_core::sc_time last = sc_core::SC_ZERO_TIME;
-                for (unsigned off = 0; off < static_cast<unsigned>(cfg_.width); off += burst) {
-                    const unsigned len =
-                        std::min<unsigned>(burst, static_cast<unsigned>(cfg_.width) - off);
-                    tlm::tlm_generic_payload p;
-                    p.set_command(tlm::TLM_READ_COMMAND);
-                    p.set_address(base + off);
-                    p.set_data_ptr(job->source.row(r) + off);
-                    p.set_data_length(len);
-                    p.set_streaming_width(len);
-                    p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-                    sc_core::sc_time d = sc_core::SC_ZERO_TIME;
-                    rect2ddr->b_transport(p, d);
-                    last = std::max(last, d);
-                }
-                sc_core::wait(last);
+                // A row's bursts are outstanding together; the row is in the buffer when the
+                // last one returns.
+                sc_core::wait(burst_run(rect2ddr, tlm::TLM_READ_COMMAND, base, job->source.row(r),
+                                        static_cast<std::size_t>(cfg_.width), burst));
                 stats_.busy(name + ".read", sc_core::sc_time_stamp() - begin);
                 job->loaded = r + 1;
                 ++used_;
