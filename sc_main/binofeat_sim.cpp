@@ -67,6 +67,11 @@ int sc_main(int argc, char** argv) {
     try {
         ParamTable table;
         register_params(table, o.cfg);
+        // The cameras free-run faster than the SoC processes, so consecutive processed frames
+        // are several camera frames apart: a gentle motion keeps the sequence long and the
+        // trace matches plentiful.
+        o.scene.motion_x = 0.01;
+        o.scene.motion_z = 0.01;
         int seed = static_cast<int>(o.scene.seed);
         register_scene(table, o.scene, seed);
         cli::Args args(argc, argv);
