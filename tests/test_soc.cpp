@@ -62,6 +62,26 @@ TEST(Soc, FeaturesAndMatchesEqualTheReference) {
     EXPECT_EQ(rm, sm);
 }
 
+// With the shipped calibration: the rectification block's output is the reference remap, so
+// the features and matches still agree byte for byte.
+TEST(Soc, RectifiedFeaturesAndMatchesEqualTheReference) {
+    const std::string calib = BINOFEAT_SOURCE_DIR "/configs/opencv_stereo_calib.yml";
+    const std::string left = kData + "/left05.jpg " + kData + "/left06.jpg";
+    const std::string right = kData + "/right05.jpg " + kData + "/right06.jpg";
+    std::system("rm -rf sim_rect ref_rect");
+    ASSERT_EQ(0, std::system((kSim + " --quiet --frames 2 --set camera.fps=60 --set rect.calib=" +
+                              calib + " --left " + left + " --right " + right +
+                              " --out sim_rect >/dev/null 2>&1")
+                                 .c_str()));
+    ASSERT_EQ(0, std::system((kRef + " --calib " + calib + " --left " + left + " --right " + right +
+                              " --out ref_rect >/dev/null")
+                                 .c_str()));
+    EXPECT_EQ(slurp("ref_rect/features.csv"), slurp("sim_rect/features.csv"));
+    const std::string m = slurp("ref_rect/matches.csv");
+    EXPECT_GT(std::count(m.begin(), m.end(), '\n'), 50);
+    EXPECT_EQ(m, slurp("sim_rect/matches.csv"));
+}
+
 TEST(Soc, PaperPresetsGiveThePaperFigures) {
     const double bi = fps("soc_bi", "--config " BINOFEAT_SOURCE_DIR "/configs/paper.cfg");
     EXPECT_GE(bi, 162.0);
