@@ -26,6 +26,7 @@ Dma::Dma(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, Tx
         if (reg == "ACK" && (v & 1) && !done_.empty()) {
             done_.pop_front();
             publish();
+            retired_.notify(sc_core::SC_ZERO_TIME);
         }
     });
     busy_ = tracer.probe(basename(), "busy", 1);
@@ -94,8 +95,7 @@ void Dma::run() {
         const auto address = static_cast<std::uint32_t>(AddressMap::kResultBase +
                                                         frame_offset % AddressMap::kResultBytes);
         offset_ = (offset_ + burst_bytes - 1) / burst_bytes * burst_bytes;
-        while (done_.size() >= 4)
-            sc_core::wait(irq.value_changed_event());  // descriptor queue full
+        while (done_.size() >= kDescriptors) sc_core::wait(retired_);  // queue full: stall
         done_.push_back({static_cast<std::uint32_t>(w.frame), count, address});
         publish();
         busy_.set(0);

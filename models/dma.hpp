@@ -42,7 +42,9 @@ class Dma : public sc_core::sc_module {
     TxFifo& tx_;
     Stats& stats_;
     RegisterFile regfile_;
+    static constexpr std::size_t kDescriptors = 4;  // descriptor queue depth
     std::deque<Descriptor> done_;
+    sc_core::sc_event retired_;
     std::uint64_t offset_ = 0;  // next free byte of the result ring
     Probe busy_, irq_probe_, pending_;
 };

@@ -68,25 +68,22 @@ Stats::Summary Stats::summary(double pl_mhz) const {
     Summary s;
     // Throughput is measured where every frame passes at the bottleneck's pace without the
     // jitter of later stages: the start of each frame's left-image extraction (a stalled
-    // extractor, a slow camera or a slow matcher all show there). The steady-state period is
-    // the median of the spacings from frame 1 on, so the pipeline's fill (frame 0) and any
-    // transient while a bottleneck settles do not count.
+    // extractor, a slow camera or a slow matcher all show there).
     std::vector<std::uint64_t> starts;
     std::vector<double> lat;
+    // Every frame that entered the extractor counts, finished or not: a frame the extractor
+    // started while the run's last frames drained downstream was paced by the bottleneck too.
     for (const auto& f : frames_) {
-        if (!f.done) continue;
         const auto it = f.stages.find("extract_L");
         if (it != f.stages.end()) starts.push_back(it->second.start_ps);
-        lat.push_back(static_cast<double>(f.done_ps - f.first_pixel_ps) / pl_ps_);
+        if (f.done) lat.push_back(static_cast<double>(f.done_ps - f.first_pixel_ps) / pl_ps_);
     }
-    std::vector<double> gaps;
-    for (std::size_t i = starts.size() > 2 ? 2 : 1; i < starts.size(); ++i) {
-        gaps.push_back(static_cast<double>(starts[i] - starts[i - 1]) / pl_ps_);
-    }
-    if (!gaps.empty()) {
-        std::sort(gaps.begin(), gaps.end());
-        const std::size_t m = gaps.size() / 2;
-        s.frame_period_cycles = gaps.size() % 2 ? gaps[m] : (gaps[m - 1] + gaps[m]) / 2;
+    // The second half of the run: by then the pipeline has filled and a bottleneck anywhere
+    // downstream (matcher, DMA, processor, Ethernet) has pushed back to the extractor.
+    if (starts.size() >= 2) {
+        const std::size_t first = starts.size() >= 4 ? starts.size() / 2 : starts.size() - 2;
+        s.frame_period_cycles = static_cast<double>(starts.back() - starts[first]) / pl_ps_ /
+                                static_cast<double>(starts.size() - 1 - first);
         s.fps = pl_mhz * 1e6 / s.frame_period_cycles;
     }
     if (!lat.empty()) {
