@@ -110,3 +110,8 @@ include(cmake/eval.cmake)
 if(BINOFEAT_BENCH)
   add_executable(bench_sim bench/bench_sim.cpp)
 endif()
+
+# The pictures and HTML pages (tools/report.py) on a real simulator run and a fake evaluation.
+add_test(NAME test_report COMMAND bash -c
+  "$<TARGET_FILE:binofeat-sim> --quiet --frames 4 --vcd --out report_run >/dev/null 2>&1 && bash ${CMAKE_SOURCE_DIR}/tests/test_report.sh report_run")
+set_tests_properties(test_report PROPERTIES TIMEOUT 300 LABELS system)

@@ -1,1 +1,12 @@
-# binofeat-eval targets (issue 4); filled in by the evaluation work.
+# binofeat-eval (issue 4): the accuracy metrics and methods (library), the evaluation program and
+# its test. docs/evaluation.md describes the protocol and the files.
+add_library(binofeat_eval STATIC src/eval.cpp src/eval_methods.cpp)
+target_link_libraries(binofeat_eval PUBLIC binofeat_io)
+
+add_executable(binofeat-eval tools/binofeat_eval.cpp tools/eval_run.cpp tools/eval_report.cpp)
+target_link_libraries(binofeat-eval PRIVATE binofeat_eval binofeat_cli)
+target_compile_definitions(binofeat-eval PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}")
+set_target_properties(binofeat-eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+binofeat_test(test_eval LIBS binofeat_eval LABELS fast TIMEOUT 120)
+add_dependencies(test_eval binofeat-eval)

@@ -72,7 +72,8 @@ Homography Homography::translation(double dx, double dy) {
 
 Homography Homography::similarity(double cx, double cy, double scale, double degrees) {
     // cv::getRotationMatrix2D's convention: positive angles turn counter-clockwise on screen.
-    const double a = scale * std::cos(degrees * kPi / 180), b = scale * std::sin(degrees * kPi / 180);
+    const double a = scale * std::cos(degrees * kPi / 180),
+                 b = scale * std::sin(degrees * kPi / 180);
     Homography r;
     r.h = {a, b, (1 - a) * cx - b * cy, -b, a, b * cx + (1 - a) * cy, 0, 0, 1};
     return r;
@@ -188,11 +189,11 @@ Repeatability repeatability(const std::vector<Point>& kp0, int w0, int h0,
     std::vector<Point> a, b;  // image-0 points mapped into image 1, image-1 points
     for (const Point& p : kp0) {
         Point q;
-        if (H.map(p, q) && inside(q, w1, h1, border)) a.push_back(q);
+        if (inside(p, w0, h0, border) && H.map(p, q) && inside(q, w1, h1, border)) a.push_back(q);
     }
     for (const Point& p : kp1) {
         Point q;
-        if (inv.map(p, q) && inside(q, w0, h0, border)) b.push_back(p);
+        if (inside(p, w1, h1, border) && inv.map(p, q) && inside(q, w0, h0, border)) b.push_back(p);
     }
     std::vector<std::pair<double, std::pair<int, int>>> pairs;
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -255,9 +256,11 @@ int stereo_correspondences(const std::vector<Point>& left, const std::vector<Poi
                            const Plane<float>& disparity, const StereoTolerance& tol) {
     int n = 0;
     for (const Point& l : left) {
-        if (std::isnan(disparity_at(disparity, l))) continue;
-        n += std::any_of(right.begin(), right.end(),
-                         [&](Point r) { return stereo_correct(l, r, disparity, tol); });
+        const float d = disparity_at(disparity, l);
+        if (std::isnan(d)) continue;
+        n += std::any_of(right.begin(), right.end(), [&](Point r) {
+            return std::abs(l.x - r.x - d) <= tol.disparity && std::abs(l.y - r.y) <= tol.row;
+        });
     }
     return n;
 }

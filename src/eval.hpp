@@ -88,8 +88,8 @@ std::vector<double> integer_thresholds(int max);
 std::vector<double> range_thresholds(double max, int steps, bool integer);
 
 // Repeatability (Schmid et al.): the fraction of key points in the overlap region detected again
-// within `tol` pixels. A key point of image 0 is in the overlap when H maps it at least `border`
-// pixels inside image 1; one of image 1 when H^-1 maps it at least `border` pixels inside image 0.
+// within `tol` pixels. A key point is in the overlap when it lies at least `border` pixels inside
+// its own image and H (or H^-1) maps it at least `border` pixels inside the other image.
 // Repeated key points are paired one-to-one, greedily by increasing distance; rate = repeated /
 // min(in_overlap0, in_overlap1), 0 when either is empty.
 struct Repeatability {

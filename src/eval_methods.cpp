@@ -17,7 +17,7 @@ namespace binofeat::eval {
 namespace {
 
 class BinofeatMethod : public Method {
-public:
+  public:
     BinofeatMethod(std::string name, const AlgoParams& params)
         : name_(std::move(name)), params_(params) {}
     std::string name() const override { return name_; }
@@ -35,11 +35,10 @@ public:
         MatchParams p = params_.match;
         p.hamming_threshold = kBriefPairs;
         std::vector<PutativeMatch> out;
-        for (const Match& m :
-             match_all(queries.features, candidates.features,
-                       parallel ? MatchKind::Stereo : MatchKind::Trace, 0, p)) {
-            out.push_back({{double(m.x0), double(m.y0)}, {double(m.x1), double(m.y1)},
-                           double(m.distance)});
+        for (const Match& m : match_all(queries.features, candidates.features,
+                                        parallel ? MatchKind::Stereo : MatchKind::Trace, 0, p)) {
+            out.push_back(
+                {{double(m.x0), double(m.y0)}, {double(m.x1), double(m.y1)}, double(m.distance)});
         }
         return out;
     }
@@ -49,13 +48,13 @@ public:
         return integer_thresholds(kBriefPairs);
     }
 
-private:
+  private:
     std::string name_;
     AlgoParams params_;
 };
 
 class OpenCvMethod : public Method {
-public:
+  public:
     OpenCvMethod(std::string name, cv::Ptr<cv::Feature2D> f2d, int norm, const MatchParams& p)
         : name_(std::move(name)), f2d_(std::move(f2d)), norm_(norm), match_(p) {}
     std::string name() const override { return name_; }
@@ -89,7 +88,7 @@ public:
         return range_thresholds(max, 30, norm_ == cv::NORM_HAMMING);
     }
 
-private:
+  private:
     std::string name_;
     cv::Ptr<cv::Feature2D> f2d_;
     int norm_;
@@ -164,7 +163,7 @@ std::vector<HomographyPair> homography_pairs(const std::string& data_dir) {
     return pairs;
 }
 
-StereoPair aloe_pair(const std::string& data_dir) {
+StereoPair aloe_pair(const std::string& data_dir, double detector_threshold) {
     const ImageU8 left = load_grey(data_dir + "/aloeL.jpg");
     const ImageU8 right = load_grey(data_dir + "/aloeR.jpg");
     const ImageU8 gt = load_grey(data_dir + "/aloeGT.png");
@@ -173,12 +172,12 @@ StereoPair aloe_pair(const std::string& data_dir) {
         throw InputError("aloeL.jpg, aloeR.jpg and aloeGT.png in '" + data_dir +
                          "' differ in size");
     }
-    return {"aloe", halve(left), halve(right), downscale_disparity(gt, 2)};
+    return {"aloe", halve(left), halve(right), downscale_disparity(gt, 2), detector_threshold};
 }
 
 StereoPair scene_pair() {
     SceneFrame f = SceneGenerator(SceneParams{}).render(0, true);
-    return {"scene", std::move(f.left), std::move(f.right), std::move(f.disparity)};
+    return {"scene", std::move(f.left), std::move(f.right), std::move(f.disparity), 0};
 }
 
 }  // namespace binofeat::eval

@@ -25,7 +25,7 @@ struct Detection {
 // passes the parallel check (as the stereo core's output is checked). No distance threshold is
 // applied: the caller sweeps or applies one.
 class Method {
-public:
+  public:
     virtual ~Method() = default;
     virtual std::string name() const = 0;
     virtual Detection detect(const ImageU8& img) const = 0;
@@ -54,19 +54,25 @@ struct HomographyPair {
     Homography H;
 };
 
-// A rectified stereo pair with ground-truth disparity per left pixel (NaN = unknown).
+// A rectified stereo pair with ground-truth disparity per left pixel (NaN = unknown), and the
+// detector threshold our extractor uses on it (0: the extractor's own).
 struct StereoPair {
     std::string name;
     ImageU8 left, right;
     Plane<float> disparity;
+    double detector_threshold = 0;
 };
 
 // graf (graf1.png, graf3.png, H1to3p.xml from `data_dir`), then blur, viewpoint, zoom_rotation,
 // jpeg and brightness: frame 0's left image of the default SceneGenerator sequence and its
 // transform (exact homography). Throws InputError for a missing or unreadable file.
 std::vector<HomographyPair> homography_pairs(const std::string& data_dir);
-// aloeL.jpg / aloeR.jpg halved with INTER_AREA, aloeGT.png halved by downscale_disparity().
-StereoPair aloe_pair(const std::string& data_dir);
+// aloeL.jpg / aloeR.jpg halved with INTER_AREA, aloeGT.png halved by downscale_disparity(). The
+// halved aloe is of low contrast for det(H): 13 key points at the default threshold 150, 984 at
+// kAloeDetectorThreshold (below the 1024 records of a multi-buffer section).
+constexpr double kAloeDetectorThreshold = 45;
+StereoPair aloe_pair(const std::string& data_dir,
+                     double detector_threshold = kAloeDetectorThreshold);
 // Frame 0 of the default SceneGenerator sequence with its ground truth.
 StereoPair scene_pair();
 

@@ -16,7 +16,7 @@ struct EvalOptions {
     double homography_tol = 3.0;  // pixels
     StereoTolerance stereo_tol;
     double repeatability_border = kBorder;  // pixels kept from each image edge for the overlap
-    bool quick = false;  // ORB as the only peer and three error-analysis variants
+    bool quick = false;  // ORB as the only peer, error analysis default + response_frac_0
 };
 
 // One method on one homography pair.
@@ -38,7 +38,7 @@ struct StereoResult {
     double default_threshold = 0;
     Score score[2];
     int without_ground_truth[2] = {0, 0};  // accepted matches whose left point has none
-    std::vector<PutativeMatch> accepted;  // with the parallel check
+    std::vector<PutativeMatch> accepted;   // with the parallel check
 };
 
 // Fixed-point variant against the float datapath, pooled over the homography pairs.
@@ -59,9 +59,11 @@ EvalResults evaluate(const std::vector<HomographyPair>& pairs,
                      const std::vector<StereoPair>& stereo, const EvalOptions& opt);
 
 // Every output file as (name, content); `parameters_json` goes into summary.json as it is.
-std::vector<std::pair<std::string, std::string>> report(
-    const std::vector<HomographyPair>& pairs, const std::vector<StereoPair>& stereo,
-    const EvalResults& results, const EvalOptions& opt, const std::string& parameters_json,
-    double runtime_s);
+std::vector<std::pair<std::string, std::string>> report(const std::vector<HomographyPair>& pairs,
+                                                        const std::vector<StereoPair>& stereo,
+                                                        const EvalResults& results,
+                                                        const EvalOptions& opt,
+                                                        const std::string& parameters_json,
+                                                        double runtime_s);
 
 }  // namespace binofeat::eval

@@ -1,0 +1,1 @@
+"""Library of tools/report.py (see docs/report.md)."""
