@@ -1,6 +1,7 @@
 // binofeat-sim: builds the SoC from a configuration, runs it for --frames processed frames and
 // writes stats.json, features.csv, matches.csv, ethernet.pcap (and trace.vcd) into --out DIR.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iomanip>
@@ -58,6 +59,19 @@ void register_scene(ParamTable& t, SceneParams& s, int& seed) {
     t.add("scene.seed", &seed, 0, 2147483647, "", "generated scene: texture seed");
 }
 
+// A whole-number option value in [min, max]; a one-line error otherwise.
+std::uint64_t whole_number(const std::string& option, const std::string& v, double min,
+                           double max) {
+    char* end = nullptr;
+    const double n = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !(n >= min && n <= max) || n != std::floor(n)) {
+        throw ParamError(option + " needs a whole number in [" +
+                         std::to_string(static_cast<long long>(min)) + ", " +
+                         std::to_string(static_cast<long long>(max)) + "], got '" + v + "'");
+    }
+    return static_cast<std::uint64_t>(n);
+}
+
 }  // namespace
 
 int sc_main(int argc, char** argv) {
@@ -82,14 +96,7 @@ int sc_main(int argc, char** argv) {
             } else if (opt == "--set") {
                 table.set_assignment(args.value(opt));
             } else if (opt == "--frames") {
-                const std::string v = args.value(opt);
-                char* end = nullptr;
-                const long n = std::strtol(v.c_str(), &end, 10);
-                if (v.empty() || *end != '\0' || n < 1 || n > 1000000) {
-                    throw ParamError("--frames needs a whole number of frames >= 1, got '" + v +
-                                     "'");
-                }
-                o.frames = static_cast<int>(n);
+                o.frames = static_cast<int>(whole_number(opt, args.value(opt), 1, 1000000));
             } else if (opt == "--out") {
                 o.out = args.value(opt);
             } else if (opt == "--left") {
@@ -103,9 +110,9 @@ int sc_main(int argc, char** argv) {
             } else if (opt == "--vcd") {
                 o.vcd = true;
             } else if (opt == "--vcd-start") {
-                o.vcd_start = std::stoull(args.value(opt));
+                o.vcd_start = whole_number(opt, args.value(opt), 0, 1e15);
             } else if (opt == "--vcd-end") {
-                o.vcd_end = std::stoull(args.value(opt));
+                o.vcd_end = whole_number(opt, args.value(opt), 0, 1e15);
             } else if (opt == "--vcd-blocks") {
                 std::stringstream ss(args.value(opt));
                 for (std::string b; std::getline(ss, b, ',');) o.vcd_blocks.push_back(b);
@@ -173,7 +180,6 @@ int sc_main(int argc, char** argv) {
                 last_done = soc.stats.frames_done();
                 last_progress = sc_core::sc_time_stamp();
             } else if (sc_core::sc_time_stamp() - last_progress > patience) {
-                if (getenv("BINOFEAT_DEBUG_VCD")) tracer.write(getenv("BINOFEAT_DEBUG_VCD"));
                 throw InputError("no frame completed in 1 s of simulated time (" +
                                  std::to_string(soc.stats.counter("frames_dropped") +
                                                 soc.stats.counter("frames_dropped_overflow")) +
