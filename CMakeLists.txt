@@ -66,6 +66,7 @@ function(binofeat_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "LIBS;LABELS" ${ARGN})
   add_executable(${name} tests/${name}.cpp)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main Threads::Threads)
+  target_include_directories(${name} PRIVATE tests)
   target_compile_definitions(${name} PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}"
                              BINOFEAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                              BINOFEAT_BINARY_DIR="${CMAKE_BINARY_DIR}")

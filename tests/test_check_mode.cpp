@@ -7,16 +7,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "program.hpp"
+
+using binofeat::test::slurp;
+
 namespace {
 
 const std::string kSim = BINOFEAT_BINARY_DIR "/binofeat-sim";
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 // The per-frame records of stats.json: cycles of every stage, latency, counts.
 std::string frames_of(const std::string& dir) {

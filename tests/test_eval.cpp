@@ -14,6 +14,7 @@
 #include "eval.hpp"
 #include "eval_methods.hpp"
 #include "io.hpp"
+#include "program.hpp"
 
 using namespace binofeat;
 using namespace binofeat::eval;
@@ -23,29 +24,11 @@ namespace {
 const std::string kTool = BINOFEAT_BINARY_DIR "/binofeat-eval";
 const std::string kData = BINOFEAT_DATA;
 
+using test::exists;
+using test::lines;
+
 int run(const std::string& args, std::string* err = nullptr) {
-    const std::string errfile = "eval_tool_stderr.txt";
-    const int rc = std::system((kTool + " " + args + " >/dev/null 2>" + errfile).c_str());
-    if (err) {
-        std::ifstream in(errfile);
-        std::string line, rest;
-        std::getline(in, line);
-        *err = line;
-        if (std::getline(in, rest)) *err += "\n(more lines) " + rest;
-    }
-    return WEXITSTATUS(rc);
-}
-
-std::vector<std::string> lines(const std::string& path) {
-    std::ifstream in(path);
-    std::vector<std::string> out;
-    for (std::string l; std::getline(in, l);) out.push_back(l);
-    return out;
-}
-
-bool exists(const std::string& path) {
-    struct stat st {};
-    return stat(path.c_str(), &st) == 0;
+    return test::run_program(kTool, args, err);
 }
 
 Feature feature(int x, int y, std::uint64_t hi, std::uint64_t lo = 0) {

@@ -8,7 +8,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "program.hpp"
+
 using namespace std::string_literals;
+
+using binofeat::test::exists;
+using binofeat::test::lines;
 
 namespace {
 
@@ -16,25 +21,7 @@ const std::string kTool = BINOFEAT_BINARY_DIR "/binofeat-ref";
 const std::string kData = BINOFEAT_DATA;
 
 int run(const std::string& args, std::string* err = nullptr) {
-    const std::string errfile = "ref_tool_stderr.txt";
-    const int rc = std::system((kTool + " " + args + " >/dev/null 2>" + errfile).c_str());
-    if (err) {
-        std::ifstream in(errfile);
-        std::getline(in, *err);
-    }
-    return WEXITSTATUS(rc);
-}
-
-std::vector<std::string> lines(const std::string& path) {
-    std::ifstream in(path);
-    std::vector<std::string> out;
-    for (std::string l; std::getline(in, l);) out.push_back(l);
-    return out;
-}
-
-bool exists(const std::string& path) {
-    struct stat st {};
-    return stat(path.c_str(), &st) == 0;
+    return binofeat::test::run_program(kTool, args, err);
 }
 
 }  // namespace

@@ -10,18 +10,15 @@
 #include <set>
 #include <sstream>
 
+#include "program.hpp"
+
+using binofeat::test::slurp;
+
 namespace {
 
 const std::string kSim = BINOFEAT_BINARY_DIR "/binofeat-sim";
 const std::string kRef = BINOFEAT_BINARY_DIR "/binofeat-ref";
 const std::string kData = BINOFEAT_DATA;
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 double number(const std::string& json, const std::string& key) {
     const std::regex re("\"" + key + "\": ([-0-9.e+]+)");
@@ -69,10 +66,10 @@ TEST(Soc, RectifiedFeaturesAndMatchesEqualTheReference) {
     const std::string left = kData + "/left05.jpg " + kData + "/left06.jpg";
     const std::string right = kData + "/right05.jpg " + kData + "/right06.jpg";
     std::system("rm -rf sim_rect ref_rect");
-    ASSERT_EQ(0, std::system((kSim + " --quiet --frames 2 --set camera.fps=60 --set rect.calib=" +
-                              calib + " --left " + left + " --right " + right +
-                              " --out sim_rect >/dev/null 2>&1")
-                                 .c_str()));
+    ASSERT_EQ(
+        0, std::system((kSim + " --quiet --frames 2 --set camera.fps=60 --set rect.calib=" + calib +
+                        " --left " + left + " --right " + right + " --out sim_rect >/dev/null 2>&1")
+                           .c_str()));
     ASSERT_EQ(0, std::system((kRef + " --calib " + calib + " --left " + left + " --right " + right +
                               " --out ref_rect >/dev/null")
                                  .c_str()));
@@ -190,9 +187,10 @@ TEST(Soc, EthernetPcapDecodesAsOneUdpStreamCarryingEveryMatch) {
 TEST(Soc, VideoInputRunsMonocularAndASizeMismatchIsNamed) {
     const std::string video = kData + "/vtest.avi";
     std::system("rm -rf soc_video");
-    ASSERT_EQ(0, std::system((kSim + " --quiet --frames 3 --video " + video +
-                              " --set soc.width=768 --set soc.height=576 --out soc_video >/dev/null 2>&1")
-                                 .c_str()));
+    ASSERT_EQ(
+        0, std::system((kSim + " --quiet --frames 3 --video " + video +
+                        " --set soc.width=768 --set soc.height=576 --out soc_video >/dev/null 2>&1")
+                           .c_str()));
     const std::string js = slurp("soc_video/stats.json");
     EXPECT_NE(std::string::npos, js.find("\"soc.mode\": \"monocular\""));
     EXPECT_GT(number(js, "fps"), 0);
