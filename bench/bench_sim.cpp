@@ -33,7 +33,7 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
     const std::string bin = argc > 1 ? argv[1] : ".";
     const std::string src = argc > 2 ? argv[2] : "..";
-    const int frames = argc > 3 ? std::atoi(argv[3]) : 20;
+    const int frames = argc > 3 ? std::atoi(argv[3]) : 50;
     const int reps = argc > 4 ? std::atoi(argv[4]) : 5;
     const std::string data = "/usr/share/doc/opencv-doc/examples/data";
     const int pairs[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14};
