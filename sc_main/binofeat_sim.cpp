@@ -24,7 +24,8 @@ namespace {
 const char* kUsage =
     "usage: binofeat-sim [--config FILE] [--set key=value]... [--frames N] [--out DIR]\n"
     "                    [--left L... --right R... | --image I... | --video A [B]]\n"
-    "                    [--vcd] [--vcd-start CYCLE] [--vcd-end CYCLE] [--vcd-blocks a,b,...]\n"
+    "                    [--vcd] [--vcd-start CYCLE] [--vcd-end CYCLE] [--vcd-frames A[:B]]\n"
+    "                    [--vcd-blocks a,b,...]\n"
     "                    [--quiet]\n"
     "       binofeat-sim --list-params\n"
     "Without an input option the built-in generated stereo sequence is used.\n";
@@ -38,6 +39,7 @@ struct Options {
     bool vcd = false, quiet = false;
     std::uint64_t vcd_start = 0, vcd_end = ~std::uint64_t{0};
     std::vector<std::string> vcd_blocks;
+    int vcd_first_frame = -1, vcd_last_frame = -1;  // --vcd-frames A:B
 };
 
 void register_scene(ParamTable& t, SceneParams& s, int& seed) {
@@ -113,6 +115,17 @@ int sc_main(int argc, char** argv) {
                 o.vcd_start = whole_number(opt, args.value(opt), 0, 1e15);
             } else if (opt == "--vcd-end") {
                 o.vcd_end = whole_number(opt, args.value(opt), 0, 1e15);
+            } else if (opt == "--vcd-frames") {
+                const std::string v = args.value(opt);
+                const auto colon = v.find(':');
+                o.vcd_first_frame = static_cast<int>(whole_number(opt, v.substr(0, colon), 0, 1e6));
+                o.vcd_last_frame =
+                    colon == std::string::npos
+                        ? o.vcd_first_frame
+                        : static_cast<int>(whole_number(opt, v.substr(colon + 1), 0, 1e6));
+                if (o.vcd_last_frame < o.vcd_first_frame) {
+                    throw ParamError("--vcd-frames A:B needs A <= B, got '" + v + "'");
+                }
             } else if (opt == "--vcd-blocks") {
                 std::stringstream ss(args.value(opt));
                 for (std::string b; std::getline(ss, b, ',');) o.vcd_blocks.push_back(b);
@@ -229,7 +242,14 @@ int sc_main(int argc, char** argv) {
         out.write("features.csv", features_csv(feats));
         out.write("matches.csv", matches_csv(matches));
         out.write("ethernet.pcap", pcap_file(soc.packets()));
-        if (o.vcd) tracer.write(out.file("trace.vcd"));
+        if (o.vcd) {
+            Tracer::Window w;
+            if (o.vcd_first_frame >= 0 &&
+                soc.stats.frame_span(o.vcd_first_frame, o.vcd_last_frame, w.start, w.end)) {
+                tracer.set_window(w);
+            }
+            tracer.write(out.file("trace.vcd"));
+        }
 
         std::printf("%-28s %s\n", "input", source->describe().c_str());
         std::printf("%-28s %d processed, %llu dropped at the cameras\n", "frames",

@@ -89,3 +89,19 @@ TEST(Vcd, WindowAndBlockFilter) {
     EXPECT_NE(std::string::npos, vcd.find("#1000000000\n"))
         << "starts at cycle 100000 (10 ns cycles, ps)";
 }
+
+TEST(Vcd, FrameWindowStartsAtTheFramesFirstEvent) {
+    run("vcd_frames", kSmall + "--vcd --vcd-frames 2:2");
+    const std::string js = slurp("vcd_frames/stats.json");
+    const std::string vcd = slurp("vcd_frames/trace.vcd");
+    const auto dump = vcd.find("\n#");
+    ASSERT_NE(std::string::npos, dump);
+    const double first_ps = std::stod(vcd.substr(dump + 2));
+    // Frame 2's first pixel, in PL cycles of 10 ns.
+    const auto f2 = js.find("{\"frame\": 2, ");
+    ASSERT_NE(std::string::npos, f2);
+    const auto fp = js.find("\"first_pixel_cycle\": ", f2);
+    const double first_cycle = std::stod(js.substr(fp + 21));
+    EXPECT_NEAR(first_cycle * 10000, first_ps, 10000);
+}
+

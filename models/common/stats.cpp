@@ -54,6 +54,23 @@ void Stats::frame_done(int f, const sc_core::sc_time& last_byte) {
     fr.done_ps = last_byte.value();
 }
 
+bool Stats::frame_span(int first, int last, sc_core::sc_time& start, sc_core::sc_time& end) const {
+    std::uint64_t lo = ~std::uint64_t{0}, hi = 0;
+    for (int f = std::max(first, 0); f <= last && static_cast<std::size_t>(f) < frames_.size();
+         ++f) {
+        const Frame& fr = frames_[static_cast<std::size_t>(f)];
+        lo = std::min(lo, fr.first_pixel_ps);
+        for (const auto& [name, sp] : fr.stages) {
+            lo = std::min(lo, sp.start_ps);
+            hi = std::max(hi, sp.end_ps);
+        }
+    }
+    if (hi == 0) return false;
+    start = sc_core::sc_time(static_cast<double>(lo), sc_core::SC_PS);
+    end = sc_core::sc_time(static_cast<double>(hi), sc_core::SC_PS);
+    return true;
+}
+
 void Stats::frame_value(int f, const std::string& name, std::uint64_t v) {
     frame(f).values[name] = v;
 }

@@ -31,6 +31,9 @@ class Stats {
     void frame_done(int frame, const sc_core::sc_time& last_byte);
     void frame_value(int frame, const std::string& name, std::uint64_t v);
     int frames_done() const { return frames_done_; }
+    // From the first stage start of frame `first` to the last stage end of frame `last`; false
+    // if those frames were not reached.
+    bool frame_span(int first, int last, sc_core::sc_time& start, sc_core::sc_time& end) const;
     // DDR traffic per time bin, for the bandwidth-over-time picture.
     void ddr_bytes(const sc_core::sc_time& t, std::uint64_t bytes);
 

@@ -35,6 +35,8 @@ class Tracer {
     };
     // `blocks` empty selects every block.
     void enable(std::vector<std::string> blocks, Window window);
+    // Narrows the window after the run (e.g. to the span of some frames).
+    void set_window(Window window) { window_ = window; }
     bool enabled() const { return enabled_; }
     Probe probe(const std::string& block, const std::string& name, int width);
     // Writes the VCD to `path` (via a temporary file); returns the number of changes written.
