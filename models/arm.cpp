@@ -13,6 +13,7 @@ Arm::Arm(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, St
       arm2dma("arm2dma"),
       arm2cap_l("arm2cap_l"),
       arm2cap_r("arm2cap_r"),
+      arm2me("arm2me"),
       arm2eth("arm2eth"),
       irq("irq"),
       cfg_(cfg),
@@ -33,6 +34,11 @@ std::uint32_t Arm::reg(tlm_utils::simple_initiator_socket<Arm>& s, std::uint32_t
 }
 
 void Arm::run() {
+    // Boot: program the match executor's checks, then start capture.
+    const MatchParams& mp = cfg_.algo.match;
+    reg(arm2me, 0x0, true, static_cast<std::uint32_t>(mp.hamming_threshold));
+    reg(arm2me, 0x4, true, static_cast<std::uint32_t>(mp.parallel_tolerance));
+    reg(arm2me, 0x8, true, static_cast<std::uint32_t>(mp.max_disparity));
     reg(arm2cap_l, 0x0, true, 1);
     if (cfg_.binocular()) reg(arm2cap_r, 0x0, true, 1);
     const std::size_t per_packet =

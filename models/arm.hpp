@@ -19,8 +19,8 @@ namespace binofeat::model {
 class Arm : public sc_core::sc_module {
   public:
     tlm_utils::simple_initiator_socket<Arm> arm2ddr;
-    tlm_utils::simple_initiator_socket<Arm> arm2dma;               // AXI-Lite
-    tlm_utils::simple_initiator_socket<Arm> arm2cap_l, arm2cap_r;  // AXI-Lite
+    tlm_utils::simple_initiator_socket<Arm> arm2dma;                       // AXI-Lite
+    tlm_utils::simple_initiator_socket<Arm> arm2cap_l, arm2cap_r, arm2me;  // AXI-Lite
     tlm_utils::simple_initiator_socket<Arm> arm2eth;
     sc_core::sc_in<bool> irq;
 

@@ -28,12 +28,39 @@ TxWord TxFifo::pop() {
 
 MatchExecutor::MatchExecutor(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
                              MultiBuffer& mb, TxFifo& tx, Stats& stats, Tracer& tracer)
-    : sc_module(name), mb2me("mb2me"), cfg_(cfg), pl_(pl), mb_(mb), tx_(tx), stats_(stats) {
+    : sc_module(name),
+      mb2me("mb2me"),
+      regs("regs"),
+      cfg_(cfg),
+      pl_(pl),
+      mb_(mb),
+      tx_(tx),
+      stats_(stats),
+      regfile_({{0x0, "HAMMING_THRESHOLD", Access::RW, 0, "a match passes when distance <= this"},
+                {0x4, "PARALLEL_TOLERANCE", Access::RW, 0, "stereo: |yL - yR| <= this"},
+                {0x8, "MAX_DISPARITY", Access::RW, 0, "stereo: 0 <= xL - xR <= this"},
+                {0xC, "CORES", Access::RO, static_cast<std::uint32_t>(cfg.me.cores),
+                 "match-core groups (synthesis parameter)"}}) {
+    regs.register_b_transport(this, &MatchExecutor::reg_access);
     fsm_ = tracer.probe(basename(), "fsm_state", 3);
     frame_ = tracer.probe(basename(), "frame", 16);
     iteration_ = tracer.probe(basename(), "iteration", 16);
     SC_HAS_PROCESS(MatchExecutor);
     SC_THREAD(run);
+}
+
+void MatchExecutor::reg_access(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
+    regfile_.access(p);
+    delay += pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles));
+}
+
+// The thresholds as the processor programmed them; read at the start of each frame.
+MatchParams MatchExecutor::registers() const {
+    MatchParams p;
+    p.hamming_threshold = static_cast<int>(regfile_.read("HAMMING_THRESHOLD"));
+    p.parallel_tolerance = static_cast<int>(regfile_.read("PARALLEL_TOLERANCE"));
+    p.max_disparity = static_cast<int>(regfile_.read("MAX_DISPARITY"));
+    return p;
 }
 
 std::vector<Feature> MatchExecutor::fetch(int section) {
@@ -53,7 +80,6 @@ std::vector<Feature> MatchExecutor::fetch(int section) {
 
 void MatchExecutor::run() {
     const std::string name = basename();
-    const MatchParams& mp = cfg_.algo.match;
     const int groups = cfg_.me.cores;
     std::vector<MatchCore> trace(static_cast<std::size_t>(groups)),
         stereo(static_cast<std::size_t>(groups));
@@ -61,6 +87,7 @@ void MatchExecutor::run() {
         state(Fsm::Idle);
         const MultiBuffer::FrameSections secs = mb_.wait_frame(k);
         frame_.set(static_cast<std::uint64_t>(k));
+        const MatchParams mp = registers();
         const std::vector<Feature> rl = fetch(secs.rl), rr = fetch(secs.rr), rp = fetch(secs.rp);
         const bool do_stereo = cfg_.binocular();
         const bool do_trace = secs.rp >= 0;

@@ -8,11 +8,13 @@
 #pragma once
 
 #include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/simple_target_socket.h>
 
 #include <systemc>
 #include <tlm>
 
 #include "common/clock.hpp"
+#include "common/registers.hpp"
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
@@ -48,6 +50,7 @@ class MatchExecutor : public sc_core::sc_module {
   public:
     enum class Fsm { Idle, Load, Running, Transport, Clear };
     tlm_utils::simple_initiator_socket<MatchExecutor> mb2me;
+    tlm_utils::simple_target_socket<MatchExecutor> regs;  // AXI-Lite: the checks' thresholds
 
     MatchExecutor(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
                   MultiBuffer& mb, TxFifo& tx, Stats& stats, Tracer& tracer);
@@ -56,12 +59,15 @@ class MatchExecutor : public sc_core::sc_module {
     void run();
     std::vector<Feature> fetch(int section);
     void state(Fsm s) { fsm_.set(static_cast<std::uint64_t>(s)); }
+    void reg_access(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
+    MatchParams registers() const;
 
     const SocConfig& cfg_;
     const Clock& pl_;
     MultiBuffer& mb_;
     TxFifo& tx_;
     Stats& stats_;
+    RegisterFile regfile_;
     Probe fsm_, frame_, iteration_;
 };
 

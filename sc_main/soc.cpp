@@ -61,6 +61,7 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     dma->dma2ddr.bind(ddr->axi);
     arm->arm2ddr.bind(ddr->axi);
     arm->arm2dma.bind(dma->regs);
+    arm->arm2me.bind(me->regs);
     arm->arm2cap_l.bind(capture[0]->regs);
     if (cams > 1) {
         arm->arm2cap_r.bind(capture[1]->regs);
