@@ -3,6 +3,7 @@
 
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -35,7 +36,8 @@ inline bool exists(const std::string& path) {
 // `err`, its standard error's first line, and a marker if there were more lines.
 inline int run_program(const std::string& program, const std::string& args,
                        std::string* err = nullptr) {
-    const std::string errfile = "program_stderr.txt";
+    // One file per test process: tests run in parallel in the same directory.
+    const std::string errfile = "program_stderr_" + std::to_string(getpid()) + ".txt";
     const int rc = std::system((program + " " + args + " >/dev/null 2>" + errfile).c_str());
     if (err) {
         std::ifstream in(errfile);
