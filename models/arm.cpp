@@ -44,6 +44,7 @@ void Arm::run() {
     const std::size_t per_packet =
         static_cast<std::size_t>(cfg_.eth.max_payload - static_cast<int>(kPayloadHeader)) / 8;
     const unsigned burst = static_cast<unsigned>(cfg_.ddr.beat_bytes * cfg_.ddr.burst_beats);
+    const auto outstanding = static_cast<unsigned>(cfg_.ddr.outstanding);
     std::vector<std::uint8_t> bytes;
     std::vector<std::uint64_t> words;
     while (true) {
@@ -60,12 +61,15 @@ void Arm::run() {
         const std::uint64_t first = addr - AddressMap::kResultBase;
         const std::size_t head =
             std::min<std::size_t>(bytes.size(), AddressMap::kResultBytes - first);
-        const sc_core::sc_time d1 =
-            burst_run(arm2ddr, tlm::TLM_READ_COMMAND, addr, bytes.data(), head, burst);
-        const sc_core::sc_time d2 =
-            burst_run(arm2ddr, tlm::TLM_READ_COMMAND, AddressMap::kResultBase, bytes.data() + head,
-                      bytes.size() - head, burst);
-        sc_core::wait(std::max(d1, d2));
+        const sc_core::sc_time head_done =
+            sc_core::sc_time_stamp() +
+            burst_run(arm2ddr, tlm::TLM_READ_COMMAND, addr, bytes.data(), head, burst, outstanding);
+        const sc_core::sc_time tail_done =
+            sc_core::sc_time_stamp() + burst_run(arm2ddr, tlm::TLM_READ_COMMAND,
+                                                 AddressMap::kResultBase, bytes.data() + head,
+                                                 bytes.size() - head, burst, outstanding);
+        const sc_core::sc_time done = std::max(head_done, tail_done);
+        if (done > sc_core::sc_time_stamp()) sc_core::wait(done - sc_core::sc_time_stamp());
         words.assign(count, 0);
         for (std::size_t i = 0; i < count; ++i) {
             for (int b = 0; b < 8; ++b)

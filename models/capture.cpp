@@ -88,6 +88,7 @@ void Capture::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
 
 void Capture::writer() {
     const unsigned burst = static_cast<unsigned>(cfg_.ddr.beat_bytes * cfg_.ddr.burst_beats);
+    const auto outstanding = static_cast<unsigned>(cfg_.ddr.outstanding);
     sc_core::sc_time first_write;
     while (true) {
         while (fifo_.empty()) sc_core::wait(pushed_);
@@ -114,7 +115,7 @@ void Capture::writer() {
         // The line's bursts are outstanding together (AXI allows several outstanding writes);
         // the line is done at the last write response.
         sc_core::wait(burst_run(cap2ddr, tlm::TLM_WRITE_COMMAND, base, job.bytes.data(),
-                                job.bytes.size(), burst));
+                                job.bytes.size(), burst, outstanding));
         writing_.set(0);
         fifo_.pop_front();
         --lines_;

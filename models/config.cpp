@@ -1,6 +1,7 @@
 #include "config.hpp"
 
 #include "params.hpp"
+#include "results.hpp"
 
 namespace binofeat::model {
 
@@ -25,6 +26,8 @@ void register_params(ParamTable& t, SocConfig& c) {
     t.add("ddr.bytes_per_cycle", &c.ddr.bytes_per_cycle, 0.01, 1024, "B/cycle",
           "DDR controller bandwidth at the PL clock");
     t.add("ddr.latency_cycles", &c.ddr.latency_cycles, 0, 100000, "cycles", "DDR access latency");
+    t.add("ddr.outstanding", &c.ddr.outstanding, 1, 256, "bursts",
+          "bursts one AXI master may have waiting for their response");
     t.add("rect.line_buffer_lines", &c.rect.line_buffer_lines, 1, 1024, "lines",
           "source rows the rectifier's line buffer holds");
     t.add("rect.calib", &c.rect.calib, {},
@@ -49,7 +52,7 @@ void register_params(ParamTable& t, SocConfig& c) {
     t.add("arm.reg_access_cycles", &c.arm.reg_access_cycles, 0, 10000, "cycles",
           "AXI-Lite register access (PL cycles)");
     t.add("eth.rate_mbps", &c.eth.rate_mbps, 1, 100000, "Mb/s", "Ethernet line rate");
-    t.add("eth.max_payload", &c.eth.max_payload, 16, 1472, "bytes", "UDP payload per packet");
+    t.add("eth.max_payload", &c.eth.max_payload, 18, 1472, "bytes", "UDP payload per packet");
     t.add("eth.queue_packets", &c.eth.queue_packets, 1, 4096, "packets", "MAC transmit queue");
     binofeat::register_params(t, c.algo, c.datapath_text);
 }
@@ -59,7 +62,7 @@ void validate(SocConfig& c) {
     binofeat::validate(c.algo, c.width, c.height);
     if (c.me.cores < 1)
         throw ParamError("me.cores must be at least 1 (got " + std::to_string(c.me.cores) + ")");
-    const int per_packet = (c.eth.max_payload - 8) / 8;
+    const int per_packet = (c.eth.max_payload - static_cast<int>(kPayloadHeader)) / 8;
     if (per_packet < 1) throw ParamError("eth.max_payload is too small for one result");
 }
 

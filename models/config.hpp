@@ -30,6 +30,7 @@ struct AxiDdrConfig {
     int burst_beats = 16;         // AXI burst length
     double bytes_per_cycle = 16;  // DDR controller bandwidth at the PL clock
     int latency_cycles = 30;      // DDR access latency (PL cycles)
+    int outstanding = 8;          // bursts one master may have in flight
 };
 
 struct RectifierConfig {

@@ -1,5 +1,6 @@
 #include "ddr.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -25,34 +26,55 @@ std::uint8_t* Ddr::locate(std::uint64_t a, unsigned len) {
     return nullptr;
 }
 
+// Requests made in the same delta cycle form one arbitration round: the first requester to
+// resume after one delta grants them all, by arrival cycle and then port number (fixed
+// priority: capture L, capture R, rectifier, DMA, ARM), so the order in which SystemC happens to
+// run the initiators' processes never decides who goes first.
+void Ddr::arbitrate() {
+    std::stable_sort(round_.begin(), round_.end(), [](const Request* a, const Request* b) {
+        return a->arrival != b->arrival ? a->arrival < b->arrival : a->port < b->port;
+    });
+    for (Request* r : round_) {
+        r->start = std::max(r->arrival, next_free_);
+        r->occupancy = static_cast<std::uint64_t>(std::ceil(r->length / cfg_.bytes_per_cycle));
+        next_free_ = r->start + r->occupancy;
+        r->granted = true;
+    }
+    round_.clear();
+}
+
 void Ddr::b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
-    const sc_core::sc_time arrival = sc_core::sc_time_stamp() + delay;
     const unsigned len = p.get_data_length();
     std::uint8_t* mem = locate(p.get_address(), len);
     if (mem == nullptr) {
         p.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
         return;
     }
-    const std::uint64_t start = std::max(pl_.edge_at_or_after(arrival), next_free_);
-    const auto occupancy = static_cast<std::uint64_t>(std::ceil(len / cfg_.bytes_per_cycle));
-    next_free_ = start + occupancy;
-    const std::uint64_t done = next_free_ + static_cast<std::uint64_t>(cfg_.latency_cycles);
+    Request r;
+    r.port = port;
+    r.arrival = pl_.edge_at_or_after(sc_core::sc_time_stamp() + delay);
+    r.length = len;
+    round_.push_back(&r);
+    sc_core::wait(sc_core::SC_ZERO_TIME);
+    if (!r.granted) arbitrate();
+    const std::uint64_t start = r.start, end = r.start + r.occupancy;
+    const std::uint64_t done = end + static_cast<std::uint64_t>(cfg_.latency_cycles);
     if (p.is_write()) {
         std::memcpy(mem, p.get_data_ptr(), len);
         bytes_written_ += len;
         writing_.set(static_cast<std::uint64_t>(port) + 1, pl_.at(start));
-        writing_.set(0, pl_.at(next_free_));
+        writing_.set(0, pl_.at(end));
     } else {
         std::memcpy(p.get_data_ptr(), mem, len);
         bytes_read_ += len;
         reading_.set(static_cast<std::uint64_t>(port) + 1, pl_.at(start));
-        reading_.set(0, pl_.at(next_free_));
+        reading_.set(0, pl_.at(end));
     }
-    busy_cycles_ += occupancy;
+    busy_cycles_ += r.occupancy;
     busy_.set(1, pl_.at(start));
-    busy_.set(0, pl_.at(next_free_));
+    busy_.set(0, pl_.at(end));
     stats_.ddr_bytes(pl_.at(start), len);
-    stats_.busy("ddr", pl_.at(occupancy));
+    stats_.busy("ddr", pl_.at(r.occupancy));
     delay = pl_.at(done) - sc_core::sc_time_stamp();
     p.set_response_status(tlm::TLM_OK_RESPONSE);
 }
@@ -103,32 +125,30 @@ int FrameBuffers::acquire(int camera, int camera_frame, const sc_core::sc_time& 
 
 void FrameBuffers::complete(int camera, int camera_frame, int bank, bool ok,
                             const sc_core::sc_time& start, const sc_core::sc_time& end) {
-    for (auto& p : queue_) {
+    for (auto it = queue_.begin(); it != queue_.end(); ++it) {
+        Pending& p = *it;
         if (p.pair.camera_frame != camera_frame) continue;
         ++p.done;
+        p.ok = p.ok && ok;
         p.pair.capture_start[camera] = start;
         p.pair.capture_end[camera] = end;
-        p.ok = p.ok && ok;
         set_state(camera, bank, State::Ready);
+        if (p.done == cameras_ && !p.ok) {
+            // A pair that lost data is freed as soon as every camera has reported.
+            for (int c = 0; c < cameras_; ++c) set_state(c, p.pair.bank[c], State::Free);
+            stats_.count("frames_dropped_overflow");
+            queue_.erase(it);
+        }
         return;
     }
 }
 
 FrameBuffers::Pair FrameBuffers::wait_pair() {
-    while (true) {
-        if (!queue_.empty() && queue_.front().done == cameras_) {
-            Pending p = queue_.front();
-            queue_.erase(queue_.begin());
-            if (p.ok) {
-                for (int c = 0; c < cameras_; ++c) set_state(c, p.pair.bank[c], State::Reading);
-                return p.pair;
-            }
-            for (int c = 0; c < cameras_; ++c) set_state(c, p.pair.bank[c], State::Free);
-            stats_.count("frames_dropped_overflow");
-            continue;
-        }
-        sc_core::wait(changed_);
-    }
+    while (queue_.empty() || queue_.front().done < cameras_) sc_core::wait(changed_);
+    const Pair pair = queue_.front().pair;
+    queue_.erase(queue_.begin());
+    for (int c = 0; c < cameras_; ++c) set_state(c, pair.bank[c], State::Reading);
+    return pair;
 }
 
 void FrameBuffers::release(int camera, int bank) {

@@ -1,8 +1,9 @@
 // The AXI interconnect and DDR controller, with the camera frame buffers. Every initiator
 // (capture x2, rectifier, DMA, ARM) binds to one multi-port target socket; requests are served
-// first come first served. A burst occupies the controller for ceil(bytes / bytes_per_cycle)
-// PL cycles after it starts, and its response returns latency_cycles after that; the delay is
-// returned in the TLM call and the initiator waits for it. The memory holds real bytes.
+// in order of arrival cycle, same-cycle requests by port (fixed priority). A burst occupies the
+// controller for ceil(bytes / bytes_per_cycle) PL cycles after it starts, and its response returns
+// latency_cycles after that; the delay is returned in the TLM call and the initiator waits for it.
+// The memory holds real bytes.
 #pragma once
 
 #include <tlm_utils/multi_passthrough_target_socket.h>
@@ -41,7 +42,14 @@ class Ddr : public sc_core::sc_module {
     std::uint64_t busy_cycles() const { return busy_cycles_; }
 
   private:
+    struct Request {
+        int port = 0;
+        std::uint64_t arrival = 0, start = 0, occupancy = 0;
+        unsigned length = 0;
+        bool granted = false;
+    };
     void b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
+    void arbitrate();
     std::uint8_t* locate(std::uint64_t address, unsigned length);
 
     const Clock& pl_;
@@ -50,6 +58,7 @@ class Ddr : public sc_core::sc_module {
     Stats& stats_;
     std::vector<std::uint8_t> frames_, results_;
     std::uint64_t next_free_ = 0;  // first cycle the controller is free
+    std::vector<Request*> round_;  // requests of the current arbitration round
     std::uint64_t bytes_read_ = 0, bytes_written_ = 0, busy_cycles_ = 0;
     Probe busy_, reading_, writing_;
 };

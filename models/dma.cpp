@@ -54,11 +54,19 @@ void Dma::publish() {
     pending_.set(done_.size());
 }
 
+// Posts a burst and goes on draining the FIFO; only the frame's end waits for the last write
+// response. A burst that would run past the end of the result ring is split there.
 void Dma::burst(std::vector<std::uint8_t>& bytes) {
     if (bytes.empty()) return;
-    sc_core::wait(transact(dma2ddr, tlm::TLM_WRITE_COMMAND,
-                           AddressMap::kResultBase + offset_ % AddressMap::kResultBytes,
-                           bytes.data(), static_cast<unsigned>(bytes.size())));
+    const std::uint64_t at = offset_ % AddressMap::kResultBytes;
+    const std::size_t head = std::min<std::size_t>(bytes.size(), AddressMap::kResultBytes - at);
+    sc_core::sc_time d = transact(dma2ddr, tlm::TLM_WRITE_COMMAND, AddressMap::kResultBase + at,
+                                  bytes.data(), static_cast<unsigned>(head));
+    if (head < bytes.size()) {
+        d = std::max(d, transact(dma2ddr, tlm::TLM_WRITE_COMMAND, AddressMap::kResultBase,
+                                 bytes.data() + head, static_cast<unsigned>(bytes.size() - head)));
+    }
+    last_response_ = std::max(last_response_, sc_core::sc_time_stamp() + d);
     offset_ += bytes.size();
     bytes.clear();
 }
@@ -91,6 +99,9 @@ void Dma::run() {
             continue;
         }
         burst(bytes);
+        if (last_response_ > sc_core::sc_time_stamp()) {
+            sc_core::wait(last_response_ - sc_core::sc_time_stamp());
+        }
         // Each frame starts on a burst boundary of the ring.
         const auto address = static_cast<std::uint32_t>(AddressMap::kResultBase +
                                                         frame_offset % AddressMap::kResultBytes);

@@ -45,7 +45,8 @@ class Dma : public sc_core::sc_module {
     static constexpr std::size_t kDescriptors = 4;  // descriptor queue depth
     std::deque<Descriptor> done_;
     sc_core::sc_event retired_;
-    std::uint64_t offset_ = 0;  // next free byte of the result ring
+    std::uint64_t offset_ = 0;        // next free byte of the result ring
+    sc_core::sc_time last_response_;  // of the bursts posted so far
     Probe busy_, irq_probe_, pending_;
 };
 

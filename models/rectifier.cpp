@@ -60,6 +60,7 @@ Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const C
 
 void Rectifier::reader() {
     const unsigned burst = static_cast<unsigned>(cfg_.ddr.beat_bytes * cfg_.ddr.burst_beats);
+    const auto outstanding = static_cast<unsigned>(cfg_.ddr.outstanding);
     const std::string name = basename();
     for (int k = 0;; ++k) {
         const FrameBuffers::Pair pair = buffers_.wait_pair();
@@ -85,7 +86,7 @@ void Rectifier::reader() {
                 // A row's bursts are outstanding together; the row is in the buffer when the
                 // last one returns.
                 sc_core::wait(burst_run(rect2ddr, tlm::TLM_READ_COMMAND, base, job->source.row(r),
-                                        static_cast<std::size_t>(cfg_.width), burst));
+                                        static_cast<std::size_t>(cfg_.width), burst, outstanding));
                 stats_.busy(name + ".read", sc_core::sc_time_stamp() - begin);
                 job->loaded = r + 1;
                 ++used_;

@@ -98,7 +98,8 @@ int sc_main(int argc, char** argv) {
             } else if (opt == "--set") {
                 table.set_assignment(args.value(opt));
             } else if (opt == "--frames") {
-                o.frames = static_cast<int>(whole_number(opt, args.value(opt), 1, 1000000));
+                // The UDP payload numbers frames with 16 bits.
+                o.frames = static_cast<int>(whole_number(opt, args.value(opt), 1, 65535));
             } else if (opt == "--out") {
                 o.out = args.value(opt);
             } else if (opt == "--left") {
@@ -182,8 +183,11 @@ int sc_main(int argc, char** argv) {
         // Run in slices so that long runs show progress.
         const sc_core::sc_time slice = pl_period * 5e6;
         // A configuration in which no frame can complete (every frame loses data, say) must not
-        // run forever: give up after a simulated second without a finished frame.
-        const sc_core::sc_time patience(1, sc_core::SC_SEC);
+        // run forever: give up after a simulated second, or four camera frames if that is
+        // longer, without a finished frame.
+        const double camera_frame_s =
+            static_cast<double>(soc.camera[0]->frame_period_pclk()) / (o.cfg.camera.pclk_mhz * 1e6);
+        const sc_core::sc_time patience(std::max(1.0, 4 * camera_frame_s), sc_core::SC_SEC);
         int last_done = 0;
         sc_core::sc_time last_progress = sc_core::SC_ZERO_TIME;
         while (soc.stats.frames_done() < o.frames) {
@@ -193,7 +197,8 @@ int sc_main(int argc, char** argv) {
                 last_done = soc.stats.frames_done();
                 last_progress = sc_core::sc_time_stamp();
             } else if (sc_core::sc_time_stamp() - last_progress > patience) {
-                throw InputError("no frame completed in 1 s of simulated time (" +
+                throw InputError("no frame completed in " + std::to_string(patience.to_seconds()) +
+                                 " s of simulated time (" +
                                  std::to_string(soc.stats.counter("frames_dropped") +
                                                 soc.stats.counter("frames_dropped_overflow")) +
                                  " frames dropped, " +

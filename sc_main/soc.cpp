@@ -41,8 +41,12 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
                                                address_map_, *frame_buffers, stats, tracer);
         camera[c]->cam2cap.bind(capture[c]->cam2cap);
         capture[c]->cap2ddr.bind(ddr->axi);
-        Camera* cam = camera[c].get();
-        capture[c]->on_enable = [cam] { cam->enable(); };
+        // One sensor-enable line for both cameras: they start on the same pixel-clock edge,
+        // once every capture block has been enabled.
+        capture[c]->on_enable = [this, cams] {
+            if (++captures_enabled_ < cams) return;
+            for (int k = 0; k < cams; ++k) camera[k]->enable();
+        };
     }
     const RectifyMap* maps[2] = {&maps_[0], &maps_[1]};
     rect = std::make_unique<Rectifier>("rect", cfg_, pl_, address_map_, *frame_buffers, maps, stats,

@@ -50,6 +50,7 @@ class Soc : public sc_core::sc_module {
     RectifyMap maps_[2];
     sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS>
         irq_;  // DMA sets it, a register write clears it
+    int captures_enabled_ = 0;
     // Stands in for the right capture's registers in monocular mode: every access fails.
     std::unique_ptr<tlm_utils::simple_target_socket<Soc>> no_regs_;
     void no_regs(tlm::tlm_generic_payload& p, sc_core::sc_time&) {

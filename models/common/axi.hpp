@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <deque>
 #include <systemc>
 #include <tlm>
 
@@ -29,17 +30,29 @@ sc_core::sc_time transact(Socket& socket, tlm::tlm_command cmd, std::uint64_t ad
     return delay;
 }
 
-// A buffer as bursts of at most `burst` bytes issued back to back (outstanding together); the
-// delay until the last response.
+// A buffer as bursts of at most `burst` bytes, issued back to back with at most `outstanding`
+// in flight: when that many are waiting for their response, the next one is issued when the
+// oldest returns (the caller's thread waits for that). Returns the delay from the moment of
+// return until the last response.
 template <typename Socket>
 sc_core::sc_time burst_run(Socket& socket, tlm::tlm_command cmd, std::uint64_t base,
-                           std::uint8_t* data, std::size_t length, unsigned burst) {
-    sc_core::sc_time last = sc_core::SC_ZERO_TIME;
+                           std::uint8_t* data, std::size_t length, unsigned burst,
+                           unsigned outstanding) {
+    std::deque<sc_core::sc_time> in_flight;  // response times, oldest first
+    sc_core::sc_time last = sc_core::sc_time_stamp();
     for (std::size_t off = 0; off < length; off += burst) {
+        if (in_flight.size() >= outstanding) {
+            const sc_core::sc_time oldest = in_flight.front();
+            in_flight.pop_front();
+            if (oldest > sc_core::sc_time_stamp()) sc_core::wait(oldest - sc_core::sc_time_stamp());
+        }
         const auto n = static_cast<unsigned>(std::min<std::size_t>(burst, length - off));
-        last = std::max(last, transact(socket, cmd, base + off, data + off, n));
+        const sc_core::sc_time done =
+            sc_core::sc_time_stamp() + transact(socket, cmd, base + off, data + off, n);
+        in_flight.push_back(done);
+        last = std::max(last, done);
     }
-    return last;
+    return last - sc_core::sc_time_stamp();
 }
 
 }  // namespace binofeat::model
