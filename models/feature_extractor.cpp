@@ -65,7 +65,9 @@ void FeatureExtractor::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& del
         busy_.set(0, pl_.at(end));
         stats_.stage(ext->camera ? "extract_R" : "extract_L", ext->frame, pl_.at(image_start_),
                      pl_.at(end));
-        stats_.busy(basename(), pl_.at(end - image_start_));
+        // Back-to-back images overlap by the pipeline drain: count that time once.
+        stats_.busy(basename(), pl_.at(end - std::max(image_start_, busy_until_)));
+        busy_until_ = end;
     }
     if (!out_.empty()) posted_.notify(sc_core::SC_ZERO_TIME);
 }

@@ -118,6 +118,7 @@ void Rectifier::writer() {
     std::vector<std::uint8_t> row(static_cast<std::size_t>(w));
     std::uint64_t next_cycle = 0;
     const std::string stage_prefix = "rectify_";
+    const std::string name = basename();
     while (true) {
         while (jobs_.empty()) sc_core::wait(changed_);
         std::shared_ptr<Job> job = jobs_.front();
@@ -153,6 +154,7 @@ void Rectifier::writer() {
                 rect2fe->b_transport(p, d);  // returns when the extractor has taken the beats
                 p.clear_extension(&ext);
             }
+            stats_.busy(name, pl_.at(static_cast<std::uint64_t>(w)));  // W cycles emitting
             next_cycle = pl_.now_edge();
             busy_.set(0);
             evict(*job, keep_from_[c][static_cast<std::size_t>(y) + 1]);
@@ -160,7 +162,6 @@ void Rectifier::writer() {
         evict(*job, h);
         stats_.stage(stage_prefix + (c ? "R" : "L"), job->frame, image_start,
                      sc_core::sc_time_stamp());
-        stats_.busy(std::string(basename()), sc_core::sc_time_stamp() - image_start);
         jobs_.pop_front();
     }
 }
