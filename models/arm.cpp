@@ -63,11 +63,13 @@ void Arm::run() {
             std::min<std::size_t>(bytes.size(), AddressMap::kResultBytes - first);
         const sc_core::sc_time head_done =
             sc_core::sc_time_stamp() +
-            burst_run(arm2ddr, tlm::TLM_READ_COMMAND, addr, bytes.data(), head, burst, outstanding);
+            burst_run(arm2ddr, tlm::TLM_READ_COMMAND, addr, bytes.data(), head, burst, outstanding)
+                .response;
         const sc_core::sc_time tail_done =
             sc_core::sc_time_stamp() + burst_run(arm2ddr, tlm::TLM_READ_COMMAND,
                                                  AddressMap::kResultBase, bytes.data() + head,
-                                                 bytes.size() - head, burst, outstanding);
+                                                 bytes.size() - head, burst, outstanding)
+                                           .response;
         const sc_core::sc_time done = std::max(head_done, tail_done);
         if (done > sc_core::sc_time_stamp()) sc_core::wait(done - sc_core::sc_time_stamp());
         words.assign(count, 0);

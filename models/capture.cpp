@@ -95,6 +95,10 @@ void Capture::writer() {
         pl_.wait_until(fifo_.front().ready_cycle);
         LineJob job = std::move(fifo_.front());
         if (job.y < 0) {
+            // The frame is in DDR when its last write response has returned.
+            if (last_response_ > sc_core::sc_time_stamp()) {
+                sc_core::wait(last_response_ - sc_core::sc_time_stamp());
+            }
             fifo_.pop_front();
             if (job.ok) regfile_.set("FRAMES", regfile_.read("FRAMES") + 1);
             buffers_.complete(camera_, job.frame, job.bank, job.ok, first_write,
@@ -112,10 +116,12 @@ void Capture::writer() {
         writing_.set(1);
         const std::uint64_t base =
             map_.bank(camera_, job.bank) + static_cast<std::uint64_t>(job.y) * cfg_.width;
-        // The line's bursts are outstanding together (AXI allows several outstanding writes);
-        // the line is done at the last write response.
-        sc_core::wait(burst_run(cap2ddr, tlm::TLM_WRITE_COMMAND, base, job.bytes.data(),
-                                job.bytes.size(), burst, outstanding));
+        // The line's bursts are outstanding together; its FIFO slot is free once the controller
+        // has taken the last beat, while the write responses may still be on their way.
+        const Phases ph = burst_run(cap2ddr, tlm::TLM_WRITE_COMMAND, base, job.bytes.data(),
+                                    job.bytes.size(), burst, outstanding);
+        last_response_ = std::max(last_response_, sc_core::sc_time_stamp() + ph.response);
+        sc_core::wait(ph.data_end);
         writing_.set(0);
         fifo_.pop_front();
         --lines_;

@@ -59,8 +59,9 @@ class Capture : public sc_core::sc_module {
     std::vector<std::uint8_t> line_;
     std::deque<LineJob> fifo_;
     sc_core::sc_event pushed_;
-    int aborted_frame_ = -1;  // camera frame that lost a line
-    int lines_ = 0;           // line jobs in the FIFO (markers take no space)
+    sc_core::sc_time last_response_;  // of the writes issued so far
+    int aborted_frame_ = -1;          // camera frame that lost a line
+    int lines_ = 0;                   // line jobs in the FIFO (markers take no space)
     Probe fifo_level_, bank_probe_, writing_;
 };
 

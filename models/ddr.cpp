@@ -5,6 +5,8 @@
 #include <cstring>
 #include <string>
 
+#include "common/axi.hpp"
+
 namespace binofeat::model {
 
 Ddr::Ddr(sc_core::sc_module_name name, const Clock& pl, const AxiDdrConfig& cfg,
@@ -76,6 +78,8 @@ void Ddr::b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& d
     stats_.ddr_bytes(pl_.at(start), len);
     stats_.busy("ddr", pl_.at(r.occupancy));
     delay = pl_.at(done) - sc_core::sc_time_stamp();
+    if (auto* timing = p.get_extension<AxiTiming>())
+        timing->data_end = pl_.at(end) - sc_core::sc_time_stamp();
     p.set_response_status(tlm::TLM_OK_RESPONSE);
 }
 

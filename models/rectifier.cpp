@@ -86,7 +86,8 @@ void Rectifier::reader() {
                 // A row's bursts are outstanding together; the row is in the buffer when the
                 // last one returns.
                 sc_core::wait(burst_run(rect2ddr, tlm::TLM_READ_COMMAND, base, job->source.row(r),
-                                        static_cast<std::size_t>(cfg_.width), burst, outstanding));
+                                        static_cast<std::size_t>(cfg_.width), burst, outstanding)
+                                  .response);
                 stats_.busy(name + ".read", sc_core::sc_time_stamp() - begin);
                 job->loaded = r + 1;
                 ++used_;
