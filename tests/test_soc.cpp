@@ -97,6 +97,8 @@ TEST(Soc, FiguresMoveAsTheHardwareWould) {
     EXPECT_NEAR(0.5, fps("soc_half", small + "--set soc.pl_clock_mhz=50") / base, 0.005)
         << "half clock";
     EXPECT_NEAR(60.0, fps("soc_cam60", small + "--set camera.fps=60"), 0.1) << "camera-bound";
+    EXPECT_NEAR(1e8 / (2.0 * 64 * 64), fps("soc_64", "--set soc.width=64 --set soc.height=64"), 1)
+        << "the smallest images still run at one pixel per clock";
     // A starved DDR: the capture FIFOs hold a frame so that capture survives, and the
     // rectifier's reads set the pace.
     const double starved =
