@@ -25,7 +25,8 @@ Capture::Capture(sc_core::sc_module_name name, int camera, const SocConfig& cfg,
                 {0x8, "LOST_LINES", Access::RO, 0, "lines lost to a full line FIFO"}}),
       line_(static_cast<std::size_t>(cfg.width)) {
     cam2cap.register_b_transport(this, &Capture::stream);
-    regs.register_b_transport(this, &Capture::reg_access);
+    regs.register_b_transport(&regfile_, &RegisterFile::b_transport);
+    regfile_.set_access_time(pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles)));
     regfile_.on_write([this](const std::string& reg, std::uint32_t v) {
         if (reg == "CTRL" && (v & 1) && !enabled_) {
             enabled_ = true;
@@ -37,11 +38,6 @@ Capture::Capture(sc_core::sc_module_name name, int camera, const SocConfig& cfg,
     writing_ = tracer.probe(basename(), "busy", 1);
     SC_HAS_PROCESS(Capture);
     SC_THREAD(writer);
-}
-
-void Capture::reg_access(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
-    regfile_.access(p);
-    delay += pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles));
 }
 
 void Capture::level(const sc_core::sc_time& t) {

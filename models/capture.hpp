@@ -26,7 +26,7 @@ class Capture : public sc_core::sc_module {
   public:
     tlm_utils::simple_target_socket<Capture> cam2cap;
     tlm_utils::simple_initiator_socket<Capture> cap2ddr;
-    tlm_utils::simple_target_socket<Capture> regs;  // AXI-Lite
+    tlm_utils::simple_target_socket<RegisterFile> regs;  // AXI-Lite
 
     Capture(sc_core::sc_module_name name, int camera, const SocConfig& cfg, const Clock& pl,
             const AddressMap& map, FrameBuffers& buffers, Stats& stats, Tracer& tracer);
@@ -41,7 +41,6 @@ class Capture : public sc_core::sc_module {
         std::vector<std::uint8_t> bytes;
     };
     void stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
-    void reg_access(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
     void writer();
     void level(const sc_core::sc_time& t);
 

@@ -21,7 +21,8 @@ Dma::Dma(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, Tx
            {0x08, "COUNT", Access::RO, 0, "its result words"},
            {0x0C, "ADDR", Access::RO, 0, "its first word's DDR address"},
            {0x10, "ACK", Access::WO, 0, "write 1: retire the descriptor"}}) {
-    regs.register_b_transport(this, &Dma::reg_access);
+    regs.register_b_transport(&regfile_, &RegisterFile::b_transport);
+    regfile_.set_access_time(pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles)));
     regfile_.on_write([this](const std::string& reg, std::uint32_t v) {
         if (reg == "ACK" && (v & 1) && !done_.empty()) {
             done_.pop_front();
@@ -34,11 +35,6 @@ Dma::Dma(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, Tx
     pending_ = tracer.probe(basename(), "descriptors", 4);
     SC_HAS_PROCESS(Dma);
     SC_THREAD(run);
-}
-
-void Dma::reg_access(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
-    regfile_.access(p);
-    delay += pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles));
 }
 
 void Dma::publish() {

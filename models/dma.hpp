@@ -22,7 +22,7 @@ namespace binofeat::model {
 class Dma : public sc_core::sc_module {
   public:
     tlm_utils::simple_initiator_socket<Dma> dma2ddr;
-    tlm_utils::simple_target_socket<Dma> regs;
+    tlm_utils::simple_target_socket<RegisterFile> regs;
     sc_core::sc_out<bool> irq;
 
     Dma(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, TxFifo& tx,
@@ -33,7 +33,6 @@ class Dma : public sc_core::sc_module {
         std::uint32_t frame, count, address;
     };
     void run();
-    void reg_access(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
     void burst(std::vector<std::uint8_t>& bytes);
     void publish();
 

@@ -41,17 +41,13 @@ MatchExecutor::MatchExecutor(sc_core::sc_module_name name, const SocConfig& cfg,
                 {0x8, "MAX_DISPARITY", Access::RW, 0, "stereo: 0 <= xL - xR <= this"},
                 {0xC, "CORES", Access::RO, static_cast<std::uint32_t>(cfg.me.cores),
                  "match-core groups (synthesis parameter)"}}) {
-    regs.register_b_transport(this, &MatchExecutor::reg_access);
+    regs.register_b_transport(&regfile_, &RegisterFile::b_transport);
+    regfile_.set_access_time(pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles)));
     fsm_ = tracer.probe(basename(), "fsm_state", 3);
     frame_ = tracer.probe(basename(), "frame", 16);
     iteration_ = tracer.probe(basename(), "iteration", 16);
     SC_HAS_PROCESS(MatchExecutor);
     SC_THREAD(run);
-}
-
-void MatchExecutor::reg_access(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
-    regfile_.access(p);
-    delay += pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles));
 }
 
 // The thresholds as the processor programmed them; read at the start of each frame.

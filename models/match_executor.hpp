@@ -50,7 +50,7 @@ class MatchExecutor : public sc_core::sc_module {
   public:
     enum class Fsm { Idle, Load, Running, Transport, Clear };
     tlm_utils::simple_initiator_socket<MatchExecutor> mb2me;
-    tlm_utils::simple_target_socket<MatchExecutor> regs;  // AXI-Lite: the checks' thresholds
+    tlm_utils::simple_target_socket<RegisterFile> regs;  // AXI-Lite: the checks' thresholds
 
     MatchExecutor(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
                   MultiBuffer& mb, TxFifo& tx, Stats& stats, Tracer& tracer);
@@ -59,7 +59,6 @@ class MatchExecutor : public sc_core::sc_module {
     void run();
     std::vector<Feature> fetch(int section);
     void state(Fsm s) { fsm_.set(static_cast<std::uint64_t>(s)); }
-    void reg_access(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
     MatchParams registers() const;
 
     const SocConfig& cfg_;

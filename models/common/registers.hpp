@@ -32,12 +32,19 @@ class RegisterFile {
     }
     // Serves one 32-bit AXI-Lite access; sets the response status.
     void access(tlm::tlm_generic_payload& p);
+    // The same as a TLM target callback: each access takes `access_time` of the bus.
+    void b_transport(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
+        access(p);
+        delay += access_time_;
+    }
+    void set_access_time(const sc_core::sc_time& t) { access_time_ = t; }
     const std::vector<Register>& table() const { return regs_; }
 
   private:
     std::vector<Register> regs_;
     std::vector<std::uint32_t> values_;
     std::function<void(const std::string&, std::uint32_t)> on_write_;
+    sc_core::sc_time access_time_ = sc_core::SC_ZERO_TIME;
 };
 
 }  // namespace binofeat::model
