@@ -105,14 +105,21 @@ void MatchExecutor::run() {
             cycle += static_cast<std::uint64_t>(g);
             pl_.wait_until(cycle);
             state(Fsm::Running);
-            for (std::size_t c = 0; c < candidates; ++c) {
-                for (int j = 0; j < g; ++j) {
-                    if (do_trace && c < rp.size()) trace[j].offer(rp[c]);
-                    if (do_stereo && c < rr.size()) stereo[j].offer(rr[c]);
+            // Every core sees its candidates in stream order, one per cycle; the cores are
+            // independent, so each runs through its stream in turn.
+            for (int j = 0; j < g; ++j) {
+                if (do_trace) {
+                    for (const Feature& c : rp) trace[j].offer(c);
                 }
-                if (cfg_.check_mode) pl_.wait_until(++cycle);
+                if (do_stereo) {
+                    for (const Feature& c : rr) stereo[j].offer(c);
+                }
             }
-            if (!cfg_.check_mode) cycle += candidates;
+            if (cfg_.check_mode) {
+                for (std::size_t c = 0; c < candidates; ++c) pl_.wait_until(++cycle);
+            } else {
+                cycle += candidates;
+            }
             cycle += static_cast<std::uint64_t>(cfg_.me.core_latency);
             pl_.wait_until(cycle);
             state(Fsm::Transport);
