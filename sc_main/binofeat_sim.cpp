@@ -177,6 +177,9 @@ int sc_main(int argc, char** argv) {
         }
         sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated",
                                                 sc_core::SC_DO_NOTHING);
+        // The end of a run is ours to report, not the kernel's ("Simulation stopped by user").
+        sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO,
+                                                sc_core::SC_DO_NOTHING);
         Soc soc("soc", o.cfg, *source, o.frames, tracer);
 
         const auto wall0 = std::chrono::steady_clock::now();
