@@ -37,6 +37,7 @@ Capture::Capture(sc_core::sc_module_name name, int camera, const SocConfig& cfg,
     bank_probe_ = tracer.probe(basename(), "bank", 2);
     writing_ = tracer.probe(basename(), "busy", 1);
     SC_HAS_PROCESS(Capture);
+    SC_THREAD(cdc);
     SC_THREAD(writer);
 }
 
@@ -52,7 +53,6 @@ void Capture::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     if (ext->sof) {  // VSYNC
         frame_ = ext->frame;
         bank_ = buffers_.acquire(camera_, frame_, sc_core::sc_time_stamp() + delay);
-        ok_ = true;
         ext->wanted = bank_ >= 0;
         if (bank_ >= 0) bank_probe_.set(static_cast<std::uint64_t>(bank_));
         return;
@@ -63,23 +63,38 @@ void Capture::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     if (bank_ < 0) return;
     std::memcpy(line_.data() + ext->first_beat, p.get_data_ptr(), p.get_data_length());
     if (!ext->eol) return;
-    const sc_core::sc_time now = sc_core::sc_time_stamp();
-    const std::uint64_t ready =
-        pl_.edge_at_or_after(now) + static_cast<std::uint64_t>(cfg_.capture.cdc_cycles);
-    if (!ok_) {
-        // The frame is already lost: its remaining lines are not written.
-    } else if (lines_ >= cfg_.capture.fifo_lines) {
-        ok_ = false;
-        aborted_frame_ = frame_;
-        stats_.count(name_ + ".lost_lines");
-        regfile_.set("LOST_LINES", regfile_.read("LOST_LINES") + 1);
-    } else {
-        fifo_.push_back({frame_, bank_, ext->line, ready, true, line_});
-        ++lines_;
-        level(now);
+    const std::uint64_t ready = pl_.edge_at_or_after(sc_core::sc_time_stamp()) +
+                                static_cast<std::uint64_t>(cfg_.capture.cdc_cycles);
+    crossing_.push_back({frame_, bank_, ext->line, ready, true, line_});
+    if (ext->eof) crossing_.push_back({frame_, bank_, -1, ready, true, {}});  // end of frame
+    crossed_.notify(sc_core::SC_ZERO_TIME);
+}
+
+// The clock-domain crossing: a line enters the line FIFO when it reaches the PL side, if there
+// is room; otherwise it is lost and its frame aborted (the rest of its lines are dropped and
+// its end-of-frame marker says so).
+void Capture::cdc() {
+    while (true) {
+        while (crossing_.empty()) sc_core::wait(crossed_);
+        pl_.wait_until(crossing_.front().ready_cycle);
+        LineJob job = std::move(crossing_.front());
+        crossing_.pop_front();
+        if (job.y < 0) {
+            job.ok = aborted_frame_ != job.frame;
+        } else if (aborted_frame_ == job.frame) {
+            continue;
+        } else if (lines_ >= cfg_.capture.fifo_lines) {
+            aborted_frame_ = job.frame;
+            stats_.count(name_ + ".lost_lines");
+            regfile_.set("LOST_LINES", regfile_.read("LOST_LINES") + 1);
+            continue;
+        } else {
+            ++lines_;
+            level(sc_core::sc_time_stamp());
+        }
+        fifo_.push_back(std::move(job));
+        pushed_.notify(sc_core::SC_ZERO_TIME);
     }
-    if (ext->eof) fifo_.push_back({frame_, bank_, -1, ready, ok_, {}});  // end-of-frame marker
-    pushed_.notify(sc_core::SC_ZERO_TIME);
 }
 
 void Capture::writer() {

@@ -41,6 +41,7 @@ class Capture : public sc_core::sc_module {
         std::vector<std::uint8_t> bytes;
     };
     void stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
+    void cdc();
     void writer();
     void level(const sc_core::sc_time& t);
 
@@ -54,8 +55,9 @@ class Capture : public sc_core::sc_module {
     RegisterFile regfile_;
     bool enabled_ = false;
     int frame_ = -1, bank_ = -1;
-    bool ok_ = true;
     std::vector<std::uint8_t> line_;
+    std::deque<LineJob> crossing_;  // lines on their way into the PL clock domain
+    sc_core::sc_event crossed_;
     std::deque<LineJob> fifo_;
     sc_core::sc_event pushed_;
     sc_core::sc_time last_response_;  // of the writes issued so far
