@@ -41,7 +41,6 @@ class Soc : public sc_core::sc_module {
     std::uint64_t ddr_bytes_read() const { return ddr->bytes_read(); }
     std::uint64_t ddr_bytes_written() const { return ddr->bytes_written(); }
     std::uint64_t ddr_busy_cycles() const { return ddr->busy_cycles(); }
-    const RectifyMap& map(int camera) const { return maps_[camera]; }
 
   private:
     SocConfig cfg_;
