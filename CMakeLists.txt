@@ -92,8 +92,9 @@ endif()
 
 # The SoC model: one SystemC module per block (models/), the top level (sc_main/).
 add_library(binofeat_models STATIC
-  models/common/tracer.cpp models/common/stats.cpp models/common/registers.cpp
-  models/config.cpp models/ddr.cpp models/camera.cpp models/capture.cpp models/rectifier.cpp
+  models/common/tracer.cpp models/common/stats.cpp models/common/performance.cpp
+  models/common/registers.cpp models/config.cpp models/ddr.cpp models/frame_buffers.cpp
+  models/camera.cpp models/capture.cpp models/rectifier.cpp
   models/multi_buffer.cpp models/feature_extractor.cpp models/match_executor.cpp models/dma.cpp
   models/arm.cpp models/ethernet.cpp sc_main/soc.cpp)
 target_include_directories(binofeat_models PUBLIC models sc_main)

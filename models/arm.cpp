@@ -19,8 +19,8 @@ Arm::Arm(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, St
       cfg_(cfg),
       pl_(pl),
       cpu_(cfg.arm.clock_mhz),
-      stats_(stats) {
-    busy_ = tracer.probe(basename(), "busy", 1);
+      stats_(stats),
+      activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
     frame_ = tracer.probe(basename(), "frame", 16);
     SC_HAS_PROCESS(Arm);
     SC_THREAD(run);
@@ -51,7 +51,7 @@ void Arm::run() {
         if (!irq.read()) sc_core::wait(irq.posedge_event());
         cpu_.wait_until(cpu_.now_edge() + static_cast<std::uint64_t>(cfg_.arm.irq_latency_cycles));
         const sc_core::sc_time start = sc_core::sc_time_stamp();
-        busy_.set(1);
+        sc_core::sc_time working_since = start;  // busy, apart from waiting for the MAC
         const std::uint32_t frame = reg(arm2dma, 0x04, false);
         const std::uint32_t count = reg(arm2dma, 0x08, false);
         const std::uint32_t addr = reg(arm2dma, 0x0C, false);
@@ -60,7 +60,7 @@ void Arm::run() {
         // The frame's words, as outstanding burst reads; a frame may wrap the result ring.
         const std::uint64_t first = addr - AddressMap::kResultBase;
         const std::size_t head =
-            std::min<std::size_t>(bytes.size(), AddressMap::kResultBytes - first);
+            std::min<std::size_t>(bytes.size(), static_cast<std::size_t>(cfg_.dma.ring_bytes) - first);
         const sc_core::sc_time head_done =
             sc_core::sc_time_stamp() +
             burst_run(arm2ddr, tlm::TLM_READ_COMMAND, addr, bytes.data(), head, burst, outstanding)
@@ -88,14 +88,19 @@ void Arm::run() {
             std::vector<std::uint8_t> payload = make_payload(
                 static_cast<int>(frame), seq++, sent + n == words.size(), words.data() + sent, n);
             // The MAC's queue may be full: the call returns when the packet is taken.
+            const sc_core::sc_time before = sc_core::sc_time_stamp();
             sc_core::wait(transact(arm2eth, tlm::TLM_WRITE_COMMAND, frame, payload.data(),
                                    static_cast<unsigned>(payload.size())));
+            if (sc_core::sc_time_stamp() > before) {
+                activity_.add(working_since, before);
+                stats_.stall(basename(), "ethernet_queue", sc_core::sc_time_stamp() - before);
+                working_since = sc_core::sc_time_stamp();
+            }
             sent += n;
         } while (sent < words.size());
         reg(arm2dma, 0x10, true, 1);
-        busy_.set(0);
-        stats_.stage("arm", static_cast<int>(frame), start, sc_core::sc_time_stamp());
-        stats_.busy(basename(), sc_core::sc_time_stamp() - start);
+        activity_.add(working_since, sc_core::sc_time_stamp());
+        stats_.stage(basename(), static_cast<int>(frame), start, sc_core::sc_time_stamp());
     }
 }
 

@@ -36,7 +36,8 @@ class Arm : public sc_core::sc_module {
     const Clock& pl_;
     Clock cpu_;
     Stats& stats_;
-    Probe busy_, frame_;
+    Activity& activity_;
+    Probe frame_;
 };
 
 }  // namespace binofeat::model

@@ -1,5 +1,6 @@
 #include "camera.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/stream.hpp"
@@ -8,7 +9,7 @@
 namespace binofeat::model {
 
 Camera::Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, FrameSource& source,
-               Tracer& tracer)
+               Stats& stats, Tracer& tracer)
     : sc_module(name),
       cam2cap("cam2cap"),
       index_(index),
@@ -16,7 +17,11 @@ Camera::Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, Fr
       height_(cfg.height),
       check_mode_(cfg.check_mode),
       pclk_(cfg.camera.pclk_mhz),
-      source_(source) {
+      source_(source),
+      trigger_mode_(cfg.camera.triggered()),
+      exposure_pclk_(static_cast<std::uint64_t>(std::llround(cfg.camera.exposure_us *
+                                                             cfg.camera.pclk_mhz))),
+      activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
     line_period_ = static_cast<std::uint64_t>(cfg.width + cfg.camera.hblank);
     frame_period_ = line_period_ * static_cast<std::uint64_t>(cfg.height + cfg.camera.vblank);
     if (cfg.camera.fps > 0) {
@@ -47,9 +52,20 @@ void Camera::send(std::uint8_t* data, unsigned beats, StreamExt& ext) {
 
 void Camera::run() {
     sc_core::wait(enable_);
-    const std::uint64_t start = pclk_.now_edge();
+    std::uint64_t t0 = pclk_.now_edge();
     for (int n = 0;; ++n) {
-        const std::uint64_t t0 = start + static_cast<std::uint64_t>(n) * frame_period_;
+        if (!source_.has_frame(n)) {
+            if (on_input_end) on_input_end(n);
+            return;
+        }
+        if (trigger_mode_) {
+            while (triggers_ == 0) sc_core::wait(triggered_);
+            --triggers_;
+            const std::uint64_t earliest = n > 0 ? t0 + frame_period_ : t0;
+            t0 = std::max(earliest, pclk_.now_edge() + exposure_pclk_);
+        } else if (n > 0) {
+            t0 += frame_period_;
+        }
         pclk_.wait_until(t0);
         frame_.set(static_cast<std::uint64_t>(n));
         vsync_.set(1);
@@ -61,6 +77,8 @@ void Camera::run() {
         ext.beat_period = pclk_.period();
         send(nullptr, 0, ext);
         const ImageU8* img = ext.wanted ? &source_.frame(index_, n) : nullptr;
+        // The sensor is busy for a frame period with each frame the SoC takes.
+        if (ext.wanted) activity_.add(pclk_.at(t0), pclk_.at(t0 + frame_period_));
         for (int y = 0; y < height_; ++y) {
             const std::uint64_t ls = t0 + static_cast<std::uint64_t>(y) * line_period_;
             pclk_.wait_until(ls);

@@ -1,10 +1,14 @@
 // A DVP camera: sensor timing with pixel clock, HREF per line and VSYNC per frame, 8-bit data.
 // It sends a zero-beat VSYNC marker, then each line (or, in check mode, each beat) to its
-// capture block. It cannot be stalled: DVP has no back-pressure.
+// capture block. It cannot be stalled: DVP has no back-pressure. Free running, a frame starts
+// every frame period; in trigger (snapshot) mode, a frame starts `exposure_us` after each
+// trigger, but never sooner than a frame period after the previous one. Frame n shows input
+// frame n; at the end of a finite input (files, a video) the camera stops.
 #pragma once
 
 #include <tlm_utils/simple_initiator_socket.h>
 
+#include <functional>
 #include <systemc>
 #include <tlm>
 
@@ -22,9 +26,16 @@ class Camera : public sc_core::sc_module {
     tlm_utils::simple_initiator_socket<Camera> cam2cap;
 
     Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, FrameSource& source,
-           Tracer& tracer);
+           Stats& stats, Tracer& tracer);
     // The sensor-enable line: the camera starts its first frame at the next pixel-clock edge.
     void enable() { enable_.notify(sc_core::SC_ZERO_TIME); }
+    // The trigger line (trigger mode): one more frame to take.
+    void trigger() {
+        ++triggers_;
+        triggered_.notify(sc_core::SC_ZERO_TIME);
+    }
+    // Called with the number of frames sent when the input has no more.
+    std::function<void(int)> on_input_end;
     // Pixel clocks from one VSYNC to the next.
     std::uint64_t frame_period_pclk() const { return frame_period_; }
 
@@ -38,7 +49,11 @@ class Camera : public sc_core::sc_module {
     Clock pclk_;
     std::uint64_t line_period_, frame_period_;
     FrameSource& source_;
-    sc_core::sc_event enable_;
+    bool trigger_mode_;
+    std::uint64_t exposure_pclk_;
+    int triggers_ = 0;
+    sc_core::sc_event enable_, triggered_;
+    Activity& activity_;
     Probe vsync_, href_, line_, frame_;
 };
 

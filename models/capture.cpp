@@ -23,7 +23,8 @@ Capture::Capture(sc_core::sc_module_name name, int camera, const SocConfig& cfg,
       regfile_({{0x0, "CTRL", Access::RW, 0, "bit 0: enable capture and the camera"},
                 {0x4, "FRAMES", Access::RO, 0, "frames written to DDR"},
                 {0x8, "LOST_LINES", Access::RO, 0, "lines lost to a full line FIFO"}}),
-      line_(static_cast<std::size_t>(cfg.width)) {
+      line_(static_cast<std::size_t>(cfg.width)),
+      activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
     cam2cap.register_b_transport(this, &Capture::stream);
     regs.register_b_transport(&regfile_, &RegisterFile::b_transport);
     regfile_.set_access_time(pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles)));
@@ -35,10 +36,17 @@ Capture::Capture(sc_core::sc_module_name name, int camera, const SocConfig& cfg,
     });
     fifo_level_ = tracer.probe(basename(), "fifo_lines", 8);
     bank_probe_ = tracer.probe(basename(), "bank", 2);
-    writing_ = tracer.probe(basename(), "busy", 1);
     SC_HAS_PROCESS(Capture);
     SC_THREAD(cdc);
     SC_THREAD(writer);
+    if (camera == 0 && cfg.camera.triggered()) SC_THREAD(trigger);
+}
+
+void Capture::trigger() {
+    while (true) {
+        buffers_.reserve();
+        if (on_trigger) on_trigger();
+    }
 }
 
 void Capture::level(const sc_core::sc_time& t) {
@@ -82,11 +90,12 @@ void Capture::cdc() {
         if (job.y < 0) {
             job.ok = aborted_frame_ != job.frame;
         } else if (aborted_frame_ == job.frame) {
+            lost_line();  // the rest of an aborted frame is not written either
             continue;
         } else if (lines_ >= cfg_.capture.fifo_lines) {
             aborted_frame_ = job.frame;
-            stats_.count(name_ + ".lost_lines");
-            regfile_.set("LOST_LINES", regfile_.read("LOST_LINES") + 1);
+            stats_.count(name_ + ".frames_aborted");
+            lost_line();
             continue;
         } else {
             ++lines_;
@@ -95,6 +104,11 @@ void Capture::cdc() {
         fifo_.push_back(std::move(job));
         pushed_.notify(sc_core::SC_ZERO_TIME);
     }
+}
+
+void Capture::lost_line() {
+    stats_.count(name_ + ".lost_lines");
+    regfile_.set("LOST_LINES", regfile_.read("LOST_LINES") + 1);
 }
 
 void Capture::writer() {
@@ -118,13 +132,13 @@ void Capture::writer() {
         }
         if (job.frame == aborted_frame_) {  // a lost frame's queued lines are flushed unwritten
             fifo_.pop_front();
+            lost_line();
             --lines_;
             level(sc_core::sc_time_stamp());
             continue;
         }
         const sc_core::sc_time begin = sc_core::sc_time_stamp();
         if (job.y == 0) first_write = begin;
-        writing_.set(1);
         const std::uint64_t base =
             map_.bank(camera_, job.bank) + static_cast<std::uint64_t>(job.y) * cfg_.width;
         // The line's bursts are outstanding together; its FIFO slot is free once the controller
@@ -133,11 +147,10 @@ void Capture::writer() {
                                     job.bytes.size(), burst, outstanding);
         last_response_ = std::max(last_response_, sc_core::sc_time_stamp() + ph.response);
         sc_core::wait(ph.data_end);
-        writing_.set(0);
         fifo_.pop_front();
         --lines_;
         level(sc_core::sc_time_stamp());
-        stats_.busy(name_, sc_core::sc_time_stamp() - begin);
+        activity_.add(begin, sc_core::sc_time_stamp());
     }
 }
 

@@ -19,6 +19,7 @@
 #include "common/tracer.hpp"
 #include "config.hpp"
 #include "ddr.hpp"
+#include "frame_buffers.hpp"
 
 namespace binofeat::model {
 
@@ -32,6 +33,9 @@ class Capture : public sc_core::sc_module {
             const AddressMap& map, FrameBuffers& buffers, Stats& stats, Tracer& tracer);
     // Called when CTRL.ENABLE is written: the sensor-enable line to the camera.
     std::function<void()> on_enable;
+    // Trigger mode, left capture only: the trigger line of both sensors. It fires once for
+    // every frame for which a bank is free in every camera.
+    std::function<void()> on_trigger;
 
   private:
     struct LineJob {
@@ -43,6 +47,8 @@ class Capture : public sc_core::sc_module {
     void stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
     void cdc();
     void writer();
+    void trigger();
+    void lost_line();
     void level(const sc_core::sc_time& t);
 
     int camera_;
@@ -63,7 +69,8 @@ class Capture : public sc_core::sc_module {
     sc_core::sc_time last_response_;  // of the writes issued so far
     int aborted_frame_ = -1;          // camera frame that lost a line
     int lines_ = 0;                   // line jobs in the FIFO (markers take no space)
-    Probe fifo_level_, bank_probe_, writing_;
+    Activity& activity_;
+    Probe fifo_level_, bank_probe_;
 };
 
 }  // namespace binofeat::model

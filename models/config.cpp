@@ -12,11 +12,27 @@ void register_params(ParamTable& t, SocConfig& c) {
     t.add("soc.pl_clock_mhz", &c.pl_clock_mhz, 1, 1000, "MHz", "programmable-logic clock");
     t.add("soc.check_mode", &c.check_mode,
           "cycle-stepped check mode: one stream beat per transaction, one wait per cycle");
+    t.add("soc.watchdog_lost_frames", &c.watchdog_lost_frames, 1, 1000000, "frames",
+          "stop as unsustainable after this many consecutive frames lost with no progress");
+    t.add("soc.watchdog_cycles", &c.watchdog_cycles, 0, 1e15, "cycles",
+          "stop as stalled when no block has worked this long (0: 4 x the longer of a camera "
+          "frame and the extractor's frame)");
+    t.add("camera.mode", &c.camera.mode, {"trigger", "free_running"},
+          "trigger: the capture starts each frame when a bank is free; free_running: the sensor "
+          "streams at its own rate");
+    t.add("camera.exposure_us", &c.camera.exposure_us, 0, 1e7, "us",
+          "trigger mode: from the trigger to the frame's VSYNC");
+    t.add("frame_buffers.banks", &c.frame_buffers.banks, 2, 8, "banks",
+          "frame buffers per camera in DDR (2: ping-pong)");
+    t.add("frame_buffers.policy", &c.frame_buffers.policy, {"drop_newest", "overwrite_oldest"},
+          "a frame that finds no free bank is dropped, or overwrites the oldest waiting frame");
+    t.add("dma.ring_bytes", &c.dma.ring_bytes, 256, 1 << 30, "bytes",
+          "DDR result ring (multiple of the burst size)");
     t.add("camera.pclk_mhz", &c.camera.pclk_mhz, 1, 1000, "MHz", "DVP pixel clock");
     t.add("camera.hblank", &c.camera.hblank, 0, 100000, "pclk", "horizontal blanking per line");
     t.add("camera.vblank", &c.camera.vblank, 0, 100000, "lines", "vertical blanking per frame");
     t.add("camera.fps", &c.camera.fps, 0, 100000, "fps",
-          "camera frame rate; 0 runs as fast as pclk and blanking allow");
+          "sensor frame-rate limit; 0: as fast as pclk and blanking allow");
     t.add("capture.fifo_lines", &c.capture.fifo_lines, 1, 1024, "lines",
           "line FIFO of each capture block");
     t.add("capture.cdc_cycles", &c.capture.cdc_cycles, 0, 100, "cycles",
@@ -62,6 +78,11 @@ void validate(SocConfig& c) {
     binofeat::validate(c.algo, c.width, c.height);
     if (c.me.cores < 1)
         throw ParamError("me.cores must be at least 1 (got " + std::to_string(c.me.cores) + ")");
+    const int burst = c.ddr.beat_bytes * c.ddr.burst_beats;
+    if (c.dma.ring_bytes % burst != 0)
+        throw ParamError("dma.ring_bytes=" + std::to_string(c.dma.ring_bytes) +
+                         " is not a multiple of the burst size (" + std::to_string(burst) +
+                         " bytes)");
     const int per_packet = (c.eth.max_payload - static_cast<int>(kPayloadHeader)) / 8;
     if (per_packet < 1) throw ParamError("eth.max_payload is too small for one result");
 }

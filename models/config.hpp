@@ -14,10 +14,18 @@ class ParamTable;
 namespace binofeat::model {
 
 struct CameraConfig {
-    double pclk_mhz = 250;  // DVP pixel clock
-    int hblank = 16;        // pclk cycles of horizontal blanking per line
-    int vblank = 10;        // blank lines per frame (at least)
-    double fps = 0;         // 0: free running; else the frame period is stretched to this rate
+    std::string mode = "trigger";  // or "free_running"
+    double pclk_mhz = 96;          // DVP pixel clock
+    int hblank = 16;               // pclk cycles of horizontal blanking per line
+    int vblank = 10;               // blank lines per frame (at least)
+    double fps = 0;            // sensor's frame-rate limit; 0: as fast as pclk and blanking allow
+    double exposure_us = 100;  // trigger mode: trigger to the frame's VSYNC
+    bool triggered() const { return mode == "trigger"; }
+};
+
+struct FrameBufferConfig {
+    int banks = 2;                     // frame buffers per camera (2: ping-pong)
+    std::string policy = "drop_newest";  // or "overwrite_oldest" (a full set of banks)
 };
 
 struct CaptureConfig {
@@ -64,18 +72,26 @@ struct EthernetConfig {
     int queue_packets = 16;  // MAC transmit queue
 };
 
+struct DmaConfig {
+    int ring_bytes = 1 << 20;  // DDR result ring the ARM reads from
+};
+
 struct SocConfig {
     std::string mode = "binocular";  // or "monocular"
     int width = 640;
     int height = 480;
     double pl_clock_mhz = 100;
     bool check_mode = false;  // one transaction per beat, one wait per cycle
+    int watchdog_lost_frames = 8;       // consecutive lost frames with no progress: stop
+    std::int64_t watchdog_cycles = 0;  // no block active this long: stop (0: automatic)
     CameraConfig camera;
+    FrameBufferConfig frame_buffers;
     CaptureConfig capture;
     AxiDdrConfig ddr;
     RectifierConfig rect;
     ExtractorConfig fe;
     MatcherConfig me;
+    DmaConfig dma;
     ArmConfig arm;
     EthernetConfig eth;
     AlgoParams algo;  // algo.max_records is the multi-buffer section size

@@ -11,11 +11,16 @@ namespace binofeat::model {
 
 Ddr::Ddr(sc_core::sc_module_name name, const Clock& pl, const AxiDdrConfig& cfg,
          const AddressMap& map, Stats& stats, Tracer& tracer)
-    : sc_module(name), axi("axi"), pl_(pl), cfg_(cfg), map_(map), stats_(stats) {
+    : sc_module(name),
+      axi("axi"),
+      pl_(pl),
+      cfg_(cfg),
+      map_(map),
+      stats_(stats),
+      activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
     axi.register_b_transport(this, &Ddr::b_transport);
-    frames_.assign(map.frame_bytes * 4, 0);
-    results_.assign(AddressMap::kResultBytes, 0);
-    busy_ = tracer.probe(basename(), "busy", 1);
+    frames_.assign(map.frames_bytes(), 0);
+    results_.assign(map.result_bytes, 0);
     reading_ = tracer.probe(basename(), "read_port", 4);
     writing_ = tracer.probe(basename(), "write_port", 4);
 }
@@ -73,90 +78,12 @@ void Ddr::b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& d
         reading_.set(0, pl_.at(end));
     }
     busy_cycles_ += r.occupancy;
-    busy_.set(1, pl_.at(start));
-    busy_.set(0, pl_.at(end));
+    activity_.add(pl_.at(start), pl_.at(end));
     stats_.ddr_bytes(pl_.at(start), len);
-    stats_.busy("ddr", pl_.at(r.occupancy));
     delay = pl_.at(done) - sc_core::sc_time_stamp();
     if (auto* timing = p.get_extension<AxiTiming>())
         timing->data_end = pl_.at(end) - sc_core::sc_time_stamp();
     p.set_response_status(tlm::TLM_OK_RESPONSE);
-}
-
-FrameBuffers::FrameBuffers(sc_core::sc_module_name name, int cameras, Stats& stats, Tracer& tracer)
-    : sc_module(name), cameras_(cameras), stats_(stats) {
-    for (int c = 0; c < cameras_; ++c) {
-        for (int b = 0; b < 2; ++b) {
-            probe_[c][b] = tracer.probe(
-                basename(), std::string(c ? "R" : "L") + "_bank" + std::to_string(b), 2);
-        }
-    }
-}
-
-void FrameBuffers::set_state(int c, int b, State s) {
-    state_[c][b] = s;
-    probe_[c][b].set(static_cast<std::uint64_t>(s));
-    changed_.notify(sc_core::SC_ZERO_TIME);
-}
-
-int FrameBuffers::acquire(int camera, int camera_frame, const sc_core::sc_time& first_pixel) {
-    if (camera_frame != decided_frame_) {
-        decided_frame_ = camera_frame;
-        bool all = true;
-        for (int c = 0; c < cameras_; ++c) {
-            decided_bank_[c] = -1;
-            for (int b = 0; b < 2 && decided_bank_[c] < 0; ++b) {
-                if (state_[c][b] == State::Free) decided_bank_[c] = b;
-            }
-            all = all && decided_bank_[c] >= 0;
-        }
-        if (all) {
-            Pending p;
-            p.pair.camera_frame = camera_frame;
-            p.pair.first_pixel = first_pixel;
-            for (int c = 0; c < cameras_; ++c) {
-                p.pair.bank[c] = decided_bank_[c];
-                set_state(c, decided_bank_[c], State::Writing);
-            }
-            queue_.push_back(p);
-        } else {
-            for (int c = 0; c < cameras_; ++c) decided_bank_[c] = -1;
-            stats_.count("frames_dropped");
-        }
-    }
-    return decided_bank_[camera];
-}
-
-void FrameBuffers::complete(int camera, int camera_frame, int bank, bool ok,
-                            const sc_core::sc_time& start, const sc_core::sc_time& end) {
-    for (auto it = queue_.begin(); it != queue_.end(); ++it) {
-        Pending& p = *it;
-        if (p.pair.camera_frame != camera_frame) continue;
-        ++p.done;
-        p.ok = p.ok && ok;
-        p.pair.capture_start[camera] = start;
-        p.pair.capture_end[camera] = end;
-        set_state(camera, bank, State::Ready);
-        if (p.done == cameras_ && !p.ok) {
-            // A pair that lost data is freed as soon as every camera has reported.
-            for (int c = 0; c < cameras_; ++c) set_state(c, p.pair.bank[c], State::Free);
-            stats_.count("frames_dropped_overflow");
-            queue_.erase(it);
-        }
-        return;
-    }
-}
-
-FrameBuffers::Pair FrameBuffers::wait_pair() {
-    while (queue_.empty() || queue_.front().done < cameras_) sc_core::wait(changed_);
-    const Pair pair = queue_.front().pair;
-    queue_.erase(queue_.begin());
-    for (int c = 0; c < cameras_; ++c) set_state(c, pair.bank[c], State::Reading);
-    return pair;
-}
-
-void FrameBuffers::release(int camera, int bank) {
-    set_state(camera, bank, State::Free);
 }
 
 }  // namespace binofeat::model

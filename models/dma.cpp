@@ -20,7 +20,9 @@ Dma::Dma(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, Tx
            {0x04, "FRAME", Access::RO, 0, "frame of the oldest waiting descriptor"},
            {0x08, "COUNT", Access::RO, 0, "its result words"},
            {0x0C, "ADDR", Access::RO, 0, "its first word's DDR address"},
-           {0x10, "ACK", Access::WO, 0, "write 1: retire the descriptor"}}) {
+           {0x10, "ACK", Access::WO, 0, "write 1: retire the descriptor"}}),
+      ring_(static_cast<std::uint64_t>(cfg.dma.ring_bytes)),
+      activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
     regs.register_b_transport(&regfile_, &RegisterFile::b_transport);
     regfile_.set_access_time(pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles)));
     regfile_.on_write([this](const std::string& reg, std::uint32_t v) {
@@ -30,7 +32,6 @@ Dma::Dma(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, Tx
             retired_.notify(sc_core::SC_ZERO_TIME);
         }
     });
-    busy_ = tracer.probe(basename(), "busy", 1);
     irq_probe_ = tracer.probe(basename(), "irq", 1);
     pending_ = tracer.probe(basename(), "descriptors", 4);
     SC_HAS_PROCESS(Dma);
@@ -51,11 +52,17 @@ void Dma::publish() {
 }
 
 // Posts a burst and goes on draining the FIFO; only the frame's end waits for the last write
-// response. A burst that would run past the end of the result ring is split there.
+// response. A burst waits while it would overwrite results the ARM has not acknowledged; one
+// that would run past the end of the ring is split there.
 void Dma::burst(std::vector<std::uint8_t>& bytes) {
     if (bytes.empty()) return;
-    const std::uint64_t at = offset_ % AddressMap::kResultBytes;
-    const std::size_t head = std::min<std::size_t>(bytes.size(), AddressMap::kResultBytes - at);
+    const sc_core::sc_time wait_from = sc_core::sc_time_stamp();
+    while (offset_ + bytes.size() > (done_.empty() ? frame_start_ : done_.front().start) + ring_)
+        sc_core::wait(retired_);
+    if (sc_core::sc_time_stamp() > wait_from)
+        stats_.stall(basename(), "result_ring", sc_core::sc_time_stamp() - wait_from);
+    const std::uint64_t at = offset_ % ring_;
+    const std::size_t head = std::min<std::size_t>(bytes.size(), ring_ - at);
     sc_core::sc_time d = transact(dma2ddr, tlm::TLM_WRITE_COMMAND, AddressMap::kResultBase + at,
                                   bytes.data(), static_cast<unsigned>(head));
     if (head < bytes.size()) {
@@ -71,9 +78,10 @@ void Dma::run() {
     const std::size_t burst_bytes =
         static_cast<std::size_t>(cfg_.ddr.beat_bytes * cfg_.ddr.burst_beats);
     const std::size_t beat = static_cast<std::size_t>(cfg_.ddr.beat_bytes);
+    const std::string name = basename();
     std::vector<std::uint8_t> bytes;
     std::uint32_t count = 0;
-    std::uint64_t frame_offset = 0;
+    std::uint64_t dropped = 0;
     sc_core::sc_time frame_start;
     bool started = false;
     while (true) {
@@ -82,35 +90,49 @@ void Dma::run() {
         pl_.wait_until(cycle);
         if (!started) {
             frame_start = sc_core::sc_time_stamp();
+            frame_start_ = offset_;
             started = true;
         }
-        busy_.set(1);
         if (!w.eof) {
+            const std::uint64_t word_cycles = (8 + beat - 1) / beat;
+            activity_.add(pl_.at(cycle), pl_.at(cycle + word_cycles));
+            if ((static_cast<std::uint64_t>(count) + 1) * 8 > ring_) {
+                ++dropped;  // the frame alone fills the ring
+                pl_.wait_until(cycle + word_cycles);
+                continue;
+            }
             // A 64-bit word per beat (narrower buses take several beats).
             for (int b = 7; b >= 0; --b)
                 bytes.push_back(static_cast<std::uint8_t>(w.word >> (8 * b)));
             ++count;
-            pl_.wait_until(cycle + (8 + beat - 1) / beat);
+            pl_.wait_until(cycle + word_cycles);
             if (bytes.size() >= burst_bytes) burst(bytes);
             continue;
         }
         burst(bytes);
         if (last_response_ > sc_core::sc_time_stamp()) {
+            activity_.add(sc_core::sc_time_stamp(), last_response_);
             sc_core::wait(last_response_ - sc_core::sc_time_stamp());
         }
-        // Each frame starts on a burst boundary of the ring.
-        const auto address = static_cast<std::uint32_t>(AddressMap::kResultBase +
-                                                        frame_offset % AddressMap::kResultBytes);
+        const auto address =
+            static_cast<std::uint32_t>(AddressMap::kResultBase + frame_start_ % ring_);
+        // The next frame starts on a burst boundary of the ring.
         offset_ = (offset_ + burst_bytes - 1) / burst_bytes * burst_bytes;
+        const sc_core::sc_time wait_from = sc_core::sc_time_stamp();
         while (done_.size() >= kDescriptors) sc_core::wait(retired_);  // queue full: stall
-        done_.push_back({static_cast<std::uint32_t>(w.frame), count, address});
+        if (sc_core::sc_time_stamp() > wait_from)
+            stats_.stall(name, "descriptor_queue", sc_core::sc_time_stamp() - wait_from);
+        done_.push_back({static_cast<std::uint32_t>(w.frame), count, address, frame_start_});
         publish();
-        busy_.set(0);
-        stats_.stage("dma", w.frame, frame_start, sc_core::sc_time_stamp());
-        stats_.busy(basename(), sc_core::sc_time_stamp() - frame_start);
+        stats_.stage(name, w.frame, frame_start, sc_core::sc_time_stamp());
         stats_.frame_value(w.frame, "results", count);
+        if (dropped > 0) {
+            stats_.frame_value(w.frame, "results_dropped", dropped);
+            stats_.count("dma.results_dropped", dropped);
+        }
         count = 0;
-        frame_offset = offset_;
+        dropped = 0;
+        frame_start_ = offset_;
         started = false;
     }
 }

@@ -1,6 +1,10 @@
 // DMA: drains the Tx FIFO one word per clock, writes the results to the DDR result ring in
 // AXI4 bursts, and at each frame's end-of-frame word posts a descriptor (frame, count, address)
-// and raises the interrupt. Registers (AXI-Lite): STATUS, FRAME, COUNT, ADDR, ACK.
+// and raises the interrupt. Registers (AXI-Lite): STATUS, FRAME, COUNT, ADDR, ACK. The ring is
+// never overwritten before the ARM has acknowledged what is in it: a burst that would reach
+// unacknowledged results waits (the back-pressure reaches the match executor through the Tx
+// FIFO). A frame with more results than the whole ring keeps the first ring's worth and counts
+// the rest as dropped.
 #pragma once
 
 #include <tlm_utils/simple_initiator_socket.h>
@@ -31,6 +35,7 @@ class Dma : public sc_core::sc_module {
   private:
     struct Descriptor {
         std::uint32_t frame, count, address;
+        std::uint64_t start;  // ring offset (bytes written before the frame)
     };
     void run();
     void burst(std::vector<std::uint8_t>& bytes);
@@ -44,9 +49,12 @@ class Dma : public sc_core::sc_module {
     static constexpr std::size_t kDescriptors = 4;  // descriptor queue depth
     std::deque<Descriptor> done_;
     sc_core::sc_event retired_;
-    std::uint64_t offset_ = 0;        // next free byte of the result ring
+    std::uint64_t ring_;              // bytes
+    std::uint64_t offset_ = 0;        // bytes written to the ring so far (mod ring_: where)
+    std::uint64_t frame_start_ = 0;   // offset_ at the current frame's first word
     sc_core::sc_time last_response_;  // of the bursts posted so far
-    Probe busy_, irq_probe_, pending_;
+    Activity& activity_;
+    Probe irq_probe_, pending_;
 };
 
 }  // namespace binofeat::model

@@ -2,16 +2,15 @@
 
 namespace binofeat::model {
 
-EthernetMac::EthernetMac(sc_core::sc_module_name name, const SocConfig& cfg, int stop_after_frames,
-                         Stats& stats, Tracer& tracer)
+EthernetMac::EthernetMac(sc_core::sc_module_name name, const SocConfig& cfg, Stats& stats,
+                         Tracer& tracer)
     : sc_module(name),
       arm2eth("arm2eth"),
       cfg_(cfg),
-      stop_after_(stop_after_frames),
       stats_(stats),
-      byte_time_(sc_core::sc_time(8e6 / cfg.eth.rate_mbps, sc_core::SC_PS)) {
+      byte_time_(sc_core::sc_time(8e6 / cfg.eth.rate_mbps, sc_core::SC_PS)),
+      activity_(stats.activity(basename(), tracer.probe(basename(), "tx", 1))) {
     arm2eth.register_b_transport(this, &EthernetMac::accept);
-    tx_ = tracer.probe(basename(), "tx", 1);
     queue_probe_ = tracer.probe(basename(), "queue", 8);
     frame_ = tracer.probe(basename(), "frame", 16);
     SC_HAS_PROCESS(EthernetMac);
@@ -33,18 +32,13 @@ void EthernetMac::accept(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
 
 void EthernetMac::run() {
     sc_core::sc_time line_free = sc_core::SC_ZERO_TIME;
+    const std::string queue_name = std::string(basename()) + ".queue";
     while (true) {
         while (queue_.empty()) sc_core::wait(pushed_);
-        std::vector<std::uint8_t> payload = std::move(queue_.front());
-        queue_.pop_front();
-        queue_probe_.set(queue_.size());
-        stats_.level(std::string(basename()) + ".queue",
-                     static_cast<std::uint64_t>(cfg_.eth.queue_packets), queue_.size(),
-                     sc_core::sc_time_stamp());
-        popped_.notify(sc_core::SC_ZERO_TIME);
         if (line_free > sc_core::sc_time_stamp())
             sc_core::wait(line_free - sc_core::sc_time_stamp());
         const sc_core::sc_time start = sc_core::sc_time_stamp();
+        const std::vector<std::uint8_t>& payload = queue_.front();
         std::vector<std::uint8_t> frame = udp_frame(payload, ip_id_++);
         const std::size_t wire = 8 + std::max<std::size_t>(frame.size(), 60) + 4;
         const sc_core::sc_time last_byte = start + byte_time_ * static_cast<double>(wire);
@@ -52,16 +46,16 @@ void EthernetMac::run() {
         sent_.push_back({start.value(), std::move(frame)});
         PayloadView view;
         parse_payload(payload.data(), payload.size(), view);
-        tx_.set(1, start);
-        tx_.set(0, last_byte);
+        activity_.add(start, last_byte);
         frame_.set(static_cast<std::uint64_t>(view.frame), start);
-        stats_.stage("ethernet", view.frame, start, last_byte);
-        stats_.busy(basename(), last_byte - start);
+        stats_.stage(basename(), view.frame, start, last_byte);
         sc_core::wait(last_byte - start);
-        if (view.last) {
-            stats_.frame_done(view.frame, last_byte);
-            if (stats_.frames_done() >= stop_after_) sc_core::sc_stop();
-        }
+        queue_.pop_front();
+        queue_probe_.set(queue_.size());
+        stats_.level(queue_name, static_cast<std::uint64_t>(cfg_.eth.queue_packets), queue_.size(),
+                     sc_core::sc_time_stamp());
+        popped_.notify(sc_core::SC_ZERO_TIME);
+        if (view.last) stats_.frame_done(view.frame, last_byte);
     }
 }
 

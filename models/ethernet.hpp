@@ -1,7 +1,7 @@
-// Ethernet MAC stub: a transmit queue of UDP packets and a line of eth.rate_mbps. Each frame
-// occupies the wire for preamble (8) + frame (at least 60) + FCS (4) bytes, then the
+// Ethernet MAC stub: a transmit queue of `eth.queue_packets` UDP packets (the one on the wire
+// included: it leaves the queue when its last byte has been sent) and a line of eth.rate_mbps.
+// Each frame occupies the wire for preamble (8) + frame (at least 60) + FCS (4) bytes, then the
 // inter-frame gap (12). Every frame is kept for ethernet.pcap, stamped with its start time.
-// When the last packet of the run's last frame has left, the simulation stops.
 #pragma once
 
 #include <tlm_utils/simple_target_socket.h>
@@ -21,8 +21,7 @@ class EthernetMac : public sc_core::sc_module {
   public:
     tlm_utils::simple_target_socket<EthernetMac> arm2eth;
 
-    EthernetMac(sc_core::sc_module_name name, const SocConfig& cfg, int stop_after_frames,
-                Stats& stats, Tracer& tracer);
+    EthernetMac(sc_core::sc_module_name name, const SocConfig& cfg, Stats& stats, Tracer& tracer);
     const std::vector<PcapRecord>& sent() const { return sent_; }
 
   private:
@@ -30,14 +29,14 @@ class EthernetMac : public sc_core::sc_module {
     void run();
 
     const SocConfig& cfg_;
-    int stop_after_;
     Stats& stats_;
     sc_core::sc_time byte_time_;
     std::deque<std::vector<std::uint8_t>> queue_;
     sc_core::sc_event pushed_, popped_;
     std::vector<PcapRecord> sent_;
     std::uint16_t ip_id_ = 0;
-    Probe tx_, queue_probe_, frame_;
+    Activity& activity_;
+    Probe queue_probe_, frame_;
 };
 
 }  // namespace binofeat::model

@@ -16,9 +16,9 @@ FeatureExtractor::FeatureExtractor(sc_core::sc_module_name name, const SocConfig
       mb_(mb),
       stats_(stats),
       extractor_(cfg.width, cfg.height, cfg.algo.extractor),
-      row_(static_cast<std::size_t>(cfg.width)) {
+      row_(static_cast<std::size_t>(cfg.width)),
+      activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
     rect2fe.register_b_transport(this, &FeatureExtractor::stream);
-    busy_ = tracer.probe(basename(), "busy", 1);
     line_ = tracer.probe(basename(), "line", 11);
     frame_ = tracer.probe(basename(), "frame", 16);
     keypoints_ = tracer.probe(basename(), "keypoints", 16);
@@ -31,17 +31,20 @@ void FeatureExtractor::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& del
     auto* ext = p.get_extension<StreamExt>();
     if (delay != sc_core::SC_ZERO_TIME) sc_core::wait(delay);
     delay = sc_core::SC_ZERO_TIME;
+    if (ext == nullptr) {
+        p.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
+        return;
+    }
     if (ext->sof) {
+        const sc_core::sc_time wait_from = sc_core::sc_time_stamp();
         stall_.set(1);
         section_ = mb_.acquire(ext->frame, ext->camera);  // may stall the stream
         stall_.set(0);
+        stats_.stall(basename(), "multi_buffer", sc_core::sc_time_stamp() - wait_from);
         frame_.set(static_cast<std::uint64_t>(ext->frame));
     }
     const std::uint64_t first = pl_.now_edge();
-    if (ext->sof) {
-        image_start_ = first;
-        busy_.set(1, pl_.at(first));
-    }
+    if (ext->sof) image_start_ = first;
     if (ext->first_beat == 0) {
         row_start_ = first;
         line_.set(static_cast<std::uint64_t>(ext->line), pl_.at(first));
@@ -49,6 +52,7 @@ void FeatureExtractor::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& del
     const unsigned beats = p.get_data_length();
     std::memcpy(row_.data() + ext->first_beat, p.get_data_ptr(), beats);
     pl_.wait_until(first + beats);  // one beat per clock
+    activity_.add(pl_.at(first), pl_.at(first + beats));
     p.set_response_status(tlm::TLM_OK_RESPONSE);
     if (!ext->eol) return;
     found_.clear();
@@ -62,12 +66,9 @@ void FeatureExtractor::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& del
     if (ext->eof) {
         const std::uint64_t end = first + beats + pipe;
         out_.push_back({end, section_, true, {}});
-        busy_.set(0, pl_.at(end));
-        stats_.stage(ext->camera ? "extract_R" : "extract_L", ext->frame, pl_.at(image_start_),
-                     pl_.at(end));
-        // Back-to-back images overlap by the pipeline drain: count that time once.
-        stats_.busy(basename(), pl_.at(end - std::max(image_start_, busy_until_)));
-        busy_until_ = end;
+        // The pipeline drains while the next image may already be entering: counted once.
+        activity_.add(pl_.at(first + beats), pl_.at(end));
+        stats_.stage(basename(), ext->frame, pl_.at(image_start_), pl_.at(end), ext->camera);
     }
     if (!out_.empty()) posted_.notify(sc_core::SC_ZERO_TIME);
 }

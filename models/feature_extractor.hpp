@@ -51,8 +51,8 @@ class FeatureExtractor : public sc_core::sc_module {
     sc_core::sc_event posted_;
     int section_ = -1;
     std::uint64_t row_start_ = 0, image_start_ = 0;
-    std::uint64_t busy_until_ = 0;  // end of the last image counted as busy
-    Probe busy_, line_, frame_, keypoints_, stall_;
+    Activity& activity_;
+    Probe line_, frame_, keypoints_, stall_;
     std::uint64_t keypoint_count_ = 0;
 };
 

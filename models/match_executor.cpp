@@ -40,7 +40,8 @@ MatchExecutor::MatchExecutor(sc_core::sc_module_name name, const SocConfig& cfg,
                 {0x4, "PARALLEL_TOLERANCE", Access::RW, 0, "stereo: |yL - yR| <= this"},
                 {0x8, "MAX_DISPARITY", Access::RW, 0, "stereo: 0 <= xL - xR <= this"},
                 {0xC, "CORES", Access::RO, static_cast<std::uint32_t>(cfg.me.cores),
-                 "match-core groups (synthesis parameter)"}}) {
+                 "match-core groups (synthesis parameter)"}}),
+      activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
     regs.register_b_transport(&regfile_, &RegisterFile::b_transport);
     regfile_.set_access_time(pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles)));
     fsm_ = tracer.probe(basename(), "fsm_state", 3);
@@ -90,6 +91,7 @@ void MatchExecutor::run() {
         std::uint64_t cycle = pl_.now_edge();
         pl_.wait_until(cycle);
         const sc_core::sc_time start = sc_core::sc_time_stamp();
+        sc_core::sc_time working_since = start;  // busy, apart from Tx FIFO stalls
         const std::size_t candidates =
             std::max(do_stereo ? rr.size() : 0, do_trace ? rp.size() : 0);
         int iteration = 0;
@@ -133,7 +135,13 @@ void MatchExecutor::run() {
                         kind == 0 ? core_result(trace[j], MatchKind::Trace, k, query, mp, m)
                                   : core_result(stereo[j], MatchKind::Stereo, k, query, mp, m);
                     if (pass) {
+                        const sc_core::sc_time before = sc_core::sc_time_stamp();
                         tx_.push({pack_result(m), k, false});  // may stall on a full FIFO
+                        if (sc_core::sc_time_stamp() > before) {
+                            activity_.add(working_since, before);
+                            stats_.stall(name, "tx_fifo", sc_core::sc_time_stamp() - before);
+                            working_since = sc_core::sc_time_stamp();
+                        }
                         cycle = std::max(cycle, pl_.now_edge());
                     }
                     pl_.wait_until(++cycle);
@@ -142,11 +150,12 @@ void MatchExecutor::run() {
             state(Fsm::Clear);
             cycle += static_cast<std::uint64_t>(cfg_.me.clear_cycles);
             pl_.wait_until(cycle);
+            activity_.add(working_since, sc_core::sc_time_stamp());
+            working_since = sc_core::sc_time_stamp();
         }
         tx_.push({0, k, true});
         state(Fsm::Idle);
-        stats_.stage("match", k, start, sc_core::sc_time_stamp());
-        stats_.busy(name, sc_core::sc_time_stamp() - start);
+        stats_.stage(name, k, start, sc_core::sc_time_stamp());
         stats_.frame_value(k, "match_iterations", static_cast<std::uint64_t>(iteration));
         if (secs.rp >= 0) mb_.release(secs.rp);
         if (secs.rr >= 0) mb_.release(secs.rr);

@@ -67,6 +67,7 @@ class MatchExecutor : public sc_core::sc_module {
     TxFifo& tx_;
     Stats& stats_;
     RegisterFile regfile_;
+    Activity& activity_;
     Probe fsm_, frame_, iteration_;
 };
 

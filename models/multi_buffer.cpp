@@ -36,7 +36,6 @@ int MultiBuffer::acquire(int frame, int camera) {
             set_state(s, State::Writing);
             return s;
         }
-        stats_.count("mb.section_waits");
         sc_core::wait(changed_);
     }
 }

@@ -19,7 +19,10 @@ Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const C
       map_(map),
       buffers_(buffers),
       maps_{maps[0], maps[1]},
-      stats_(stats) {
+      stats_(stats),
+      activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))),
+      read_activity_(stats.activity(std::string(basename()) + ".read",
+                                    tracer.probe(basename(), "read_busy", 1))) {
     for (int c = 0; c < cfg.cameras(); ++c) {
         const int h = cfg.height;
         identity_[c] = maps_[c]->is_identity();
@@ -50,7 +53,6 @@ Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const C
         }
     }
     used_probe_ = tracer.probe(basename(), "line_buffer_rows", 11);
-    busy_ = tracer.probe(basename(), "busy", 1);
     line_ = tracer.probe(basename(), "line", 11);
     frame_ = tracer.probe(basename(), "frame", 16);
     SC_HAS_PROCESS(Rectifier);
@@ -79,7 +81,9 @@ void Rectifier::reader() {
             jobs_.push_back(job);
             changed_.notify(sc_core::SC_ZERO_TIME);
             for (int r = first_row_[c]; r <= last_row_[c]; ++r) {
+                const sc_core::sc_time wait_from = sc_core::sc_time_stamp();
                 while (used_ >= cfg_.rect.line_buffer_lines) sc_core::wait(changed_);
+                stats_.stall(name, "line_buffer", sc_core::sc_time_stamp() - wait_from);
                 const sc_core::sc_time begin = sc_core::sc_time_stamp();
                 const std::uint64_t base =
                     map_.bank(c, job->bank) + static_cast<std::uint64_t>(r) * cfg_.width;
@@ -88,7 +92,7 @@ void Rectifier::reader() {
                 sc_core::wait(burst_run(rect2ddr, tlm::TLM_READ_COMMAND, base, job->source.row(r),
                                         static_cast<std::size_t>(cfg_.width), burst, outstanding)
                                   .response);
-                stats_.busy(name + ".read", sc_core::sc_time_stamp() - begin);
+                read_activity_.add(begin, sc_core::sc_time_stamp());
                 job->loaded = r + 1;
                 ++used_;
                 used_probe_.set(static_cast<std::uint64_t>(used_));
@@ -118,7 +122,6 @@ void Rectifier::writer() {
     const int w = cfg_.width, h = cfg_.height;
     std::vector<std::uint8_t> row(static_cast<std::size_t>(w));
     std::uint64_t next_cycle = 0;
-    const std::string stage_prefix = "rectify_";
     const std::string name = basename();
     while (true) {
         while (jobs_.empty()) sc_core::wait(changed_);
@@ -132,7 +135,6 @@ void Rectifier::writer() {
             pl_.wait_until(next_cycle);
             if (y == 0) image_start = sc_core::sc_time_stamp();
             line_.set(static_cast<std::uint64_t>(y));
-            busy_.set(1);
             if (identity_[c]) {
                 std::copy_n(job->source.row(y), w, row.begin());
             } else {
@@ -152,17 +154,22 @@ void Rectifier::writer() {
                 tlm::tlm_generic_payload p;
                 stream_payload(p, row.data() + x, static_cast<unsigned>(beats_per_txn), ext);
                 sc_core::sc_time d = sc_core::SC_ZERO_TIME;
+                const sc_core::sc_time offered = sc_core::sc_time_stamp();
                 rect2fe->b_transport(p, d);  // returns when the extractor has taken the beats
                 p.clear_extension(&ext);
+                if (!p.is_response_ok())
+                    SC_REPORT_ERROR(name.c_str(), "the extractor refused a stream transfer");
+                // The beats went one per cycle, after any stall of the extractor's input.
+                const sc_core::sc_time taken =
+                    sc_core::sc_time_stamp() - pl_.period() * static_cast<double>(beats_per_txn);
+                if (taken > offered) stats_.stall(name, "feature_extractor", taken - offered);
+                activity_.add(std::max(taken, offered), sc_core::sc_time_stamp());
             }
-            stats_.busy(name, pl_.at(static_cast<std::uint64_t>(w)));  // W cycles emitting
             next_cycle = pl_.now_edge();
-            busy_.set(0);
             evict(*job, keep_from_[c][static_cast<std::size_t>(y) + 1]);
         }
         evict(*job, h);
-        stats_.stage(stage_prefix + (c ? "R" : "L"), job->frame, image_start,
-                     sc_core::sc_time_stamp());
+        stats_.stage(name, job->frame, image_start, sc_core::sc_time_stamp(), c);
         jobs_.pop_front();
     }
 }

@@ -16,6 +16,7 @@
 #include "common/tracer.hpp"
 #include "config.hpp"
 #include "ddr.hpp"
+#include "frame_buffers.hpp"
 #include "rectify.hpp"
 
 namespace binofeat::model {
@@ -53,7 +54,9 @@ class Rectifier : public sc_core::sc_module {
     std::deque<std::shared_ptr<Job>> jobs_;
     int used_ = 0;  // rows in the line buffer
     sc_core::sc_event changed_;
-    Probe used_probe_, busy_, line_, frame_;
+    Activity& activity_;       // emitting pixels
+    Activity& read_activity_;  // fetching rows
+    Probe used_probe_, line_, frame_;
 };
 
 }  // namespace binofeat::model

@@ -1,11 +1,15 @@
-// binofeat-sim: builds the SoC from a configuration, runs it for --frames processed frames and
-// writes stats.json, features.csv, matches.csv, ethernet.pcap (and trace.vcd) into --out DIR.
+// binofeat-sim: builds the SoC from a configuration, runs it for --frames processed frames (or
+// until the figures converge, or the input ends) and writes stats.json, features.csv,
+// matches.csv, ethernet.pcap (and trace.vcd) into --out DIR. Exit status: 0 the run finished,
+// 1 bad input or configuration (nothing written), 3 the watchdog stopped a run that could not
+// keep up or stalled (everything measured until then is written, with its status and reason).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <systemc>
 
@@ -22,18 +26,27 @@ using namespace binofeat::model;
 namespace {
 
 const char* kUsage =
-    "usage: binofeat-sim [--config FILE] [--set key=value]... [--frames N] [--out DIR]\n"
+    "usage: binofeat-sim [--config FILE] [--set key=value]... [--frames N|auto] [--out DIR]\n"
     "                    [--left L... --right R... | --image I... | --video A [B]]\n"
     "                    [--vcd] [--vcd-start CYCLE] [--vcd-end CYCLE] [--vcd-frames A[:B]]\n"
     "                    [--vcd-blocks a,b,...]\n"
     "                    [--quiet]\n"
     "       binofeat-sim --list-params\n"
-    "Without an input option the built-in generated stereo sequence is used.\n";
+    "Without an input option the built-in generated stereo sequence is used. Image files and\n"
+    "videos are processed once each, in order; --frames defaults to 10 for the generated\n"
+    "sequence and to the whole input otherwise. --frames auto runs until the figures converge\n"
+    "(at most --max-frames, default 1000).\n"
+    "Exit status: 0 done, 1 bad input or configuration, 3 stopped by the watchdog (stats.json\n"
+    "says why).\n";
+
+constexpr int kExitWatchdog = 3;
 
 struct Options {
     SocConfig cfg;
     SceneParams scene;
-    int frames = 10;
+    int frames = -1;  // -1: the default for the input
+    bool frames_auto = false;
+    int max_frames = 1000;
     std::string out = "out";
     std::vector<std::string> left, right, images, videos;
     bool vcd = false, quiet = false;
@@ -83,9 +96,8 @@ int sc_main(int argc, char** argv) {
     try {
         ParamTable table;
         register_params(table, o.cfg);
-        // The cameras free-run faster than the SoC processes, so consecutive processed frames
-        // are several camera frames apart: a gentle motion keeps the sequence long and the
-        // trace matches plentiful.
+        // A gentle motion keeps the sequence long and the trace matches plentiful (free-running
+        // cameras may put several camera frames between two processed ones).
         o.scene.motion_x = 0.01;
         o.scene.motion_z = 0.01;
         int seed = static_cast<int>(o.scene.seed);
@@ -99,7 +111,14 @@ int sc_main(int argc, char** argv) {
                 table.set_assignment(args.value(opt));
             } else if (opt == "--frames") {
                 // The UDP payload numbers frames with 16 bits.
-                o.frames = static_cast<int>(whole_number(opt, args.value(opt), 1, 65535));
+                const std::string v = args.value(opt);
+                if (v == "auto") {
+                    o.frames_auto = true;
+                } else {
+                    o.frames = static_cast<int>(whole_number(opt, v, 1, 65535));
+                }
+            } else if (opt == "--max-frames") {
+                o.max_frames = static_cast<int>(whole_number(opt, args.value(opt), 8, 65535));
             } else if (opt == "--out") {
                 o.out = args.value(opt);
             } else if (opt == "--left") {
@@ -180,47 +199,31 @@ int sc_main(int argc, char** argv) {
         // The end of a run is ours to report, not the kernel's ("Simulation stopped by user").
         sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO,
                                                 sc_core::SC_DO_NOTHING);
-        Soc soc("soc", o.cfg, *source, o.frames, tracer);
+        RunLength length;
+        length.until_steady = o.frames_auto;
+        length.frames = o.frames_auto ? o.max_frames
+                        : o.frames > 0 ? o.frames
+                        : o.left.empty() && o.images.empty() && o.videos.empty() ? 10
+                                                                                 : 65535;
+        Soc soc("soc", o.cfg, *source, length, tracer);
 
         const auto wall0 = std::chrono::steady_clock::now();
-        // Run in slices so that long runs show progress.
+        // Run in slices so that long runs show progress; the SoC stops itself.
         const sc_core::sc_time slice = pl_period * 5e6;
-        // A configuration in which no frame can complete (every frame loses data, say) must not
-        // run forever: give up after a simulated second, or four camera frames if that is
-        // longer, without a finished frame.
-        const double camera_frame_s =
-            static_cast<double>(soc.camera[0]->frame_period_pclk()) / (o.cfg.camera.pclk_mhz * 1e6);
-        const sc_core::sc_time patience(std::max(1.0, 4 * camera_frame_s), sc_core::SC_SEC);
-        int last_done = 0;
-        sc_core::sc_time last_progress = sc_core::SC_ZERO_TIME;
-        while (soc.stats.frames_done() < o.frames) {
+        while (!soc.stopped() && sc_core::sc_get_status() != sc_core::SC_STOPPED) {
             sc_core::sc_start(slice);
-            if (sc_core::sc_get_status() == sc_core::SC_STOPPED) break;
-            if (soc.stats.frames_done() != last_done) {
-                last_done = soc.stats.frames_done();
-                last_progress = sc_core::sc_time_stamp();
-            } else if (sc_core::sc_time_stamp() - last_progress > patience) {
-                throw InputError("no frame completed in " + std::to_string(patience.to_seconds()) +
-                                 " s of simulated time (" +
-                                 std::to_string(soc.stats.counter("frames_dropped") +
-                                                soc.stats.counter("frames_dropped_overflow")) +
-                                 " frames dropped, " +
-                                 std::to_string(soc.stats.counter("capture_L.lost_lines") +
-                                                soc.stats.counter("capture_R.lost_lines")) +
-                                 " capture lines lost): the configuration cannot sustain a frame");
-            }
             if (!o.quiet) {
-                std::fprintf(stderr, "\r%s: %d/%d frames, %.1f ms simulated", prog,
-                             soc.stats.frames_done(), o.frames,
-                             sc_core::sc_time_stamp().to_seconds() * 1e3);
+                std::fprintf(stderr, "\r%s: %d frames done, %.1f ms simulated", prog,
+                             soc.stats.frames_done(), sc_core::sc_time_stamp().to_seconds() * 1e3);
             }
         }
         if (!o.quiet) std::fprintf(stderr, "\n");
+        soc.stats.flush();
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
         const sc_core::sc_time end = sc_core::sc_time_stamp();
         const std::uint64_t cycles = soc.stats.cycles(end);
-        const auto summary = soc.stats.summary(o.cfg.pl_clock_mhz);
+        const Performance perf = soc.performance();
 
         const std::vector<Match> matches = soc.received_matches();
         std::vector<ImageFeatures> feats = soc.features;
@@ -228,25 +231,34 @@ int sc_main(int argc, char** argv) {
                          [](const ImageFeatures& a, const ImageFeatures& b) {
                              return a.frame != b.frame ? a.frame < b.frame : a.camera < b.camera;
                          });
-        std::ostringstream js;
-        js << std::setprecision(12) << "{\n" << soc.stats.json(o.cfg.pl_clock_mhz, end, 2) << ",\n";
-        js << "  \"ddr\": {\"bytes_read\": " << soc.ddr_bytes_read()
-           << ", \"bytes_written\": " << soc.ddr_bytes_written()
-           << ", \"busy_cycles\": " << soc.ddr_busy_cycles() << ", \"utilisation\": "
-           << (cycles ? static_cast<double>(soc.ddr_busy_cycles()) / cycles : 0) << "},\n";
-        js << "  \"frames_processed\": " << soc.stats.frames_done() << ",\n";
-        js << "  \"frames_dropped\": "
-           << soc.stats.counter("frames_dropped") + soc.stats.counter("frames_dropped_overflow")
-           << ",\n";
-        js << "  \"records_dropped\": " << soc.stats.counter("records_dropped") << ",\n";
-        js << "  \"matches\": " << matches.size() << ",\n";
-        js << "  \"input\": \"" << json_escape(source->describe()) << "\",\n";
-        js << "  \"simulator\": {\"wall_seconds\": " << wall
-           << ", \"simulated_cycles_per_second\": " << (wall > 0 ? cycles / wall : 0)
-           << ", \"frames_per_wall_second\": " << (wall > 0 ? soc.stats.frames_done() / wall : 0)
-           << "},\n";
-        js << "  \"config\": " << table.to_json(2) << "\n}\n";
-        out.write("stats.json", js.str());
+        const auto count = [&](const std::string& k) { return soc.stats.counter(k); };
+        const std::uint64_t lost_lines = count("capture_L.lost_lines") + count("capture_R.lost_lines");
+        using J = nlohmann::ordered_json;
+        J js;
+        js["status"] = soc.status;
+        js["reason"] = soc.reason;
+        js["mode"] = o.cfg.mode;
+        const J figures = stats_json(soc.stats, perf, o.cfg.pl_clock_mhz, end);
+        for (const auto& [k, v] : figures.items()) js[k] = v;
+        js["ddr"] = {{"bytes_read", soc.ddr_bytes_read()},
+                     {"bytes_written", soc.ddr_bytes_written()},
+                     {"busy_cycles", soc.ddr_busy_cycles()},
+                     {"utilisation", cycles ? static_cast<double>(soc.ddr_busy_cycles()) / cycles : 0.0}};
+        js["frames_processed"] = soc.stats.frames_done();
+        js["frames_in_flight"] = static_cast<int>(soc.stats.frames().size()) - soc.stats.frames_done();
+        js["drops"] = {{"camera_frames_no_bank", count("frames_dropped_no_bank")},
+                       {"camera_frames_overwritten", count("frames_overwritten")},
+                       {"camera_frames_overflow", count("frames_dropped_overflow")},
+                       {"capture_lost_lines", lost_lines},
+                       {"records", count("records_dropped")},
+                       {"results", count("dma.results_dropped")}};
+        js["matches"] = matches.size();
+        js["input"] = source->describe();
+        js["simulator"] = {{"wall_seconds", wall},
+                           {"simulated_cycles_per_second", wall > 0 ? cycles / wall : 0.0},
+                           {"frames_per_wall_second", wall > 0 ? soc.stats.frames_done() / wall : 0.0}};
+        js["config"] = J::parse(table.to_json(0));
+        out.write("stats.json", js.dump(2) + "\n");
         out.write("features.csv", features_csv(feats));
         out.write("matches.csv", matches_csv(matches));
         out.write("ethernet.pcap", pcap_file(soc.packets()));
@@ -259,20 +271,46 @@ int sc_main(int argc, char** argv) {
             tracer.write(out.file("trace.vcd"));
         }
 
+        const bool ok = soc.status == "ok";
+        std::printf("%-28s %s\n", "status", (soc.status + ": " + soc.reason).c_str());
+        std::printf("%-28s %s, %s cameras\n", "mode", o.cfg.mode.c_str(), o.cfg.camera.mode.c_str());
         std::printf("%-28s %s\n", "input", source->describe().c_str());
-        std::printf("%-28s %d processed, %llu dropped at the cameras\n", "frames",
+        std::printf("%-28s %d processed, %d in flight at the end\n", "frames",
                     soc.stats.frames_done(),
-                    static_cast<unsigned long long>(soc.stats.counter("frames_dropped")));
-        std::printf("%-28s %.3f\n", "fps (steady state)", summary.fps);
-        std::printf("%-28s %.1f\n", "frame period [cycles]", summary.frame_period_cycles);
-        std::printf("%-28s %.0f / %.0f / %.0f\n", "latency min/mean/max [cyc]", summary.latency_min,
-                    summary.latency_mean, summary.latency_max);
+                    static_cast<int>(soc.stats.frames().size()) - soc.stats.frames_done());
+        std::printf("%-28s %llu camera frames without a free bank, %llu overwritten, %llu lost "
+                    "to a capture overflow (%llu lines)\n",
+                    "dropped frames", static_cast<unsigned long long>(count("frames_dropped_no_bank")),
+                    static_cast<unsigned long long>(count("frames_overwritten")),
+                    static_cast<unsigned long long>(count("frames_dropped_overflow")),
+                    static_cast<unsigned long long>(lost_lines));
+        std::printf("%-28s %llu records (full multi-buffer section), %llu results (result ring)\n",
+                    "dropped data", static_cast<unsigned long long>(count("records_dropped")),
+                    static_cast<unsigned long long>(count("dma.results_dropped")));
+        std::printf("%-28s %.3f (at %s; results leave at %.3f)\n", "fps", perf.fps,
+                    perf.measured_at.empty() ? "-" : perf.measured_at.c_str(), perf.exit_fps);
+        std::printf("%-28s %s\n", "bottleneck", perf.bottleneck.empty() ? "-" : perf.bottleneck.c_str());
+        std::string steady = perf.steady_state ? "yes" : "no";
+        for (const std::string& r : perf.not_steady) steady += "; " + r;
+        std::printf("%-28s %s\n", "steady state", steady.c_str());
+        std::printf("%-28s %.1f\n", "frame period [cycles]", perf.frame_period_cycles);
+        const J& lat = js["latency_cycles"];
+        if (lat.contains("p50")) {
+            std::printf("%-28s %.0f / %.0f / %.0f / %.0f\n", "latency p50/p95/p99/max [cyc]",
+                        lat["p50"].get<double>(), lat["p95"].get<double>(),
+                        lat["p99"].get<double>(), lat["max"].get<double>());
+        }
         std::printf("%-28s %.1f %%\n", "DDR utilisation",
                     cycles ? 100.0 * soc.ddr_busy_cycles() / cycles : 0);
         std::printf("%-28s %zu\n", "matches sent", matches.size());
         std::printf("%-28s %.2f s wall, %.2f frames/s, %.3g cycles/s\n", "simulator", wall,
                     soc.stats.frames_done() / wall, cycles / wall);
         std::printf("%-28s %s\n", "output", o.out.c_str());
+        if (!ok) {
+            std::fprintf(stderr, "%s: %s: %s (figures so far in %s/stats.json)\n", prog,
+                         soc.status.c_str(), soc.reason.c_str(), o.out.c_str());
+            return kExitWatchdog;
+        }
         return 0;
     } catch (const std::exception& e) {
         return cli::fail(prog, e.what());

@@ -7,11 +7,17 @@
 
 namespace binofeat::model {
 
-Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source, int frames,
+namespace {
+// --frames auto: the figures are tested for convergence from this many finished frames on.
+constexpr int kAutoMinFrames = 8;
+}  // namespace
+
+Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source, RunLength length,
          Tracer& tracer)
     : sc_module(name),
       stats(sc_core::sc_time(1e6 / cfg.pl_clock_mhz, sc_core::SC_PS)),
       cfg_(cfg),
+      length_(length),
       pl_(cfg.pl_clock_mhz),
       irq_("irq") {
     if (source.width() != cfg.width || source.height() != cfg.height) {
@@ -31,12 +37,15 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
         maps_[1] = std::move(m.right);
     }
     address_map_.frame_bytes = static_cast<std::uint64_t>(cfg.width) * cfg.height;
+    address_map_.banks = cfg.frame_buffers.banks;
+    address_map_.result_bytes = static_cast<std::uint64_t>(cfg.dma.ring_bytes);
     const int cams = cfg.cameras();
     ddr = std::make_unique<Ddr>("ddr", pl_, cfg.ddr, address_map_, stats, tracer);
-    frame_buffers = std::make_unique<FrameBuffers>("frame_buffers", cams, stats, tracer);
+    frame_buffers = std::make_unique<FrameBuffers>("frame_buffers", cfg_, stats, tracer);
     for (int c = 0; c < cams; ++c) {
         const std::string side = c ? "R" : "L";
-        camera[c] = std::make_unique<Camera>(("camera_" + side).c_str(), c, cfg_, source, tracer);
+        camera[c] =
+            std::make_unique<Camera>(("camera_" + side).c_str(), c, cfg_, source, stats, tracer);
         capture[c] = std::make_unique<Capture>(("capture_" + side).c_str(), c, cfg_, pl_,
                                                address_map_, *frame_buffers, stats, tracer);
         camera[c]->cam2cap.bind(capture[c]->cam2cap);
@@ -48,24 +57,35 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
             for (int k = 0; k < cams; ++k) camera[k]->enable();
         };
     }
+    // One trigger line for both sensors, driven by the left capture.
+    capture[0]->on_trigger = [this, cams] {
+        for (int k = 0; k < cams; ++k) camera[k]->trigger();
+    };
+    camera[0]->on_input_end = [this](int n) {
+        input_frames_ = n;
+        input_end_.notify(sc_core::SC_ZERO_TIME);
+    };
     const RectifyMap* maps[2] = {&maps_[0], &maps_[1]};
-    rect = std::make_unique<Rectifier>("rect", cfg_, pl_, address_map_, *frame_buffers, maps, stats,
-                                       tracer);
-    mb = std::make_unique<MultiBuffer>("mb", cfg_, stats, tracer, features);
-    fe = std::make_unique<FeatureExtractor>("fe", cfg_, pl_, *mb, stats, tracer);
+    rectifier = std::make_unique<Rectifier>("rectifier", cfg_, pl_, address_map_, *frame_buffers,
+                                            maps, stats, tracer);
+    multi_buffer = std::make_unique<MultiBuffer>("multi_buffer", cfg_, stats, tracer, features);
+    feature_extractor =
+        std::make_unique<FeatureExtractor>("feature_extractor", cfg_, pl_, *multi_buffer, stats,
+                                           tracer);
     tx_fifo = std::make_unique<TxFifo>("tx_fifo", cfg.me.tx_fifo_depth, stats, tracer);
-    me = std::make_unique<MatchExecutor>("me", cfg_, pl_, *mb, *tx_fifo, stats, tracer);
+    match_executor = std::make_unique<MatchExecutor>("match_executor", cfg_, pl_, *multi_buffer,
+                                                     *tx_fifo, stats, tracer);
     dma = std::make_unique<Dma>("dma", cfg_, pl_, *tx_fifo, stats, tracer);
     arm = std::make_unique<Arm>("arm", cfg_, pl_, stats, tracer);
-    eth = std::make_unique<EthernetMac>("eth", cfg_, frames, stats, tracer);
-    rect->rect2ddr.bind(ddr->axi);
-    rect->rect2fe.bind(fe->rect2fe);
-    fe->fe2mb.bind(mb->fe2mb);
-    me->mb2me.bind(mb->mb2me);
+    ethernet = std::make_unique<EthernetMac>("ethernet", cfg_, stats, tracer);
+    rectifier->rect2ddr.bind(ddr->axi);
+    rectifier->rect2fe.bind(feature_extractor->rect2fe);
+    feature_extractor->fe2mb.bind(multi_buffer->fe2mb);
+    match_executor->mb2me.bind(multi_buffer->mb2me);
     dma->dma2ddr.bind(ddr->axi);
     arm->arm2ddr.bind(ddr->axi);
     arm->arm2dma.bind(dma->regs);
-    arm->arm2me.bind(me->regs);
+    arm->arm2me.bind(match_executor->regs);
     arm->arm2cap_l.bind(capture[0]->regs);
     if (cams > 1) {
         arm->arm2cap_r.bind(capture[1]->regs);
@@ -74,15 +94,88 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
         no_regs_->register_b_transport(this, &Soc::no_regs);
         arm->arm2cap_r.bind(*no_regs_);
     }
-    arm->arm2eth.bind(eth->arm2eth);
+    arm->arm2eth.bind(ethernet->arm2eth);
     dma->irq.bind(irq_);
     arm->irq.bind(irq_);
+
+    // The idle watchdog's span: four times the longer of a camera frame and the extractor's
+    // work on a frame, unless set.
+    if (cfg.watchdog_cycles > 0) {
+        watchdog_ps_ = static_cast<std::uint64_t>(cfg.watchdog_cycles) * stats.pl_ps();
+    } else {
+        const double camera_ps =
+            static_cast<double>(camera[0]->frame_period_pclk()) * 1e6 / cfg.camera.pclk_mhz;
+        const double extractor_ps = static_cast<double>(cams) * cfg.width * cfg.height *
+                                    static_cast<double>(stats.pl_ps());
+        watchdog_ps_ = static_cast<std::uint64_t>(4 * std::max(camera_ps, extractor_ps));
+    }
+    SC_HAS_PROCESS(Soc);
+    SC_THREAD(control);
+}
+
+std::vector<std::string> Soc::blocks() const {
+    std::vector<std::string> b = {"camera_L"};
+    if (cfg_.binocular()) b.push_back("camera_R");
+    b.push_back("capture_L");
+    if (cfg_.binocular()) b.push_back("capture_R");
+    for (const char* n :
+         {"ddr", "rectifier", "feature_extractor", "match_executor", "dma", "arm", "ethernet"})
+        b.push_back(n);
+    return b;
+}
+
+Performance Soc::performance() const {
+    return analyse(stats, cfg_.pl_clock_mhz, blocks(),
+                   stats.counter("frames_dropped_no_bank") > 0);
+}
+
+void Soc::stop(const std::string& st, const std::string& why) {
+    status = st;
+    reason = why;
+    sc_core::sc_stop();
+}
+
+// Ends the run when its length is reached, the input is used up, or the watchdog fires.
+void Soc::control() {
+    const sc_core::sc_time idle(static_cast<double>(watchdog_ps_), sc_core::SC_PS);
+    const std::uint64_t idle_cycles = stats.cycles(watchdog_ps_);
+    while (true) {
+        sc_core::wait(idle / 4, stats.progress | input_end_);
+        const int done = stats.frames_done();
+        if (length_.until_steady && done >= kAutoMinFrames && performance().steady_state) {
+            stop("ok", "steady state reached after " + std::to_string(done) + " frames");
+            return;
+        }
+        if (done >= length_.frames) {
+            stop("ok", length_.until_steady
+                           ? "frame cap of " + std::to_string(length_.frames) +
+                                 " reached before the figures converged"
+                           : std::to_string(done) + " frames processed");
+            return;
+        }
+        if (input_frames_ >= 0 && done + frame_buffers->discarded() >= frame_buffers->admitted()) {
+            stop("ok", "input exhausted after " + std::to_string(input_frames_) + " frames");
+            return;
+        }
+        if (stats.lost_since_progress() >= cfg_.watchdog_lost_frames) {
+            stop("unsustainable",
+                 "the last " + std::to_string(stats.lost_since_progress()) +
+                     " frames lost capture lines and no frame advanced a stage: the DDR path or "
+                     "the PL clock cannot keep up with the cameras");
+            return;
+        }
+        const std::uint64_t now = sc_core::sc_time_stamp().value();
+        if (now > stats.last_activity_ps() + watchdog_ps_) {
+            stop("stalled", "no block has worked for " + std::to_string(idle_cycles) + " cycles");
+            return;
+        }
+    }
 }
 
 std::vector<Match> Soc::received_matches() const {
     std::vector<Match> out;
     std::vector<std::uint8_t> payload;
-    for (const auto& r : eth->sent()) {
+    for (const auto& r : ethernet->sent()) {
         PayloadView v;
         if (!udp_payload(r.frame, payload) || !parse_payload(payload.data(), payload.size(), v))
             continue;

@@ -1,7 +1,8 @@
 // The SoC of Figure 1, built from a SocConfig: two cameras and captures (one in monocular
-// mode), the AXI interconnect + DDR with the ping-pong frame buffers, rectification, the
-// feature extractor, the multi buffer, the match executor with its Tx FIFO, DMA, the ARM stub
-// and the Ethernet MAC. sc_main and the tests build one per SystemC kernel.
+// mode), the AXI interconnect + DDR with the frame buffers, rectification, the feature
+// extractor, the multi buffer, the match executor with its Tx FIFO, DMA, the ARM stub and the
+// Ethernet MAC. sc_main and the tests build one per SystemC kernel. The SoC also decides when
+// the run ends (docs/timing.md, "When a run stops") and why.
 #pragma once
 
 #include <memory>
@@ -13,6 +14,7 @@
 #include "arm.hpp"
 #include "camera.hpp"
 #include "capture.hpp"
+#include "common/performance.hpp"
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
@@ -20,6 +22,7 @@
 #include "dma.hpp"
 #include "ethernet.hpp"
 #include "feature_extractor.hpp"
+#include "frame_buffers.hpp"
 #include "frame_source.hpp"
 #include "match_executor.hpp"
 #include "multi_buffer.hpp"
@@ -27,29 +30,50 @@
 
 namespace binofeat::model {
 
+// How long a run goes: `frames` processed frames, or with `until_steady` until the figures have
+// converged (at most `frames`). A finite input ends the run earlier.
+struct RunLength {
+    int frames = 10;
+    bool until_steady = false;
+};
+
 class Soc : public sc_core::sc_module {
   public:
-    // `frames`: processed frames after which the simulation stops.
-    Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source, int frames,
+    Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source, RunLength length,
         Tracer& tracer);
 
     Stats stats;
     std::vector<ImageFeatures> features;  // what the extractor wrote into the multi buffer
-    const std::vector<PcapRecord>& packets() const { return eth->sent(); }
+    const std::vector<PcapRecord>& packets() const { return ethernet->sent(); }
     // The matches the PC received, decoded from the Ethernet frames, in reference order.
     std::vector<Match> received_matches() const;
     std::uint64_t ddr_bytes_read() const { return ddr->bytes_read(); }
     std::uint64_t ddr_bytes_written() const { return ddr->bytes_written(); }
     std::uint64_t ddr_busy_cycles() const { return ddr->busy_cycles(); }
+    // The blocks in pipeline order, as named in stats.json and the VCD.
+    std::vector<std::string> blocks() const;
+    Performance performance() const;
+
+    // Why the run stopped: status "ok" (reason: target reached, input exhausted, converged) or
+    // "unsustainable" / "stalled" (the watchdog). Empty while running.
+    std::string status, reason;
+    bool stopped() const { return !status.empty(); }
 
   private:
+    void control();
+    void stop(const std::string& st, const std::string& why);
+
     SocConfig cfg_;
+    RunLength length_;
     Clock pl_;
     AddressMap address_map_;
     RectifyMap maps_[2];
     sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS>
         irq_;  // DMA sets it, a register write clears it
     int captures_enabled_ = 0;
+    int input_frames_ = -1;  // camera frames the input holds, once its end has been reached
+    sc_core::sc_event input_end_;
+    std::uint64_t watchdog_ps_ = 0;
     // Stands in for the right capture's registers in monocular mode: every access fails.
     std::unique_ptr<tlm_utils::simple_target_socket<Soc>> no_regs_;
     void no_regs(tlm::tlm_generic_payload& p, sc_core::sc_time&) {
@@ -61,14 +85,14 @@ class Soc : public sc_core::sc_module {
     std::unique_ptr<FrameBuffers> frame_buffers;
     std::unique_ptr<Camera> camera[2];
     std::unique_ptr<Capture> capture[2];
-    std::unique_ptr<Rectifier> rect;
-    std::unique_ptr<MultiBuffer> mb;
-    std::unique_ptr<FeatureExtractor> fe;
+    std::unique_ptr<Rectifier> rectifier;
+    std::unique_ptr<MultiBuffer> multi_buffer;
+    std::unique_ptr<FeatureExtractor> feature_extractor;
     std::unique_ptr<TxFifo> tx_fifo;
-    std::unique_ptr<MatchExecutor> me;
+    std::unique_ptr<MatchExecutor> match_executor;
     std::unique_ptr<Dma> dma;
     std::unique_ptr<Arm> arm;
-    std::unique_ptr<EthernetMac> eth;
+    std::unique_ptr<EthernetMac> ethernet;
 };
 
 }  // namespace binofeat::model

@@ -60,6 +60,8 @@ class SceneSource final : public FrameSource {
         return camera == 0 ? cache_.front().left : cache_.front().right;
     }
 
+    bool has_frame(int n) override { return n >= 0; }
+
     std::string describe() const override {
         return "scene " + size_text(width(), height()) + " seed " +
                std::to_string(gen_.params().seed);
@@ -125,6 +127,10 @@ class FileSource final : public FrameSource {
         check_request(*this, camera, n);
         const std::vector<ImageU8>& v = images_[camera];
         return v[static_cast<std::size_t>(n) % v.size()];
+    }
+
+    bool has_frame(int n) override {
+        return n >= 0 && static_cast<std::size_t>(n) < images_[0].size();
     }
 
     std::string describe() const override { return describe_; }
@@ -226,6 +232,12 @@ class VideoSource final : public FrameSource {
     const ImageU8& frame(int camera, int n) override {
         check_request(*this, camera, n);
         return fetch(camera, resolve(n));
+    }
+
+    bool has_frame(int n) override {
+        if (n < 0) return false;
+        resolve(n);
+        return length_ == 0 || n < length_;
     }
 
     std::string describe() const override {

@@ -24,6 +24,9 @@ class FrameSource {
     virtual int height() const = 0;
     virtual int cameras() const = 0;  // 1 (monocular) or 2
     virtual const ImageU8& frame(int camera, int n) = 0;
+    // Whether the input holds a frame n of its own (n below its length), so that a camera that
+    // shows each input once knows where the input ends. A generated scene never ends.
+    virtual bool has_frame(int n) = 0;
     // One line, e.g. "scene 640x480 seed 1", "files left01.jpg.. (14)", "video vtest.avi".
     virtual std::string describe() const = 0;
 };

@@ -1,5 +1,6 @@
-// Counters and per-frame records that the blocks fill in as the simulation runs, and the JSON
-// report sc_main writes from them. Times are kept in picoseconds and reported in PL cycles.
+// Counters and per-frame records that the blocks fill in as the simulation runs. Times are kept
+// in picoseconds and reported in PL cycles; models/common/performance.hpp turns them into the
+// figures of stats.json (fps, bottleneck, steady state, latency distributions).
 #pragma once
 
 #include <cstdint>
@@ -8,18 +9,52 @@
 #include <systemc>
 #include <vector>
 
+#include "tracer.hpp"
+
 namespace binofeat::model {
+
+// The cycles a block was doing work, as a union of [start, end) intervals: overlapping or
+// touching intervals (two images in the extractor's pipeline, back-to-back bursts) count once.
+// The block's VCD `busy` signal is driven from the same union, so the trace and the counter
+// agree by construction. Intervals must arrive with non-decreasing starts (an earlier start is
+// clamped to the open interval's start).
+class Activity {
+  public:
+    Activity() = default;
+    Activity(Probe busy, std::uint64_t* last_activity_ps)
+        : probe_(busy), last_activity_ps_(last_activity_ps) {}
+    void add(const sc_core::sc_time& start, const sc_core::sc_time& end) {
+        add(start.value(), end.value());
+    }
+    void add(std::uint64_t start_ps, std::uint64_t end_ps);
+    // Busy picoseconds before `t_ps` (the intervals recorded so far, the open one clipped).
+    std::uint64_t busy_ps(std::uint64_t t_ps) const;
+    std::uint64_t total_ps() const { return closed_ps_ + (open_ ? end_ - start_ : 0); }
+    // Writes the open interval to the VCD (at the end of the run).
+    void flush();
+
+  private:
+    Probe probe_;
+    std::uint64_t* last_activity_ps_ = nullptr;
+    std::uint64_t closed_ps_ = 0, start_ = 0, end_ = 0;
+    bool open_ = false;
+};
 
 class Stats {
   public:
     explicit Stats(sc_core::sc_time pl_period = sc_core::sc_time(10, sc_core::SC_NS))
         : pl_ps_(pl_period.value()) {}
+    Stats(const Stats&) = delete;
+    Stats& operator=(const Stats&) = delete;
 
+    // A block's busy time; `busy` is its VCD signal (may be disabled). The reference stays valid.
+    Activity& activity(const std::string& block, Probe busy = {});
+    // Time `block` spent blocked on a full `queue` (its output could not go on).
+    void stall(const std::string& block, const std::string& queue, const sc_core::sc_time& d);
     // A stage's work on a processed frame spans [start, end); several calls widen the span.
-    void stage(const std::string& name, int frame, const sc_core::sc_time& start,
-               const sc_core::sc_time& end);
-    // Time a stage was busy (adds to its busy_cycles).
-    void busy(const std::string& name, const sc_core::sc_time& duration);
+    // `image` 0/1 also records the left/right image's own span (rectifier, extractor).
+    void stage(const std::string& block, int frame, const sc_core::sc_time& start,
+               const sc_core::sc_time& end, int image = -1);
     // A buffer's fill level changes to `level` at `t` (times must not decrease per buffer).
     void level(const std::string& name, std::uint64_t capacity, std::uint64_t level,
                const sc_core::sc_time& t);
@@ -36,23 +71,25 @@ class Stats {
     bool frame_span(int first, int last, sc_core::sc_time& start, sc_core::sc_time& end) const;
     // DDR traffic per time bin, for the bandwidth-over-time picture.
     void ddr_bytes(const sc_core::sc_time& t, std::uint64_t bytes);
-
-    struct Summary {
-        double fps = 0;
-        double frame_period_cycles = 0;
-        double latency_min = 0, latency_mean = 0, latency_max = 0;
-    };
-    Summary summary(double pl_mhz) const;
-
-    // The "stats" object of stats.json, without the configuration and simulator-speed parts.
-    std::string json(double pl_mhz, const sc_core::sc_time& end, int indent) const;
-    std::uint64_t cycles(const sc_core::sc_time& t) const {
-        return (t.value() + pl_ps_ - 1) / pl_ps_;
+    // The last time any block recorded activity (for the watchdog).
+    std::uint64_t last_activity_ps() const { return last_activity_ps_; }
+    // Frames lost (a capture overflow) since a frame last completed a stage.
+    int lost_since_progress() const { return lost_since_progress_; }
+    void frame_lost() {
+        ++lost_since_progress_;
+        progress.notify(sc_core::SC_ZERO_TIME);
     }
+    // Notified when a frame finishes or is lost.
+    sc_core::sc_event progress;
+    // Writes every block's open busy interval to the VCD.
+    void flush();
+
+    std::uint64_t cycles(const sc_core::sc_time& t) const { return cycles(t.value()); }
+    std::uint64_t cycles(std::uint64_t ps) const { return (ps + pl_ps_ - 1) / pl_ps_; }
+    std::uint64_t pl_ps() const { return pl_ps_; }
 
     static constexpr std::uint64_t kDdrBinCycles = 10000;
 
-  private:
     struct Span {
         std::uint64_t start_ps = ~std::uint64_t{0}, end_ps = 0;
     };
@@ -65,17 +102,32 @@ class Stats {
         std::uint64_t first_pixel_ps = 0, done_ps = 0;
         bool done = false;
         std::map<std::string, Span> stages;
+        std::map<std::string, Span> images;  // "<block>.L" / "<block>.R"
         std::map<std::string, std::uint64_t> values;
+        std::map<std::string, std::uint64_t> busy_at_done;  // every block's busy ps at done_ps
     };
+    const std::vector<Frame>& frames() const { return frames_; }
+    const std::map<std::string, Activity>& activities() const { return activities_; }
+    const std::map<std::string, std::map<std::string, std::uint64_t>>& stalls() const {
+        return stall_ps_;
+    }
+    const std::map<std::string, Buffer>& buffers() const { return buffers_; }
+    const std::map<std::string, std::uint64_t>& counters() const { return counters_; }
+    const std::vector<std::uint64_t>& ddr_bins() const { return ddr_bins_; }
+
+  private:
     Frame& frame(int f);
 
     std::uint64_t pl_ps_;
-    std::map<std::string, std::uint64_t> busy_ps_;
+    std::map<std::string, Activity> activities_;
+    std::map<std::string, std::map<std::string, std::uint64_t>> stall_ps_;
     std::map<std::string, Buffer> buffers_;
     std::map<std::string, std::uint64_t> counters_;
     std::vector<Frame> frames_;
     std::vector<std::uint64_t> ddr_bins_;
     int frames_done_ = 0;
+    std::uint64_t last_activity_ps_ = 0;
+    int lost_since_progress_ = 0;
 };
 
 }  // namespace binofeat::model
