@@ -37,10 +37,12 @@ int main(int argc, char** argv) {
     const int reps = argc > 4 ? std::atoi(argv[4]) : 5;
     const std::string data = "/usr/share/doc/opencv-doc/examples/data";
     const int pairs[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14};
+    // The pairs repeated until there are `frames` of them (each input is processed once).
+    const int n = static_cast<int>(sizeof pairs / sizeof pairs[0]);
     std::string left, right;
-    for (int p : pairs) {
+    for (int i = 0; i < frames; ++i) {
         char buf[16];
-        std::snprintf(buf, sizeof buf, "%02d.jpg", p);
+        std::snprintf(buf, sizeof buf, "%02d.jpg", pairs[i % n]);
         left += " " + data + "/left" + buf;
         right += " " + data + "/right" + buf;
     }
@@ -49,13 +51,12 @@ int main(int argc, char** argv) {
                             left + " --right" + right + " --out bench_sim_out >/dev/null 2>&1";
     std::vector<double> t_sim;
     for (int i = 0; i < reps; ++i) t_sim.push_back(seconds(sim));
-    // The frames the model processed (cameras free-run, so some are dropped), in order.
+    // The frames the model processed, in order (all of them unless a camera free-runs).
     std::ifstream in("bench_sim_out/stats.json");
     std::stringstream ss;
     ss << in.rdbuf();
     const std::string js = ss.str();
     const std::regex re("\"camera_frame\": (\\d+)");
-    const int n = static_cast<int>(sizeof pairs / sizeof pairs[0]);
     std::string rl, rr;
     int processed = 0;
     for (std::sregex_iterator it(js.begin(), js.end(), re), end; it != end && processed < frames;

@@ -22,7 +22,10 @@ Camera::Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, Fr
       exposure_pclk_(static_cast<std::uint64_t>(std::llround(cfg.camera.exposure_us *
                                                              cfg.camera.pclk_mhz))),
       activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
-    line_period_ = static_cast<std::uint64_t>(cfg.width + cfg.camera.hblank);
+    const int ppc = cfg.camera.pixels_per_clock;
+    active_pclk_ = static_cast<std::uint64_t>((cfg.width + ppc - 1) / ppc);
+    beat_period_ = pclk_.period() / static_cast<double>(ppc);
+    line_period_ = active_pclk_ + static_cast<std::uint64_t>(cfg.camera.hblank);
     frame_period_ = line_period_ * static_cast<std::uint64_t>(cfg.height + cfg.camera.vblank);
     if (cfg.camera.fps > 0) {
         const auto wanted =
@@ -74,7 +77,7 @@ void Camera::run() {
         ext.frame = n;
         ext.camera = index_;
         ext.sof = true;
-        ext.beat_period = pclk_.period();
+        ext.beat_period = beat_period_;
         send(nullptr, 0, ext);
         const ImageU8* img = ext.wanted ? &source_.frame(index_, n) : nullptr;
         // The sensor is busy for a frame period with each frame the SoC takes.
@@ -84,13 +87,13 @@ void Camera::run() {
             pclk_.wait_until(ls);
             line_.set(static_cast<std::uint64_t>(y));
             href_.set(1);
-            href_.set(0, pclk_.at(ls + static_cast<std::uint64_t>(width_)));
+            href_.set(0, pclk_.at(ls + active_pclk_));
             auto* row = img ? const_cast<std::uint8_t*>(img->row(y)) : nullptr;
             StreamExt le;
             le.frame = n;
             le.camera = index_;
             le.line = y;
-            le.beat_period = pclk_.period();
+            le.beat_period = beat_period_;
             if (!check_mode_) {
                 le.eol = true;
                 le.eof = y == height_ - 1;
@@ -98,7 +101,8 @@ void Camera::run() {
                 continue;
             }
             for (int x = 0; x < width_; ++x) {
-                pclk_.wait_until(ls + static_cast<std::uint64_t>(x));
+                const sc_core::sc_time at = pclk_.at(ls) + beat_period_ * static_cast<double>(x);
+                if (at > sc_core::sc_time_stamp()) sc_core::wait(at - sc_core::sc_time_stamp());
                 le.first_beat = x;
                 le.eol = x == width_ - 1;
                 le.eof = le.eol && y == height_ - 1;

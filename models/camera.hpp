@@ -47,7 +47,8 @@ class Camera : public sc_core::sc_module {
     int width_, height_;
     bool check_mode_;
     Clock pclk_;
-    std::uint64_t line_period_, frame_period_;
+    std::uint64_t active_pclk_, line_period_, frame_period_;  // pclk cycles
+    sc_core::sc_time beat_period_;                            // one pixel
     FrameSource& source_;
     bool trigger_mode_;
     std::uint64_t exposure_pclk_;

@@ -20,6 +20,8 @@ void register_params(ParamTable& t, SocConfig& c) {
     t.add("camera.mode", &c.camera.mode, {"trigger", "free_running"},
           "trigger: the capture starts each frame when a bank is free; free_running: the sensor "
           "streams at its own rate");
+    t.add("camera.pixels_per_clock", &c.camera.pixels_per_clock, 1, 2, "pixels",
+          "8-bit grey pixels per PCLK (2: a 16-bit DVP data bus)");
     t.add("camera.exposure_us", &c.camera.exposure_us, 0, 1e7, "us",
           "trigger mode: from the trigger to the frame's VSYNC");
     t.add("frame_buffers.banks", &c.frame_buffers.banks, 2, 8, "banks",

@@ -16,6 +16,7 @@ namespace binofeat::model {
 struct CameraConfig {
     std::string mode = "trigger";  // or "free_running"
     double pclk_mhz = 96;          // DVP pixel clock
+    int pixels_per_clock = 1;      // 8-bit pixels per PCLK (2: a 16-bit DVP bus)
     int hblank = 16;               // pclk cycles of horizontal blanking per line
     int vblank = 10;               // blank lines per frame (at least)
     double fps = 0;            // sensor's frame-rate limit; 0: as fast as pclk and blanking allow

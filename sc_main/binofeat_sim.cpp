@@ -1,7 +1,7 @@
 // binofeat-sim: builds the SoC from a configuration, runs it for --frames processed frames (or
 // until the figures converge, or the input ends) and writes stats.json, features.csv,
 // matches.csv, ethernet.pcap (and trace.vcd) into --out DIR. Exit status: 0 the run finished,
-// 1 bad input or configuration (nothing written), 3 the watchdog stopped a run that could not
+// 2 bad input or configuration (nothing written), 3 the watchdog stopped a run that could not
 // keep up or stalled (everything measured until then is written, with its status and reason).
 #include <chrono>
 #include <cmath>
@@ -36,7 +36,7 @@ const char* kUsage =
     "videos are processed once each, in order; --frames defaults to 10 for the generated\n"
     "sequence and to the whole input otherwise. --frames auto runs until the figures converge\n"
     "(at most --max-frames, default 1000).\n"
-    "Exit status: 0 done, 1 bad input or configuration, 3 stopped by the watchdog (stats.json\n"
+    "Exit status: 0 done, 2 bad input or configuration, 3 stopped by the watchdog (stats.json\n"
     "says why).\n";
 
 constexpr int kExitWatchdog = 3;

@@ -125,8 +125,7 @@ std::vector<std::string> Soc::blocks() const {
 }
 
 Performance Soc::performance() const {
-    return analyse(stats, cfg_.pl_clock_mhz, blocks(),
-                   stats.counter("frames_dropped_no_bank") > 0);
+    return analyse(stats, cfg_.pl_clock_mhz, blocks());
 }
 
 void Soc::stop(const std::string& st, const std::string& why) {

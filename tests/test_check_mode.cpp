@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "program.hpp"
@@ -15,13 +16,20 @@ namespace {
 
 const std::string kSim = BINOFEAT_BINARY_DIR "/binofeat-sim";
 
-// The per-frame records of stats.json: cycles of every stage, latency, counts.
+// The per-frame records of stats.json (cycles of every stage, latency, counts) and the busy
+// share of the blocks that record their work as it happens, over the measurement window (the
+// busy totals differ by the work in flight when the run stops, which each mode cuts at a
+// different grain; DDR bursts are recorded when they are granted, ahead of time).
 std::string frames_of(const std::string& dir) {
-    const std::string js = slurp(dir + "/stats.json");
-    const auto a = js.find("\"frames\": [");
-    const auto b = js.find("\"ddr_timeline\"");
-    EXPECT_NE(std::string::npos, a);
-    return a == std::string::npos ? "" : js.substr(a, b - a);
+    const std::string text = slurp(dir + "/stats.json");
+    EXPECT_FALSE(text.empty()) << dir;
+    if (text.empty()) return "";
+    const nlohmann::json js = nlohmann::json::parse(text);
+    nlohmann::json busy;
+    for (const char* b : {"rectifier", "feature_extractor", "match_executor", "dma", "arm",
+                          "ethernet"})
+        busy[b] = js["stages"][b]["window_utilisation"];
+    return js["frames"].dump(1) + busy.dump(1);
 }
 
 void run(const std::string& dir, const std::string& args) {
@@ -42,7 +50,7 @@ void expect_same(const std::string& name, const std::string& args) {
 }
 
 const std::string kSmall =
-    "--frames 4 --set soc.width=160 --set soc.height=120 --set camera.pclk_mhz=120 ";
+    "--frames 4 --set soc.width=160 --set soc.height=120 ";
 
 }  // namespace
 
@@ -81,7 +89,7 @@ TEST(Vcd, TracingChangesNoFigure) {
 }
 
 TEST(Vcd, WindowAndBlockFilter) {
-    run("vcd_win", kSmall + "--vcd --vcd-blocks me,dma --vcd-start 100000 --vcd-end 200000");
+    run("vcd_win", kSmall + "--vcd --vcd-blocks match_executor,dma --vcd-start 100000 --vcd-end 200000");
     const std::string vcd = slurp("vcd_win/trace.vcd");
     EXPECT_NE(std::string::npos, vcd.find("fsm_state"));
     EXPECT_EQ(std::string::npos, vcd.find("vsync")) << "camera filtered out";
@@ -92,16 +100,13 @@ TEST(Vcd, WindowAndBlockFilter) {
 
 TEST(Vcd, FrameWindowStartsAtTheFramesFirstEvent) {
     run("vcd_frames", kSmall + "--vcd --vcd-frames 2:2");
-    const std::string js = slurp("vcd_frames/stats.json");
+    const nlohmann::json js = nlohmann::json::parse(slurp("vcd_frames/stats.json"));
     const std::string vcd = slurp("vcd_frames/trace.vcd");
     const auto dump = vcd.find("\n#");
     ASSERT_NE(std::string::npos, dump);
     const double first_ps = std::stod(vcd.substr(dump + 2));
     // Frame 2's first pixel, in PL cycles of 10 ns.
-    const auto f2 = js.find("{\"frame\": 2, ");
-    ASSERT_NE(std::string::npos, f2);
-    const auto fp = js.find("\"first_pixel_cycle\": ", f2);
-    const double first_cycle = std::stod(js.substr(fp + 21));
+    const double first_cycle = js["frames"][2]["first_pixel_cycle"];
     EXPECT_NEAR(first_cycle * 10000, first_ps, 10000);
 }
 

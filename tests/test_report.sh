@@ -154,6 +154,33 @@ if [ $# -ge 1 ] && [ -f "$1/stats.json" ]; then
   done
   check "run: summary has fps" has "$run/report.html" "fps"
   check "run: summary has latency" has "$run/report.html" "latency mean"
+  for w in status exit_fps bottleneck steady_state "latency p50" "latency p95" "latency p99" \
+           "window utilisation" "rate fps" "capacity fps" "stalled cycles" feature_extractor \
+           match_executor; do
+    check "run: report.html shows $w" has "$run/report.html" "$w"
+  done
+  for old in rectify_L extract_L '>match<'; do
+    check "run: report.html has no old stage name $old" bash -c "! grep -q -- '$old' '$run/report.html'"
+  done
+  # The same run as if it had stopped early: no frame done, nothing measured. The page is still
+  # written; the pictures that need finished frames become notes.
+  mkdir -p "$tmp/run_stopped"
+  "$py" - "$1/stats.json" "$tmp/run_stopped/stats.json" <<'PYEOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s.update(status="unsustainable", reason="stopped early (test)", fps=0.0, exit_fps=0.0,
+         bottleneck=None, measured_at=None, steady_state=False, frame_period_cycles=0.0,
+         not_steady_because=["fewer than two frames left the SoC"], latency_cycles={"samples": 0},
+         frames_processed=0, frames_in_flight=len(s.get("frames", [])))
+for f in s.get("frames", []):
+    f.update(done=False, done_cycle=None, latency_cycles=None)
+json.dump(s, open(sys.argv[2], "w"))
+PYEOF
+  check "stopped run: exits 0" "$py" "$report" run "$tmp/run_stopped"
+  check "stopped run: page" nonempty "$tmp/run_stopped/report.html"
+  check "stopped run: status shown" has "$tmp/run_stopped/report.html" "unsustainable"
+  check "stopped run: latency.png skipped with a note" has "$tmp/run_stopped/report.html" \
+    "latency.png skipped"
   if [ -f "$run/trace.vcd" ]; then
     # The same run without its VCD: buffers.png falls back to stats.json, with a note.
     mkdir -p "$tmp/run_novcd"

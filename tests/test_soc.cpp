@@ -1,77 +1,89 @@
 // The SoC model end to end through binofeat-sim: its features and matches equal binofeat-ref's
-// on the same frames, byte for byte, and the fps moves as the hardware would.
+// on the same frames, byte for byte; the fps, the bottleneck and the steady-state verdict are
+// what the hardware does, wherever the design point is; a run that cannot keep up still
+// reports; nothing is lost without a counter.
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <cstdlib>
-#include <fstream>
-#include <regex>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
 #include "program.hpp"
 
 using binofeat::test::slurp;
+using nlohmann::json;
 
 namespace {
 
 const std::string kSim = BINOFEAT_BINARY_DIR "/binofeat-sim";
 const std::string kRef = BINOFEAT_BINARY_DIR "/binofeat-ref";
 const std::string kData = BINOFEAT_DATA;
+const std::string kPaper = "--config " BINOFEAT_SOURCE_DIR "/configs/paper.cfg ";
 
-double number(const std::string& json, const std::string& key) {
-    const std::regex re("\"" + key + "\": ([-0-9.e+]+)");
-    std::smatch m;
-    if (!std::regex_search(json, m, re)) return -1;
-    return std::stod(m[1]);
-}
-
-double fps(const std::string& dir, const std::string& sets) {
+// Runs binofeat-sim into `dir`; returns its exit status.
+int sim(const std::string& dir, const std::string& args) {
     std::system(("rm -rf " + dir).c_str());
     const int rc = std::system(
-        (kSim + " --quiet --frames 6 --out " + dir + " " + sets + " >/dev/null 2>&1").c_str());
-    EXPECT_EQ(0, rc) << sets;
-    return number(slurp(dir + "/stats.json"), "fps");
+        (kSim + " --quiet --out " + dir + " " + args + " >/dev/null 2>" + dir + ".err").c_str());
+    return WEXITSTATUS(rc);
+}
+
+json stats(const std::string& dir) {
+    const std::string text = slurp(dir + "/stats.json");
+    return text.empty() ? json() : json::parse(text);
+}
+
+// Runs and returns stats.json, expecting success.
+json run(const std::string& dir, const std::string& args) {
+    EXPECT_EQ(0, sim(dir, args)) << args << ": " << slurp(dir + ".err");
+    return stats(dir);
+}
+
+double fps(const std::string& dir, const std::string& args) {
+    return run(dir, "--frames 6 " + args)["fps"].get<double>();
+}
+
+// The rate at which frames left the MAC over the run's second half, from frames[].
+double exit_rate(const json& js) {
+    std::vector<double> done;
+    for (const json& f : js["frames"])
+        if (f["done"].get<bool>()) done.push_back(f["done_cycle"].get<double>());
+    const std::size_t first = done.size() / 2;
+    return 1e8 * static_cast<double>(done.size() - 1 - first) / (done.back() - done[first]);
+}
+
+std::string files(const std::string& side, int from, int to) {
+    std::string s;
+    for (int i = from; i <= to; ++i) s += " " + kData + "/" + side + (i < 10 ? "0" : "") +
+                                         std::to_string(i) + ".jpg";
+    return s;
 }
 
 }  // namespace
 
 TEST(Soc, FeaturesAndMatchesEqualTheReference) {
-    const std::string left =
-        kData + "/left01.jpg " + kData + "/left02.jpg " + kData + "/left03.jpg";
-    const std::string right =
-        kData + "/right01.jpg " + kData + "/right02.jpg " + kData + "/right03.jpg";
-    std::system("rm -rf soc_eq sim_eq ref_eq");
-    // A camera slow enough that no frame is dropped: processed frame k is input pair k.
-    ASSERT_EQ(0, std::system((kSim + " --quiet --frames 3 --set camera.fps=60 --left " + left +
-                              " --right " + right + " --out sim_eq >/dev/null 2>&1")
-                                 .c_str()));
-    ASSERT_EQ(
-        0,
-        std::system(
-            (kRef + " --left " + left + " --right " + right + " --out ref_eq >/dev/null").c_str()));
+    const std::string in = "--left" + files("left", 1, 3) + " --right" + files("right", 1, 3);
+    const json js = run("sim_eq", in);
+    ASSERT_EQ(0, std::system((kRef + " " + in + " --out ref_eq >/dev/null").c_str()));
     const std::string sf = slurp("sim_eq/features.csv"), rf = slurp("ref_eq/features.csv");
     EXPECT_GT(std::count(rf.begin(), rf.end(), '\n'), 1000);
     EXPECT_EQ(rf, sf);
     const std::string sm = slurp("sim_eq/matches.csv"), rm = slurp("ref_eq/matches.csv");
     EXPECT_GT(std::count(rm.begin(), rm.end(), '\n'), 100);
     EXPECT_EQ(rm, sm);
+    EXPECT_EQ("ok", js["status"]);
+    EXPECT_EQ(3, js["frames_processed"]);
 }
 
 // With the shipped calibration: the rectification block's output is the reference remap, so
 // the features and matches still agree byte for byte.
 TEST(Soc, RectifiedFeaturesAndMatchesEqualTheReference) {
     const std::string calib = BINOFEAT_SOURCE_DIR "/configs/opencv_stereo_calib.yml";
-    const std::string left = kData + "/left05.jpg " + kData + "/left06.jpg";
-    const std::string right = kData + "/right05.jpg " + kData + "/right06.jpg";
-    std::system("rm -rf sim_rect ref_rect");
-    ASSERT_EQ(
-        0, std::system((kSim + " --quiet --frames 2 --set camera.fps=60 --set rect.calib=" + calib +
-                        " --left " + left + " --right " + right + " --out sim_rect >/dev/null 2>&1")
-                           .c_str()));
-    ASSERT_EQ(0, std::system((kRef + " --calib " + calib + " --left " + left + " --right " + right +
-                              " --out ref_rect >/dev/null")
+    const std::string in = "--left" + files("left", 5, 6) + " --right" + files("right", 5, 6);
+    run("sim_rect", "--set rect.calib=" + calib + " " + in);
+    ASSERT_EQ(0, std::system((kRef + " --calib " + calib + " " + in + " --out ref_rect >/dev/null")
                                  .c_str()));
     EXPECT_EQ(slurp("ref_rect/features.csv"), slurp("sim_rect/features.csv"));
     const std::string m = slurp("ref_rect/matches.csv");
@@ -79,34 +91,268 @@ TEST(Soc, RectifiedFeaturesAndMatchesEqualTheReference) {
     EXPECT_EQ(m, slurp("sim_rect/matches.csv"));
 }
 
-TEST(Soc, PaperPresetsGiveThePaperFigures) {
-    const double bi = fps("soc_bi", "--config " BINOFEAT_SOURCE_DIR "/configs/paper.cfg");
-    EXPECT_GE(bi, 162.0);
-    EXPECT_LE(bi, 162.8);
-    const double mono = fps("soc_mono", "--config " BINOFEAT_SOURCE_DIR "/configs/paper_mono.cfg");
-    EXPECT_GE(mono, 325.0);
-    EXPECT_LE(mono, 325.6);
+TEST(Soc, PaperPresetsGiveThePaperFiguresWithARealSensor) {
+    const json bi = run("soc_bi", kPaper + "--frames 10");
+    EXPECT_GE(bi["fps"].get<double>(), 162.0);
+    EXPECT_LE(bi["fps"].get<double>(), 162.8);
+    EXPECT_EQ("feature_extractor", bi["bottleneck"]);
+    EXPECT_TRUE(bi["steady_state"].get<bool>()) << bi["not_steady_because"];
+    EXPECT_LE(bi["config"]["camera.pclk_mhz"].get<double>(), 100.0);
+    EXPECT_EQ(0, bi["drops"]["camera_frames_no_bank"]);
+    const json mono =
+        run("soc_mono", "--frames 10 --config " BINOFEAT_SOURCE_DIR "/configs/paper_mono.cfg");
+    EXPECT_GE(mono["fps"].get<double>(), 325.0);
+    EXPECT_LE(mono["fps"].get<double>(), 325.6);
+    EXPECT_LE(mono["config"]["camera.pclk_mhz"].get<double>(), 100.0);
+}
+
+// Files are processed once each, in order, none dropped, at the processing rate.
+TEST(Soc, PaperPresetProcessesEveryInputPairInOrder) {
+    const std::string in = "--left" + files("left", 1, 5) + " --right" + files("right", 1, 5);
+    const json js = run("soc_files", kPaper + in);
+    EXPECT_LE(js["config"]["camera.pclk_mhz"].get<double>(), 100.0);
+    ASSERT_EQ(0, std::system((kRef + " " + in + " --out ref_files >/dev/null").c_str()));
+    EXPECT_EQ(slurp("ref_files/features.csv"), slurp("soc_files/features.csv"));
+    EXPECT_EQ(slurp("ref_files/matches.csv"), slurp("soc_files/matches.csv"));
+    ASSERT_EQ(5u, js["frames"].size());
+    for (int k = 0; k < 5; ++k) EXPECT_EQ(k, js["frames"][k]["camera_frame"]) << k;
+    for (const auto& [kind, n] : js["drops"].items()) {
+        if (kind != "records") {
+            EXPECT_EQ(0, n.get<int>()) << kind;
+        }
+    }
+    EXPECT_GE(js["fps"].get<double>(), 162.0);
+    EXPECT_LE(js["fps"].get<double>(), 162.8);
+    EXPECT_NE(std::string::npos, js["reason"].get<std::string>().find("input exhausted"));
 }
 
 TEST(Soc, FiguresMoveAsTheHardwareWould) {
-    // 320x240 with a camera fast enough for 651 fps (1428 fps at 120 MHz pclk).
-    const std::string small = "--set soc.width=320 --set soc.height=240 --set camera.pclk_mhz=120 ";
+    // 320x240 with a sensor fast enough for 1290 fps.
+    const std::string small = "--set soc.width=320 --set soc.height=240 ";
     const double full = fps("soc_full", "");
     const double base = fps("soc_base", small);
     EXPECT_NEAR(4.0, base / full, 0.02) << "a quarter of the pixels, extractor-bound";
     EXPECT_NEAR(0.5, fps("soc_half", small + "--set soc.pl_clock_mhz=50") / base, 0.005)
         << "half clock";
-    EXPECT_NEAR(60.0, fps("soc_cam60", small + "--set camera.fps=60"), 0.1) << "camera-bound";
-    EXPECT_NEAR(1e8 / (2.0 * 64 * 64), fps("soc_64", "--set soc.width=64 --set soc.height=64"), 1)
+    const json cam = run("soc_cam60", "--frames 6 " + small + "--set camera.fps=60");
+    EXPECT_NEAR(60.0, cam["fps"].get<double>(), 0.1) << "camera-bound";
+    EXPECT_EQ("camera_L", cam["bottleneck"]);
+    EXPECT_NEAR(1e8 / (2.0 * 64 * 64),
+                fps("soc_64", "--set soc.width=64 --set soc.height=64 --set camera.exposure_us=0"),
+                1)
         << "the smallest images still run at one pixel per clock";
-    // A starved DDR: the capture FIFOs hold a frame so that capture survives, and the
-    // rectifier's reads set the pace.
-    const double starved =
-        fps("soc_ddr", small + "--set ddr.bytes_per_cycle=0.3 --set capture.fifo_lines=240");
-    EXPECT_LT(starved, base * 0.5);
-    const std::string js = slurp("soc_ddr/stats.json");
-    const double util = number(js.substr(js.find("\"ddr\": {\"bytes_read\"")), "utilisation");
-    EXPECT_GT(util, 0.9);
+    // With the default 100 us exposure, a trigger round trip (exposure + readout) outlasts
+    // the 82 us processing of the frame in hand: the frame buffers' turnaround sets the rate.
+    const json tiny = run("soc_64x", "--frames 6 --set soc.width=64 --set soc.height=64");
+    EXPECT_LT(tiny["fps"].get<double>(), 1e8 / (2.0 * 64 * 64) * 0.7);
+    EXPECT_EQ("frame_buffers", tiny["bottleneck"]);
+    // A starved DDR: the capture FIFOs hold a frame so that capture survives, and the DDR,
+    // which captures and rectifier share, sets the pace.
+    const json ddr =
+        run("soc_ddr", "--frames 6 " + small +
+                           "--set ddr.bytes_per_cycle=0.3 --set capture.fifo_lines=240");
+    EXPECT_LT(ddr["fps"].get<double>(), base * 0.5);
+    EXPECT_GT(ddr["ddr"]["utilisation"].get<double>(), 0.9);
+    EXPECT_EQ("ddr", ddr["bottleneck"]);
+}
+
+// A bottleneck downstream of the extractor sets the fps and is named; a short run of a
+// system whose queues are still filling says so.
+TEST(Soc, DownstreamBottlenecksAreMeasuredWhereResultsLeave) {
+    struct Case {
+        const char* args;
+        const char* bottleneck;
+    };
+    for (const Case c : {Case{"--set eth.rate_mbps=10 --set algo.threshold=5 --frames 12",
+                              "ethernet"},
+                         Case{"--set arm.per_result_cycles=10000 --frames 14", "arm"}}) {
+        const json js = run("soc_down", kPaper + c.args);
+        const double f = js["fps"].get<double>();
+        EXPECT_NEAR(exit_rate(js), f, 0.02 * f) << c.args;
+        EXPECT_LT(f, 150.0) << c.args;
+        EXPECT_EQ(c.bottleneck, js["bottleneck"]) << c.args;
+        EXPECT_FALSE(js["steady_state"].get<bool>()) << c.args;
+        EXPECT_FALSE(js["not_steady_because"].empty()) << c.args;
+    }
+    const json me = run("soc_me", kPaper + "--set me.cores=1 --set algo.threshold=5 --frames 8");
+    EXPECT_EQ("match_executor", me["bottleneck"]);
+    const double util = me["stages"]["match_executor"]["window_utilisation"].get<double>();
+    EXPECT_GT(util, 0.98);
+    EXPECT_GT(me["stages"]["feature_extractor"]["stalled_cycles"]["multi_buffer"].get<double>(),
+              0);
+}
+
+// --frames auto runs until the figures converge; a downstream bottleneck converges once the
+// back-pressure reaches the cameras, which trigger mode lets happen without losing frames.
+TEST(Soc, FramesAutoRunsUntilSteady) {
+    const json js = run("soc_auto", kPaper + "--frames auto --set eth.rate_mbps=10 "
+                                             "--set algo.threshold=5");
+    EXPECT_TRUE(js["steady_state"].get<bool>()) << js["not_steady_because"];
+    EXPECT_GE(js["frames_processed"].get<int>(), 8);
+    EXPECT_NE(std::string::npos, js["reason"].get<std::string>().find("steady state"));
+    EXPECT_EQ("ethernet", js["bottleneck"]);
+    EXPECT_NEAR(exit_rate(js), js["fps"].get<double>(), 0.02 * js["fps"].get<double>());
+}
+
+// One match-core group and full sections: the matcher is the bottleneck, and every frame's
+// matching takes exactly the FSM's documented cycles (docs/timing.md), summed over iterations:
+// LOAD g + RUNNING (max(|RR|, |RP|) + core_latency) + TRANSPORT (g x enabled kinds) + CLEAR.
+TEST(Soc, OneMatchCoreFollowsTheFsmCycleByCycle) {
+    const json js = run("soc_me1", "--frames 6 --set me.cores=1 --set algo.threshold=5");
+    const json& frames = js["frames"];
+    ASSERT_GE(frames.size(), 6u);
+    const double latency = 2, clear = 1;  // me.core_latency, me.clear_cycles defaults
+    double sum = 0;
+    for (std::size_t k = 0; k < 6; ++k) {
+        const double nl = frames[k]["features_L"], nr = frames[k]["features_R"];
+        const double np = k > 0 ? frames[k - 1]["features_L"].get<double>() : 0;
+        const double kinds = k > 0 ? 2 : 1;
+        const double expected = nl * (1 + std::max(nr, np) + latency + kinds + clear);
+        const json& m = frames[k]["stages"]["match_executor"];
+        EXPECT_EQ(expected, m["end"].get<double>() - m["start"].get<double>()) << "frame " << k;
+        if (k >= 3) sum += expected;
+    }
+    EXPECT_GT(frames[2]["features_L"].get<int>(), 1000) << "sections nearly full";
+    EXPECT_NEAR(1e8 / (sum / 3), js["fps"].get<double>(), js["fps"].get<double>() * 0.01)
+        << "fps follows the FSM";
+    EXPECT_EQ("match_executor", js["bottleneck"]);
+}
+
+// A configuration that cannot keep up writes what it measured, with a status, and exits 3.
+TEST(Soc, ARunThatCannotKeepUpStillReports) {
+    EXPECT_EQ(3, sim("soc_slow_ddr", kPaper + "--set ddr.bytes_per_cycle=1"));
+    const json js = stats("soc_slow_ddr");
+    ASSERT_TRUE(js.is_object());
+    EXPECT_EQ("unsustainable", js["status"]);
+    EXPECT_FALSE(js["reason"].get<std::string>().empty());
+    EXPECT_GT(js["drops"]["camera_frames_overflow"].get<int>(), 0);
+    EXPECT_GT(js["drops"]["capture_lost_lines"].get<int>(), 0);
+    const std::string err = slurp("soc_slow_ddr.err");
+    EXPECT_NE(std::string::npos, err.find("unsustainable")) << err;
+    // A PL clock far too slow for the cameras stops in the same way, after a few lost frames.
+    EXPECT_EQ(3, sim("soc_slow_pl", "--set soc.pl_clock_mhz=1"));
+    EXPECT_EQ("unsustainable", stats("soc_slow_pl")["status"]);
+}
+
+// Lost capture lines count every line the aborted frame did not write.
+TEST(Soc, LostLinesCountEveryUnwrittenLine) {
+    EXPECT_EQ(3, sim("soc_lost", kPaper + "--set ddr.bytes_per_cycle=1"));
+    const json js = stats("soc_lost");
+    const double frames = js["drops"]["camera_frames_overflow"];
+    const double lines = js["drops"]["capture_lost_lines"];
+    const double written_max = frames * 2 * 480;  // both cameras
+    EXPECT_GT(lines, frames * 2 * 100) << "more than the first line of each frame";
+    EXPECT_LE(lines, written_max);
+}
+
+// The result ring is never overwritten before the ARM has read it: a small ring stalls the DMA
+// (back-pressure) and the matches stay the reference's; a ring smaller than one frame's
+// results loses the excess, counted, and sends no duplicates.
+TEST(Soc, ResultRingBackPressureAndCountedLoss) {
+    const std::string in = "--left" + files("left", 1, 3) + " --right" + files("right", 1, 3);
+    ASSERT_EQ(0, std::system((kRef + " " + in + " --out ref_ring >/dev/null").c_str()));
+    const std::string ref = slurp("ref_ring/matches.csv");
+    const json js =
+        run("soc_ring", in + " --set dma.ring_bytes=8192 --set arm.per_result_cycles=10000");
+    EXPECT_EQ(ref, slurp("soc_ring/matches.csv"));
+    EXPECT_GT(js["stages"]["dma"]["stalled_cycles"]["result_ring"].get<double>(), 0);
+    const json small = run("soc_ring_small", in + " --set dma.ring_bytes=1024");
+    const double dropped = small["drops"]["results"];
+    EXPECT_GT(dropped, 0);
+    std::istringstream rs(ref), ss(slurp("soc_ring_small/matches.csv"));
+    std::multiset<std::string> want, got;
+    for (std::string l; std::getline(rs, l);) want.insert(l);
+    for (std::string l; std::getline(ss, l);) got.insert(l);
+    EXPECT_EQ(want.size(), got.size() + static_cast<std::size_t>(dropped));
+    for (const std::string& l : got) {
+        EXPECT_EQ(1u, got.count(l)) << "duplicate: " << l;
+        EXPECT_EQ(1u, want.count(l)) << "not a reference match: " << l;
+    }
+}
+
+// Free-running sensors a little faster than the processing (60 MHz, 186 fps) lose frames at the
+// banks (counted) and the two banks alias the rate; a third bank restores it, and with three
+// banks overwriting the oldest waiting frame keeps the freshest one and shortens latency.
+TEST(Soc, FreeRunningCamerasAndFrameBufferPolicies) {
+    const std::string fr =
+        kPaper + "--frames 16 --set camera.mode=free_running --set camera.pclk_mhz=60 ";
+    const json two = run("soc_free", fr);
+    EXPECT_GT(two["drops"]["camera_frames_no_bank"].get<int>(), 0);
+    EXPECT_LT(two["fps"].get<double>(), 150.0) << "the two banks alias the camera's rate";
+    const json three = run("soc_three", fr + "--set frame_buffers.banks=3");
+    EXPECT_GT(three["fps"].get<double>(), 162.0);
+    const json over = run("soc_over", fr + "--set frame_buffers.banks=3 "
+                                           "--set frame_buffers.policy=overwrite_oldest");
+    EXPECT_GT(over["drops"]["camera_frames_overwritten"].get<int>(), 0);
+    EXPECT_GT(over["fps"].get<double>(), 162.0);
+    EXPECT_LT(over["latency_cycles"]["p50"].get<double>(),
+              three["latency_cycles"]["p50"].get<double>());
+}
+
+// A frame still in flight when the run ends has no done cycle and no latency (null, not 0).
+TEST(Soc, InFlightFramesAreMarked) {
+    const json js = run("soc_flight", "--frames 3");
+    bool any = false;
+    for (const json& f : js["frames"]) {
+        if (f["done"].get<bool>()) {
+            EXPECT_GT(f["latency_cycles"].get<double>(), 0);
+            continue;
+        }
+        any = true;
+        EXPECT_TRUE(f["done_cycle"].is_null());
+        EXPECT_TRUE(f["latency_cycles"].is_null());
+    }
+    EXPECT_TRUE(any);
+    for (const char* b : {"feature_extractor", "match_executor", "rectifier", "ethernet"})
+        EXPECT_TRUE(js["stages"].contains(b)) << b;
+}
+
+// The VCD's busy signal of a block is high exactly its busy cycles in stats.json.
+TEST(Soc, VcdBusyEqualsStatsBusy) {
+    const json js = run("soc_vcd", "--frames 4 --vcd --set soc.width=160 --set soc.height=120");
+    std::istringstream vcd(slurp("soc_vcd/trace.vcd"));
+    std::map<std::string, std::string> ids;  // block -> id of its busy signal
+    std::vector<std::string> scope;
+    std::string line;
+    while (std::getline(vcd, line) && line != "$enddefinitions $end") {
+        std::istringstream ls(line);
+        std::string tok, type, width, id, name;
+        ls >> tok;
+        if (tok == "$scope") {
+            ls >> type >> name;
+            scope.push_back(name);
+        } else if (tok == "$upscope") {
+            scope.pop_back();
+        } else if (tok == "$var") {
+            ls >> type >> width >> id >> name;
+            if (name == "busy" || (name == "tx" && scope.back() == "ethernet"))
+                ids[scope.back()] = id;
+        }
+    }
+    std::map<std::string, long long> high, since;
+    std::map<std::string, int> value;
+    long long t = 0;
+    while (std::getline(vcd, line)) {
+        if (line.empty() || line[0] == '$') continue;
+        if (line[0] == '#') {
+            t = std::stoll(line.substr(1));
+            continue;
+        }
+        if (line[0] != '0' && line[0] != '1') continue;
+        for (const auto& [block, id] : ids) {
+            if (line.substr(1) != id) continue;
+            const int v = line[0] - '0';
+            if (v == 1 && value[block] == 0) since[block] = t;
+            if (v == 0 && value[block] == 1) high[block] += t - since[block];
+            value[block] = v;
+        }
+    }
+    for (const char* b : {"feature_extractor", "rectifier", "match_executor", "dma", "ethernet"}) {
+        ASSERT_TRUE(ids.count(b)) << b;
+        const double cycles = js["stages"][b]["busy_cycles"];
+        EXPECT_GT(cycles, 0) << b;
+        EXPECT_NEAR(cycles, static_cast<double>(high[b]) / 10000.0, 1.0) << b;
+    }
 }
 
 TEST(Soc, BadConfigurationFailsWithOneLine) {
@@ -116,53 +362,19 @@ TEST(Soc, BadConfigurationFailsWithOneLine) {
                            "--set rect.line_buffer_lines=1 --set rect.calib=" BINOFEAT_SOURCE_DIR
                            "/configs/opencv_stereo_calib.yml",
                            "--left /nonexistent.png --right /nonexistent.png",
-                           "--frames 0"};
+                           "--frames 0",
+                           "--set camera.mode=sometimes",
+                           "--set dma.ring_bytes=1000"};
     for (const char* c : cases) {
-        std::system("rm -rf soc_bad");
-        const int rc = std::system(
-            (kSim + " --quiet --out soc_bad " + c + " >/dev/null 2>soc_bad.txt").c_str());
-        EXPECT_NE(0, rc) << c;
-        const std::string err = slurp("soc_bad.txt");
+        EXPECT_EQ(2, sim("soc_bad", c)) << c;
+        const std::string err = slurp("soc_bad.err");
         EXPECT_NE(std::string::npos, err.find("binofeat-sim: error: ")) << c << ": " << err;
         EXPECT_EQ(std::string::npos, slurp("soc_bad/stats.json").find("fps")) << c;
     }
 }
 
-// One match-core group and full sections: the matcher is the bottleneck, and every frame's
-// matching takes exactly the FSM's documented cycles (docs/timing.md), summed over iterations:
-// LOAD g + RUNNING (max(|RR|, |RP|) + core_latency) + TRANSPORT (g x enabled kinds) + CLEAR.
-TEST(Soc, OneMatchCoreMakesTheMatcherTheBottleneck) {
-    const double f = fps("soc_me1", "--frames 6 --set me.cores=1 --set algo.threshold=5");
-    const std::string js = slurp("soc_me1/stats.json");
-    const std::regex frame_re(
-        "\\{\"frame\": (\\d+),[^\\n]*\"features_L\": (\\d+), \"features_R\": (\\d+)[^\\n]*"
-        "\"match\": \\{\"start\": (\\d+), \"end\": (\\d+)\\}");
-    std::vector<std::array<double, 5>> frames;
-    for (std::sregex_iterator it(js.begin(), js.end(), frame_re), end; it != end; ++it) {
-        frames.push_back({std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3]),
-                          std::stod((*it)[4]), std::stod((*it)[5])});
-    }
-    ASSERT_GE(frames.size(), 5u);
-    const double latency = 2, clear = 1;  // me.core_latency, me.clear_cycles defaults
-    double sum = 0;
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-        const double nl = frames[k][1], nr = frames[k][2];
-        const double np = k > 0 ? frames[k - 1][1] : 0;
-        const double kinds = k > 0 ? 2 : 1;
-        const double expected = nl * (1 + std::max(nr, np) + latency + kinds + clear);
-        EXPECT_EQ(expected, frames[k][4] - frames[k][3]) << "frame " << k;
-        if (k >= 2) sum += expected;
-    }
-    EXPECT_GT(frames[2][1], 1000) << "sections nearly full";
-    const double period = sum / static_cast<double>(frames.size() - 2);
-    EXPECT_NEAR(1e8 / period, f, f * 0.01) << "fps follows the FSM";
-    EXPECT_LT(f, 162.0 * 0.7);
-}
-
 TEST(Soc, EthernetPcapDecodesAsOneUdpStreamCarryingEveryMatch) {
-    std::system("rm -rf soc_pcap");
-    ASSERT_EQ(0,
-              std::system((kSim + " --quiet --frames 4 --out soc_pcap >/dev/null 2>&1").c_str()));
+    run("soc_pcap", "--frames 4");
     const std::string csv = slurp("soc_pcap/matches.csv");
     const long matches = std::count(csv.begin(), csv.end(), '\n') - 1;
     ASSERT_GT(matches, 100);
@@ -188,17 +400,11 @@ TEST(Soc, EthernetPcapDecodesAsOneUdpStreamCarryingEveryMatch) {
 
 TEST(Soc, VideoInputRunsMonocularAndASizeMismatchIsNamed) {
     const std::string video = kData + "/vtest.avi";
-    std::system("rm -rf soc_video");
-    ASSERT_EQ(
-        0, std::system((kSim + " --quiet --frames 3 --video " + video +
-                        " --set soc.width=768 --set soc.height=576 --out soc_video >/dev/null 2>&1")
-                           .c_str()));
-    const std::string js = slurp("soc_video/stats.json");
-    EXPECT_NE(std::string::npos, js.find("\"soc.mode\": \"monocular\""));
-    EXPECT_GT(number(js, "fps"), 0);
-    std::system("rm -rf soc_video_bad");
-    EXPECT_NE(0, std::system((kSim + " --quiet --frames 3 --video " + video +
-                              " --out soc_video_bad >/dev/null 2>soc_video_bad.txt")
-                                 .c_str()));
-    EXPECT_NE(std::string::npos, slurp("soc_video_bad.txt").find("768x576"));
+    const json js =
+        run("soc_video", "--frames 3 --video " + video + " --set soc.width=768 --set soc.height=576");
+    EXPECT_EQ("monocular", js["config"]["soc.mode"]);
+    EXPECT_EQ("monocular", js["mode"]);
+    EXPECT_GT(js["fps"].get<double>(), 0);
+    EXPECT_EQ(2, sim("soc_video_bad", "--frames 3 --video " + video));
+    EXPECT_NE(std::string::npos, slurp("soc_video_bad.err").find("768x576"));
 }

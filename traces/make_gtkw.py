@@ -2,19 +2,22 @@
 """Writes a GTKWave save file that groups every signal of a binofeat-sim trace.vcd by block.
 
 usage: traces/make_gtkw.py TRACE.vcd OUT.gtkw
-The shipped traces/soc.gtkw was made from a binocular paper-preset run; regenerate it when the
-set of probes changes. Open a run with: gtkwave o/trace.vcd traces/soc.gtkw
+The shipped traces/soc.gtkw was made from a small binocular run (binofeat-sim --quiet --frames 3
+--vcd --set soc.width=160 --set soc.height=120 --out /tmp/gtkw_run); regenerate it when the set
+of probes or the block names change. Open a run with: gtkwave o/trace.vcd traces/soc.gtkw
 """
 import sys
 
-ORDER = ["camera_L", "camera_R", "capture_L", "capture_R", "frame_buffers", "ddr", "rect", "fe",
-         "mb", "me", "tx_fifo", "dma", "arm", "eth"]
+ORDER = ["camera_L", "camera_R", "capture_L", "capture_R", "frame_buffers", "ddr", "rectifier",
+         "feature_extractor", "multi_buffer", "match_executor", "tx_fifo", "dma", "arm",
+         "ethernet"]
 TITLES = {"camera_L": "Camera L (DVP)", "camera_R": "Camera R (DVP)", "capture_L": "Capture L",
           "capture_R": "Capture R", "frame_buffers": "DDR ping-pong banks (0 free 1 writing 2 ready 3 reading)",
-          "ddr": "AXI interconnect + DDR", "rect": "Rectification", "fe": "Feature extractor",
-          "mb": "Multi buffer (state 0 free 1 writing 2 full 3 reading)",
-          "me": "Match executor (FSM 0 idle 1 load 2 running 3 transport 4 clear)",
-          "tx_fifo": "Tx FIFO", "dma": "DMA", "arm": "ARM APU", "eth": "Ethernet MAC"}
+          "ddr": "AXI interconnect + DDR", "rectifier": "Rectifier",
+          "feature_extractor": "Feature extractor",
+          "multi_buffer": "Multi buffer (state 0 free 1 writing 2 full 3 reading)",
+          "match_executor": "Match executor (FSM 0 idle 1 load 2 running 3 transport 4 clear)",
+          "tx_fifo": "Tx FIFO", "dma": "DMA", "arm": "ARM APU", "ethernet": "Ethernet MAC"}
 
 
 def main():

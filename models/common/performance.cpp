@@ -95,8 +95,7 @@ nlohmann::ordered_json span_json(const Stats& s, const Stats::Span& sp) {
 
 }  // namespace
 
-Performance analyse(const Stats& stats, double pl_mhz, const std::vector<std::string>& blocks,
-                    bool dropped_at_cameras) {
+Performance analyse(const Stats& stats, double pl_mhz, const std::vector<std::string>& blocks) {
     Performance p;
     const auto& frames = stats.frames();
     std::vector<int> done;
@@ -156,7 +155,10 @@ Performance analyse(const Stats& stats, double pl_mhz, const std::vector<std::st
         }
         p.stages.push_back(f);
     }
-    if (best < kSaturated && dropped_at_cameras) p.bottleneck = "frame_buffers";
+    // No block saturated: frames reach the pipeline more slowly than it could take them, paced
+    // by when a bank is free and the cameras deliver into it (free-running sensors aliased by
+    // the banks, or a trigger round trip longer than the processing of the frames in hand).
+    if (best < kSaturated) p.bottleneck = "frame_buffers";
     p.measured_at = measuring_stage(p.bottleneck);
     const std::vector<std::uint64_t> d = departures(p.measured_at, w0, n - 1);
     p.fps = d.size() >= 2 ? rate(d, pl_mhz, stats.pl_ps()) : p.exit_fps;

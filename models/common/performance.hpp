@@ -32,10 +32,8 @@ struct Performance {
     std::vector<StageFigures> stages;  // pipeline order
 };
 
-// `blocks` in pipeline order; `dropped_at_cameras` says whether free-running cameras lost
-// frames at the ping-pong buffers (then an unsaturated pipeline is paced by the banks).
-Performance analyse(const Stats& stats, double pl_mhz, const std::vector<std::string>& blocks,
-                    bool dropped_at_cameras);
+// `blocks` in pipeline order.
+Performance analyse(const Stats& stats, double pl_mhz, const std::vector<std::string>& blocks);
 
 // The "stats" part of stats.json: the figures, per-stage details, buffers, counters, frames.
 nlohmann::ordered_json stats_json(const Stats& stats, const Performance& perf, double pl_mhz,

@@ -10,8 +10,15 @@ import numpy as np
 from .common import Page, ReportError, attempt, plt, save
 from .vcd import Vcd
 
-STAGES = ["capture_L", "capture_R", "rectify_L", "rectify_R", "extract_L", "extract_R",
-          "match", "dma", "arm", "ethernet"]
+# Rows of the timeline (paper Figure 4): (stage in frames[].stages, image side or None).
+# The rectifier and the feature extractor carry the spans of the left and right image as
+# sub-objects "L" and "R"; they are drawn as separate rows.
+TIMELINE_ROWS = [("capture_L", None), ("capture_R", None), ("rectifier", "L"),
+                 ("rectifier", "R"), ("feature_extractor", "L"), ("feature_extractor", "R"),
+                 ("match_executor", None), ("dma", None), ("arm", None), ("ethernet", None)]
+# Pipeline order of the blocks (stats.json stages, VCD scopes, buffer names).
+PIPELINE = ["camera", "capture", "frame_buffers", "ddr", "rectifier", "feature_extractor",
+            "multi_buffer", "match_executor", "tx_fifo", "dma", "arm", "ethernet"]
 
 
 class Run:
@@ -19,74 +26,116 @@ class Run:
         self.dir, self.s = d, stats
         cfg = stats.get("config", {})
         self.mhz = float(cfg.get("soc.pl_clock_mhz", 100) or 100)
-        self.mode = cfg.get("soc.mode", "binocular")
+        self.mode = stats.get("mode") or cfg.get("soc.mode", "binocular")
 
     def ms(self, cycles):
         return np.asarray(cycles, dtype=float) / (self.mhz * 1e3)
 
 
-def frame_label(stage, frame, mode):
+def is_done(f):
+    """A frame that left the SoC (in-flight frames have done_cycle null and done false)."""
+    return f.get("done", True) is not False and f.get("done_cycle") is not None and \
+        f.get("latency_cycles") is not None
+
+
+def row_name(row):
+    stage, side = row
+    return stage if side is None else f"{stage} {side}"
+
+
+def frame_label(row, frame, mode):
+    stage, side = row
+    if side is not None:
+        return f"{frame}{side}"
     if stage.endswith("_L"):
         return f"{frame}L"
     if stage.endswith("_R"):
         return f"{frame}R"
-    if stage == "match":
+    if stage == "match_executor":
         if mode == "monocular":
             return f"{frame}T"
         return f"{frame}S" if frame == 0 else f"{frame}T/S"
     return str(frame)
 
 
+def span_of(f, row):
+    """(start, end) of one timeline row of a frame, or None; end None while still running."""
+    stage, side = row
+    se = f.get("stages", {}).get(stage)
+    if not isinstance(se, dict):
+        return None
+    if side is not None:
+        se = se.get(side)
+        if not isinstance(se, dict):
+            return None
+    s, e = se.get("start"), se.get("end")
+    if s is None:
+        return None
+    if e is None or e < s:
+        return (s, None)
+    return (s, e)
+
+
 def plot_timeline(run, out):
     frames = run.s.get("frames", [])
-    rows = [s for s in STAGES if any(s in f.get("stages", {}) for f in frames)]
+    rows = [r for r in TIMELINE_ROWS if any(span_of(f, r) for f in frames)]
     if not rows:
         raise ValueError("stats.json has no per-frame stage times")
-    bars = []  # (row, frame, start, end) in cycles
+    sim_end = run.s.get("simulated_cycles", 0) or 0
+    bars = []  # (row index, frame, start, end, row, still running) in cycles
     for f in frames:
-        for st, se in f.get("stages", {}).items():
-            if st in rows and se.get("end", 0) > se.get("start", 0):
-                bars.append((rows.index(st), f["frame"], se["start"], se["end"], st))
-    t_end = max(run.s.get("simulated_cycles", 0), max(b[3] for b in bars))
-    done = [f for f in frames if f.get("done_cycle", 0) > 0]
+        for i, r in enumerate(rows):
+            sp = span_of(f, r)
+            if sp is None:
+                continue
+            s, e = sp
+            if e is None:  # started, not finished when the run ended
+                if s < sim_end:
+                    bars.append((i, f["frame"], s, sim_end, r, True))
+            elif e > s:
+                bars.append((i, f["frame"], s, e, r, False))
+    if not bars:
+        raise ValueError("no frame has a stage with a non-empty span")
+    t_end = max(sim_end, max(b[3] for b in bars))
+    done = [f for f in frames if is_done(f)]
     zoom = None
     if len(done) >= 4:  # three extraction periods of the steady state, as the paper draws it
         j = done[1] if len(done) >= 5 else done[0]
-        k = next(f for f in done if f["frame"] == j["frame"] + 2) if any(
-            f["frame"] == j["frame"] + 2 for f in done) else done[-1]
-        x0 = j["stages"]["extract_L"]["start"]
-        x1 = max(k["stages"]["extract_R" if "extract_R" in k["stages"] else "extract_L"]["end"],
-                 k["done_cycle"])
-        zoom = (x0, x1, j["frame"], k["frame"])
+        k = next((f for f in done if f["frame"] == j["frame"] + 2), done[-1])
+        fe_j = span_of(j, ("feature_extractor", "L")) or span_of(j, ("feature_extractor", None))
+        fe_k = [span_of(k, ("feature_extractor", side)) for side in ("R", "L", None)]
+        fe_k = [sp for sp in fe_k if sp and sp[1] is not None]
+        if fe_j and fe_k:
+            zoom = (fe_j[0], max(fe_k[0][1], k["done_cycle"]), j["frame"], k["frame"])
     panels = [(0, t_end, "whole run")] + ([(zoom[0], zoom[1], "zoom")] if zoom else [])
     fig, axes = plt.subplots(len(panels), 1, figsize=(14, 3.0 + 3.2 * len(panels)), squeeze=False)
     cmap = plt.get_cmap("tab10")
     for ax, (x0, x1, kind) in zip(axes[:, 0], panels):
         x0ms, x1ms = float(run.ms(x0)), float(run.ms(x1))
-        span = x1ms - x0ms
+        span = max(x1ms - x0ms, 1e-9)
         ax.set_xlim(x0ms - 0.01 * span, x1ms + 0.01 * span)
         fig.canvas.draw()
         pts_per_ms = ax.get_window_extent().width / span  # display points per ms (dpi 72 pt)
         pts_per_ms *= 72.0 / fig.dpi
-        for row, frame, s, e, st in bars:
+        for i, frame, s, e, r, running in bars:
             sm, em = float(run.ms(s)), float(run.ms(e))
             if em < x0ms or sm > x1ms:
                 continue
             w = max(em - sm, 0.004 * span)
-            ax.barh(row, w, left=sm, height=0.7, color=cmap(frame % 10), edgecolor="black",
-                    linewidth=0.5)
-            label = frame_label(st, frame, run.mode)
+            ax.barh(i, w, left=sm, height=0.7, color=cmap(frame % 10), edgecolor="black",
+                    linewidth=0.5, hatch="//" if running else None, alpha=0.6 if running else 1)
+            label = frame_label(r, frame, run.mode)
             fs = 8 if kind == "zoom" else 7
             need = (0.62 * fs * len(label) + 2) / pts_per_ms  # label width in ms
             vs, ve = max(sm, x0ms), min(sm + w, x1ms)
             if ve - vs >= need:
-                ax.text((vs + ve) / 2, row, label, ha="center", va="center", fontsize=fs)
+                ax.text((vs + ve) / 2, i, label, ha="center", va="center", fontsize=fs)
             elif kind == "zoom" and ve + need < x1ms:
-                ax.text(ve + 0.003 * span, row, label, ha="left", va="center", fontsize=fs)
+                ax.text(ve + 0.003 * span, i, label, ha="left", va="center", fontsize=fs)
             elif kind == "zoom" and vs - need > x0ms:
-                ax.text(vs - 0.003 * span, row, label, ha="right", va="center", fontsize=fs)
+                ax.text(vs - 0.003 * span, i, label, ha="right", va="center", fontsize=fs)
         ax.set_yticks(range(len(rows)))
-        ax.set_yticklabels(rows)
+        ax.set_yticklabels([row_name(r) for r in rows])
         ax.set_ylim(len(rows) - 0.4, -0.6)
         ax.grid(axis="x", alpha=0.3)
         ax.set_xlabel(f"simulated time [ms]  (PL clock {run.mhz:g} MHz)")
@@ -97,7 +146,9 @@ def plot_timeline(run, out):
                          f"frame k {what}")
         else:
             ax.set_title("Schedule of extraction and matching per stage (paper Figure 4), "
-                         "one bar per frame, coloured by frame number")
+                         "one bar per frame, coloured by frame number" +
+                         ("\n(hatched: stages still running when the run ended)"
+                          if any(b[5] for b in bars) else ""))
     fig.tight_layout()
     save(fig, out)
 
@@ -120,10 +171,6 @@ def buffer_signals(vcd, buffers):
         if OCC_LEAF.search(leaf) or owner:
             found[full] = (name, owner)
     return found
-
-
-PIPELINE = ["camera", "capture", "frame_buffers", "rect", "fe", "mb", "me", "tx_fifo", "dma",
-            "arm", "eth"]
 
 
 def _pipeline_rank(name):
@@ -262,24 +309,29 @@ def latency_parts(f):
     st = f.get("stages", {})
     try:
         cap_end = max(st[s]["end"] for s in ("capture_L", "capture_R") if s in st)
-        ext_end = max(st[s]["end"] for s in ("extract_L", "extract_R") if s in st)
-        marks = [f["first_pixel_cycle"], cap_end, st["rectify_L"]["start"], ext_end,
-                 st["match"]["end"], f["done_cycle"]]
-    except (KeyError, ValueError):
+        rect = st["rectifier"]
+        rect_start = rect.get("L", rect)["start"]
+        marks = [f["first_pixel_cycle"], cap_end, rect_start, st["feature_extractor"]["end"],
+                 st["match_executor"]["end"], f["done_cycle"]]
+    except (KeyError, ValueError, TypeError):
+        return None
+    if any(m is None for m in marks):
         return None
     return [max(0, b - a) for a, b in zip(marks, marks[1:])]
 
 
 def plot_latency(run, out):
-    frames = [f for f in run.s.get("frames", []) if f.get("done_cycle", 0) > 0]
+    frames_all = run.s.get("frames", [])
+    frames = [f for f in frames_all if is_done(f)]
     if not frames:
         raise ValueError("no completed frames")
+    in_flight = len(frames_all) - len(frames)
     idx = np.array([f["frame"] for f in frames])
     lat = run.ms([f["latency_cycles"] for f in frames])
     fig, ax = plt.subplots(figsize=(12, 5))
     parts = [latency_parts(f) for f in frames]
-    names = ["capture (DVP -> DDR)", "waiting in DDR ping-pong", "rectify + extract",
-             "match", "DMA + ARM + Ethernet"]
+    names = ["capture (DVP -> DDR)", "waiting in DDR ping-pong", "rectifier + feature_extractor",
+             "match_executor", "DMA + ARM + Ethernet"]
     colours = ["#9ecae1", "#d9d9d9", "#1f5fbf", "#e07b00", "#2ca02c"]
     if all(p is not None for p in parts):
         bottom = np.zeros(len(frames))
@@ -289,9 +341,15 @@ def plot_latency(run, out):
             bottom += h
     else:
         ax.bar(idx, lat, 0.7, color="#1f5fbf", label="latency")
-    mean = float(run.ms(run.s.get("latency_cycles", {}).get("mean", np.mean(
-        [f["latency_cycles"] for f in frames]))))
+    dist = run.s.get("latency_cycles") or {}
+    mean_c = dist.get("mean")
+    if mean_c is None:
+        mean_c = float(np.mean([f["latency_cycles"] for f in frames]))
+    mean = float(run.ms(mean_c))
     ax.axhline(mean, color="black", linestyle="--", linewidth=1, label=f"mean {mean:.2f} ms")
+    if dist.get("p95") is not None:
+        p95 = float(run.ms(dist["p95"]))
+        ax.axhline(p95, color="#7f7f7f", linestyle="-.", linewidth=1, label=f"p95 {p95:.2f} ms")
     period = run.s.get("frame_period_cycles")
     if period:
         ax.axhline(float(run.ms(period)), color="red", linestyle=":", linewidth=1.2,
@@ -299,7 +357,9 @@ def plot_latency(run, out):
     if len(frames) <= 30:
         for i, v in zip(idx, lat):
             ax.text(i, v, f"{v:.2f}", ha="center", va="bottom", fontsize=7)
-    ax.set_xlabel("frame (processed frame number)")
+    ax.set_xlabel("frame (processed frame number)" +
+                  (f"; {in_flight} frame(s) still in flight at the end not shown"
+                   if in_flight else ""))
     ax.set_ylabel("latency [ms]")
     sec = ax.secondary_yaxis("right", functions=(lambda m: m * run.mhz / 1e3,
                                                  lambda c: c * 1e3 / run.mhz))
@@ -308,7 +368,8 @@ def plot_latency(run, out):
     ax.set_ylim(0, float(max(lat.max(), mean)) * 1.3)
     ax.set_title("Per-frame latency: first pixel from the camera -> last result sent on Ethernet")
     handles, labels = ax.get_legend_handles_labels()
-    order = sorted(range(len(labels)), key=lambda i: (labels[i].startswith(("mean", "frame")), i))
+    order = sorted(range(len(labels)),
+                   key=lambda i: (labels[i].startswith(("mean", "p95", "frame")), i))
     ax.legend([handles[i] for i in order], [labels[i] for i in order], loc="upper left",
               fontsize=8, ncol=2)
     ax.grid(axis="y", alpha=0.3)
@@ -316,34 +377,113 @@ def plot_latency(run, out):
     save(fig, out)
 
 
+def _num(v):
+    """A finite float, or None (stats.json writes null for figures that do not exist)."""
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
+
+
+def _cycles(run, v):
+    """'N cycles' and 'M ms' for a cycle count that may be null."""
+    v = _num(v)
+    if v is None:
+        return "n/a", ""
+    return f"{v:,.0f} cycles", f"{float(run.ms(v)):.4f} ms"
+
+
+def _fps(v):
+    v = _num(v)
+    return "n/a" if v is None else f"{v:.3f}"
+
+
+def _pct(v):
+    v = _num(v)
+    return "n/a" if v is None else f"{100 * v:.2f} %"
+
+
 def summary_rows(run):
     s, ms = run.s, run.ms
-    lat = s.get("latency_cycles", {})
+    lat = s.get("latency_cycles") or {}
     ddr = s.get("ddr", {})
     sim = s.get("simulator", {})
-    cyc = s.get("simulated_cycles", 0)
-    rows = [("input", s.get("input", "n/a"), ""),
-            ("mode / clock", f"{run.mode}, {run.mhz:g} MHz", ""),
-            ("fps (steady state)", f"{s.get('fps', math.nan):.3f}", "frames/s")]
-    period = s.get("frame_period_cycles", math.nan)
-    rows.append(("frame period", f"{period:,.1f} cycles", f"{float(ms(period)):.4f} ms"))
-    for k in ("min", "mean", "max"):
-        v = lat.get(k, math.nan)
-        rows.append((f"latency {k}", f"{v:,.0f} cycles", f"{float(ms(v)):.4f} ms"))
+    cfg = s.get("config", {})
+    cyc = s.get("simulated_cycles", 0) or 0
+    status = s.get("status", "n/a")
+    rows = [("status", status, s.get("reason") or ""),
+            ("input", s.get("input", "n/a"), ""),
+            ("mode / clock", f"{run.mode}, {run.mhz:g} MHz",
+             f"{cfg['camera.mode']} cameras" if cfg.get("camera.mode") else "")]
+    measured = s.get("measured_at")
+    rows.append(("fps (at the bottleneck)", _fps(s.get("fps")),
+                 f"frames/s, measured at {measured}" if measured else "frames/s"))
+    rows.append(("exit_fps (results leaving the SoC)", _fps(s.get("exit_fps")), "frames/s"))
+    rows.append(("bottleneck", s.get("bottleneck") or "n/a", ""))
+    steady = s.get("steady_state")
+    because = s.get("not_steady_because") or []
+    rows.append(("steady_state", "n/a" if steady is None else ("yes" if steady else "no"),
+                 "; ".join(str(b) for b in because)))
+    win = s.get("window") or {}
+    if win and (win.get("first_frame", -1) or 0) >= 0 and win.get("end_cycle"):
+        rows.append(("measurement window",
+                     f"frames {win.get('first_frame')}..{win.get('last_frame')}",
+                     f"cycles {win.get('start_cycle', 0):,}..{win.get('end_cycle', 0):,} "
+                     f"({float(ms(win.get('start_cycle', 0))):.3f}.."
+                     f"{float(ms(win.get('end_cycle', 0))):.3f} ms)"))
+    else:
+        rows.append(("measurement window", "n/a", "no frame finished inside a window"))
+    period = _num(s.get("frame_period_cycles"))
+    rows.append(("frame period", f"{period:,.1f} cycles" if period else "n/a",
+                 f"{float(ms(period)):.4f} ms" if period else ""))
+    rows.append(("latency samples", lat.get("samples", "n/a"), "completed frames"))
+    for k in ("p50", "p95", "p99", "min", "mean", "max", "stdev"):
+        if k in lat or k in ("p50", "p95", "p99", "mean"):
+            v, other = _cycles(run, lat.get(k))
+            rows.append((f"latency {k}", v, other))
     rows += [("simulated time", f"{cyc:,} cycles", f"{float(ms(cyc)):.3f} ms"),
              ("frames processed", s.get("frames_processed", "n/a"), ""),
-             ("frames dropped (cameras)", s.get("frames_dropped", "n/a"), ""),
-             ("records dropped (multi buffer full)", s.get("records_dropped", "n/a"), ""),
-             ("matches sent", s.get("matches", "n/a"), ""),
-             ("DDR utilisation", f"{100 * ddr.get('utilisation', math.nan):.2f} %",
+             ("frames in flight at the end", s.get("frames_in_flight", "n/a"), "")]
+    drops = s.get("drops")
+    if isinstance(drops, dict):
+        for k, v in drops.items():
+            rows.append((f"dropped: {k}", v, ""))
+    else:  # older stats.json
+        rows += [("frames dropped (cameras)", s.get("frames_dropped", "n/a"), ""),
+                 ("records dropped (multi buffer full)", s.get("records_dropped", "n/a"), "")]
+    rows += [("matches sent", s.get("matches", "n/a"), ""),
+             ("DDR utilisation", _pct(ddr.get("utilisation")),
               f"{ddr.get('bytes_read', 0):,} B read, {ddr.get('bytes_written', 0):,} B written")]
-    wall = sim.get("wall_seconds", math.nan)
-    rows += [("simulator wall time", f"{wall:.3f} s",
+    wall = _num(sim.get("wall_seconds"))
+    rows += [("simulator wall time", f"{wall:.3f} s" if wall is not None else "n/a",
               f"simulated / wall time = {float(ms(cyc)) / 1e3 / wall:.3g}" if wall else ""),
-             ("simulator speed", f"{sim.get('simulated_cycles_per_second', math.nan):.3g} cycles/s",
-              f"{sim.get('frames_per_wall_second', math.nan):.3g} frames/s")]
+             ("simulator speed",
+              f"{_num(sim.get('simulated_cycles_per_second')) or math.nan:.3g} cycles/s",
+              f"{_num(sim.get('frames_per_wall_second')) or 0.0:.3g} frames/s")]
     for k, v in sorted(s.get("counters", {}).items()):
         rows.append((f"counter {k}", v, ""))
+    return rows
+
+
+def stage_rows(run):
+    stages = run.s.get("stages", {})
+    bottleneck = run.s.get("bottleneck")
+    rows = []
+    for k in sorted(stages, key=_pipeline_rank):
+        v = stages[k] if isinstance(stages[k], dict) else {}
+        stalls = v.get("stalled_cycles")
+        if isinstance(stalls, dict):
+            stall = ", ".join(f"{q}: {c:,}" for q, c in stalls.items()) or "none"
+        else:
+            stall = "n/a"
+        dur = v.get("duration_cycles") or {}
+        rows.append((k + (" (bottleneck)" if k == bottleneck else ""),
+                     v.get("busy_cycles", 0), _pct(v.get("utilisation")),
+                     _pct(v.get("window_utilisation")), _fps(v.get("rate_fps")),
+                     _fps(v.get("capacity_fps")), stall,
+                     _cycles(run, dur.get("mean"))[0] if dur else "n/a",
+                     _cycles(run, dur.get("p95"))[0] if dur else "n/a"))
     return rows
 
 
@@ -361,18 +501,27 @@ def cmd_run(d):
     run = Run(d, stats)
     page = Page(f"binofeat-sim run: {os.path.basename(os.path.abspath(d))}")
     page.h2("Summary")
+    status = stats.get("status")
+    if status is not None and status != "ok":
+        page.note(f"the run did not finish normally: status {status}"
+                  + (f": {stats['reason']}" if stats.get("reason") else ""))
     page.table(["quantity", "value", "other units / detail"], summary_rows(run))
-    stages = stats.get("stages", {})
     page.h2("Per-stage utilisation")
-    page.table(["stage", "busy cycles", "utilisation"],
-               [(k, v.get("busy_cycles", 0), f"{100 * v.get('utilisation', 0):.2f} %")
-                for k, v in sorted(stages.items())])
+    page.text("utilisation: busy cycles / simulated cycles; window utilisation, rate and "
+              "capacity: over the measurement window (capacity = fps the block could pass if "
+              "never starved or blocked); stalled cycles: time blocked per downstream queue; "
+              "duration: start to end of one frame in the block.")
+    page.table(["stage", "busy cycles", "utilisation", "window utilisation", "rate fps",
+                "capacity fps", "stalled cycles", "duration mean", "duration p95"],
+               stage_rows(run))
     page.h2("Schedule (paper Figure 4)")
     p = os.path.join(d, "timeline.png")
     attempt(page, "timeline.png", lambda: (plot_timeline(run, p), page.picture(
-        p, "One row per stage, one bar per frame from its start to its end cycle (kL / kR: left"
-           " / right image of frame k; kT/S: trace and stereo matching of frame k; frame 0 has"
-           " no trace match). The lower panel zooms into three extraction periods of the steady state.")))
+        p, "One row per stage, one bar per frame from its start to its end cycle; the "
+           "rectifier and the feature_extractor have a row for the left (L) and right (R) image "
+           "(kL / kR: left / right image of frame k; kT/S: trace and stereo matching of frame k "
+           "in the match_executor; frame 0 has no trace match). The lower panel zooms into three "
+           "extraction periods of the steady state.")))
     page.h2("Buffer occupancy")
     p = os.path.join(d, "buffers.png")
     vcd_path = os.path.join(d, "trace.vcd")
@@ -403,7 +552,8 @@ def cmd_run(d):
     page.h2("Latency")
     p = os.path.join(d, "latency.png")
     attempt(page, "latency.png", lambda: (plot_latency(run, p), page.picture(
-        p, "Latency of every completed frame, split at the stage boundaries of stats.json.")))
+        p, "Latency of every completed frame, split at the stage boundaries of stats.json "
+           "(frames still in flight at the end of the run are left out).")))
     page.h2("Configuration")
     page.table(["parameter", "value"], sorted(stats.get("config", {}).items()),
                details=f"{len(stats.get('config', {}))} parameters")

@@ -13,7 +13,7 @@ class Vcd:
     def __init__(self, path):
         self.path = path
         self.timescale_s = 1e-12
-        self.signals = {}  # "soc.rect.line_buffer_rows" -> (id code, width)
+        self.signals = {}  # "soc.rectifier.line_buffer_rows" -> (id code, width)
         self._body_offset = 0
         self.first_time_s = self.last_time_s = None  # known after changes()
         self._read_header()
