@@ -59,8 +59,8 @@ void Arm::run() {
         bytes.assign(count * 8u, 0);
         // The frame's words, as outstanding burst reads; a frame may wrap the result ring.
         const std::uint64_t first = addr - AddressMap::kResultBase;
-        const std::size_t head =
-            std::min<std::size_t>(bytes.size(), static_cast<std::size_t>(cfg_.dma.ring_bytes) - first);
+        const std::size_t head = std::min<std::size_t>(
+            bytes.size(), static_cast<std::size_t>(cfg_.dma.ring_bytes) - first);
         const sc_core::sc_time head_done =
             sc_core::sc_time_stamp() +
             burst_run(arm2ddr, tlm::TLM_READ_COMMAND, addr, bytes.data(), head, burst, outstanding)

@@ -19,8 +19,8 @@ Camera::Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, Fr
       pclk_(cfg.camera.pclk_mhz),
       source_(source),
       trigger_mode_(cfg.camera.triggered()),
-      exposure_pclk_(static_cast<std::uint64_t>(std::llround(cfg.camera.exposure_us *
-                                                             cfg.camera.pclk_mhz))),
+      exposure_pclk_(
+          static_cast<std::uint64_t>(std::llround(cfg.camera.exposure_us * cfg.camera.pclk_mhz))),
       activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
     const int ppc = cfg.camera.pixels_per_clock;
     active_pclk_ = static_cast<std::uint64_t>((cfg.width + ppc - 1) / ppc);

@@ -25,7 +25,7 @@ struct CameraConfig {
 };
 
 struct FrameBufferConfig {
-    int banks = 2;                     // frame buffers per camera (2: ping-pong)
+    int banks = 2;                       // frame buffers per camera (2: ping-pong)
     std::string policy = "drop_newest";  // or "overwrite_oldest" (a full set of banks)
 };
 
@@ -82,8 +82,8 @@ struct SocConfig {
     int width = 640;
     int height = 480;
     double pl_clock_mhz = 100;
-    bool check_mode = false;  // one transaction per beat, one wait per cycle
-    int watchdog_lost_frames = 8;       // consecutive lost frames with no progress: stop
+    bool check_mode = false;           // one transaction per beat, one wait per cycle
+    int watchdog_lost_frames = 8;      // consecutive lost frames with no progress: stop
     std::int64_t watchdog_cycles = 0;  // no block active this long: stop (0: automatic)
     CameraConfig camera;
     FrameBufferConfig frame_buffers;

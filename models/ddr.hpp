@@ -30,7 +30,9 @@ struct AddressMap {
                 static_cast<std::uint64_t>(b)) *
                frame_bytes;
     }
-    std::uint64_t frames_bytes() const { return 2 * static_cast<std::uint64_t>(banks) * frame_bytes; }
+    std::uint64_t frames_bytes() const {
+        return 2 * static_cast<std::uint64_t>(banks) * frame_bytes;
+    }
     static constexpr std::uint64_t kResultBase = 0x10000000;
 };
 

@@ -51,8 +51,8 @@ void FeatureExtractor::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& del
     }
     const unsigned beats = p.get_data_length();
     std::memcpy(row_.data() + ext->first_beat, p.get_data_ptr(), beats);
-    pl_.wait_until(first + beats);  // one beat per clock
-    activity_.add(pl_.at(first), pl_.at(first + beats));
+    activity_.add(pl_.at(first), pl_.at(first + beats));  // recorded as it starts
+    pl_.wait_until(first + beats);                        // one beat per clock
     p.set_response_status(tlm::TLM_OK_RESPONSE);
     if (!ext->eol) return;
     found_.clear();

@@ -26,8 +26,7 @@ class FrameBuffers : public sc_core::sc_module {
         sc_core::sc_time capture_start[2], capture_end[2];
     };
 
-    FrameBuffers(sc_core::sc_module_name name, const SocConfig& cfg, Stats& stats,
-                 Tracer& tracer);
+    FrameBuffers(sc_core::sc_module_name name, const SocConfig& cfg, Stats& stats, Tracer& tracer);
 
     // Trigger mode: blocks until every camera has a bank no frame has claimed, and claims one
     // for the next frame to start.

@@ -155,6 +155,11 @@ void Rectifier::writer() {
                 stream_payload(p, row.data() + x, static_cast<unsigned>(beats_per_txn), ext);
                 sc_core::sc_time d = sc_core::SC_ZERO_TIME;
                 const sc_core::sc_time offered = sc_core::sc_time_stamp();
+                // Only the first beat of an image can stall (the extractor waits for a
+                // section): other transfers are recorded as they start.
+                if (!ext.sof)
+                    activity_.add(offered,
+                                  offered + pl_.period() * static_cast<double>(beats_per_txn));
                 rect2fe->b_transport(p, d);  // returns when the extractor has taken the beats
                 p.clear_extension(&ext);
                 if (!p.is_response_ok())
@@ -163,7 +168,7 @@ void Rectifier::writer() {
                 const sc_core::sc_time taken =
                     sc_core::sc_time_stamp() - pl_.period() * static_cast<double>(beats_per_txn);
                 if (taken > offered) stats_.stall(name, "feature_extractor", taken - offered);
-                activity_.add(std::max(taken, offered), sc_core::sc_time_stamp());
+                if (ext.sof) activity_.add(std::max(taken, offered), sc_core::sc_time_stamp());
             }
             next_cycle = pl_.now_edge();
             evict(*job, keep_from_[c][static_cast<std::size_t>(y) + 1]);

@@ -201,8 +201,8 @@ int sc_main(int argc, char** argv) {
                                                 sc_core::SC_DO_NOTHING);
         RunLength length;
         length.until_steady = o.frames_auto;
-        length.frames = o.frames_auto ? o.max_frames
-                        : o.frames > 0 ? o.frames
+        length.frames = o.frames_auto                                            ? o.max_frames
+                        : o.frames > 0                                           ? o.frames
                         : o.left.empty() && o.images.empty() && o.videos.empty() ? 10
                                                                                  : 65535;
         Soc soc("soc", o.cfg, *source, length, tracer);
@@ -232,7 +232,8 @@ int sc_main(int argc, char** argv) {
                              return a.frame != b.frame ? a.frame < b.frame : a.camera < b.camera;
                          });
         const auto count = [&](const std::string& k) { return soc.stats.counter(k); };
-        const std::uint64_t lost_lines = count("capture_L.lost_lines") + count("capture_R.lost_lines");
+        const std::uint64_t lost_lines =
+            count("capture_L.lost_lines") + count("capture_R.lost_lines");
         using J = nlohmann::ordered_json;
         J js;
         js["status"] = soc.status;
@@ -240,12 +241,14 @@ int sc_main(int argc, char** argv) {
         js["mode"] = o.cfg.mode;
         const J figures = stats_json(soc.stats, perf, o.cfg.pl_clock_mhz, end);
         for (const auto& [k, v] : figures.items()) js[k] = v;
-        js["ddr"] = {{"bytes_read", soc.ddr_bytes_read()},
-                     {"bytes_written", soc.ddr_bytes_written()},
-                     {"busy_cycles", soc.ddr_busy_cycles()},
-                     {"utilisation", cycles ? static_cast<double>(soc.ddr_busy_cycles()) / cycles : 0.0}};
+        js["ddr"] = {
+            {"bytes_read", soc.ddr_bytes_read()},
+            {"bytes_written", soc.ddr_bytes_written()},
+            {"busy_cycles", soc.ddr_busy_cycles()},
+            {"utilisation", cycles ? static_cast<double>(soc.ddr_busy_cycles()) / cycles : 0.0}};
         js["frames_processed"] = soc.stats.frames_done();
-        js["frames_in_flight"] = static_cast<int>(soc.stats.frames().size()) - soc.stats.frames_done();
+        js["frames_in_flight"] =
+            static_cast<int>(soc.stats.frames().size()) - soc.stats.frames_done();
         js["drops"] = {{"camera_frames_no_bank", count("frames_dropped_no_bank")},
                        {"camera_frames_overwritten", count("frames_overwritten")},
                        {"camera_frames_overflow", count("frames_dropped_overflow")},
@@ -254,9 +257,10 @@ int sc_main(int argc, char** argv) {
                        {"results", count("dma.results_dropped")}};
         js["matches"] = matches.size();
         js["input"] = source->describe();
-        js["simulator"] = {{"wall_seconds", wall},
-                           {"simulated_cycles_per_second", wall > 0 ? cycles / wall : 0.0},
-                           {"frames_per_wall_second", wall > 0 ? soc.stats.frames_done() / wall : 0.0}};
+        js["simulator"] = {
+            {"wall_seconds", wall},
+            {"simulated_cycles_per_second", wall > 0 ? cycles / wall : 0.0},
+            {"frames_per_wall_second", wall > 0 ? soc.stats.frames_done() / wall : 0.0}};
         js["config"] = J::parse(table.to_json(0));
         out.write("stats.json", js.dump(2) + "\n");
         out.write("features.csv", features_csv(feats));
@@ -273,23 +277,26 @@ int sc_main(int argc, char** argv) {
 
         const bool ok = soc.status == "ok";
         std::printf("%-28s %s\n", "status", (soc.status + ": " + soc.reason).c_str());
-        std::printf("%-28s %s, %s cameras\n", "mode", o.cfg.mode.c_str(), o.cfg.camera.mode.c_str());
+        std::printf("%-28s %s, %s cameras\n", "mode", o.cfg.mode.c_str(),
+                    o.cfg.camera.mode.c_str());
         std::printf("%-28s %s\n", "input", source->describe().c_str());
         std::printf("%-28s %d processed, %d in flight at the end\n", "frames",
                     soc.stats.frames_done(),
                     static_cast<int>(soc.stats.frames().size()) - soc.stats.frames_done());
-        std::printf("%-28s %llu camera frames without a free bank, %llu overwritten, %llu lost "
-                    "to a capture overflow (%llu lines)\n",
-                    "dropped frames", static_cast<unsigned long long>(count("frames_dropped_no_bank")),
-                    static_cast<unsigned long long>(count("frames_overwritten")),
-                    static_cast<unsigned long long>(count("frames_dropped_overflow")),
-                    static_cast<unsigned long long>(lost_lines));
+        std::printf(
+            "%-28s %llu camera frames without a free bank, %llu overwritten, %llu lost "
+            "to a capture overflow (%llu lines)\n",
+            "dropped frames", static_cast<unsigned long long>(count("frames_dropped_no_bank")),
+            static_cast<unsigned long long>(count("frames_overwritten")),
+            static_cast<unsigned long long>(count("frames_dropped_overflow")),
+            static_cast<unsigned long long>(lost_lines));
         std::printf("%-28s %llu records (full multi-buffer section), %llu results (result ring)\n",
                     "dropped data", static_cast<unsigned long long>(count("records_dropped")),
                     static_cast<unsigned long long>(count("dma.results_dropped")));
         std::printf("%-28s %.3f (at %s; results leave at %.3f)\n", "fps", perf.fps,
                     perf.measured_at.empty() ? "-" : perf.measured_at.c_str(), perf.exit_fps);
-        std::printf("%-28s %s\n", "bottleneck", perf.bottleneck.empty() ? "-" : perf.bottleneck.c_str());
+        std::printf("%-28s %s\n", "bottleneck",
+                    perf.bottleneck.empty() ? "-" : perf.bottleneck.c_str());
         std::string steady = perf.steady_state ? "yes" : "no";
         for (const std::string& r : perf.not_steady) steady += "; " + r;
         std::printf("%-28s %s\n", "steady state", steady.c_str());

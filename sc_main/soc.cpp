@@ -69,9 +69,8 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     rectifier = std::make_unique<Rectifier>("rectifier", cfg_, pl_, address_map_, *frame_buffers,
                                             maps, stats, tracer);
     multi_buffer = std::make_unique<MultiBuffer>("multi_buffer", cfg_, stats, tracer, features);
-    feature_extractor =
-        std::make_unique<FeatureExtractor>("feature_extractor", cfg_, pl_, *multi_buffer, stats,
-                                           tracer);
+    feature_extractor = std::make_unique<FeatureExtractor>("feature_extractor", cfg_, pl_,
+                                                           *multi_buffer, stats, tracer);
     tx_fifo = std::make_unique<TxFifo>("tx_fifo", cfg.me.tx_fifo_depth, stats, tracer);
     match_executor = std::make_unique<MatchExecutor>("match_executor", cfg_, pl_, *multi_buffer,
                                                      *tx_fifo, stats, tracer);
@@ -105,8 +104,8 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     } else {
         const double camera_ps =
             static_cast<double>(camera[0]->frame_period_pclk()) * 1e6 / cfg.camera.pclk_mhz;
-        const double extractor_ps = static_cast<double>(cams) * cfg.width * cfg.height *
-                                    static_cast<double>(stats.pl_ps());
+        const double extractor_ps =
+            static_cast<double>(cams) * cfg.width * cfg.height * static_cast<double>(stats.pl_ps());
         watchdog_ps_ = static_cast<std::uint64_t>(4 * std::max(camera_ps, extractor_ps));
     }
     SC_HAS_PROCESS(Soc);
@@ -146,10 +145,9 @@ void Soc::control() {
             return;
         }
         if (done >= length_.frames) {
-            stop("ok", length_.until_steady
-                           ? "frame cap of " + std::to_string(length_.frames) +
-                                 " reached before the figures converged"
-                           : std::to_string(done) + " frames processed");
+            stop("ok", length_.until_steady ? "frame cap of " + std::to_string(length_.frames) +
+                                                  " reached before the figures converged"
+                                            : std::to_string(done) + " frames processed");
             return;
         }
         if (input_frames_ >= 0 && done + frame_buffers->discarded() >= frame_buffers->admitted()) {

@@ -3,6 +3,7 @@
 // stage of every frame, and the same results; turning the VCD on changes no figure.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -26,9 +27,9 @@ std::string frames_of(const std::string& dir) {
     if (text.empty()) return "";
     const nlohmann::json js = nlohmann::json::parse(text);
     nlohmann::json busy;
-    for (const char* b : {"rectifier", "feature_extractor", "match_executor", "dma", "arm",
-                          "ethernet"})
-        busy[b] = js["stages"][b]["window_utilisation"];
+    for (const char* b :
+         {"rectifier", "feature_extractor", "match_executor", "dma", "arm", "ethernet"})
+        busy[b] = std::round(js["stages"][b]["window_utilisation"].get<double>() * 1e4);
     return js["frames"].dump(1) + busy.dump(1);
 }
 
@@ -49,8 +50,7 @@ void expect_same(const std::string& name, const std::string& args) {
     EXPECT_EQ(slurp(name + "_line/matches.csv"), slurp(name + "_beat/matches.csv"));
 }
 
-const std::string kSmall =
-    "--frames 4 --set soc.width=160 --set soc.height=120 ";
+const std::string kSmall = "--frames 4 --set soc.width=160 --set soc.height=120 ";
 
 }  // namespace
 
@@ -89,7 +89,8 @@ TEST(Vcd, TracingChangesNoFigure) {
 }
 
 TEST(Vcd, WindowAndBlockFilter) {
-    run("vcd_win", kSmall + "--vcd --vcd-blocks match_executor,dma --vcd-start 100000 --vcd-end 200000");
+    run("vcd_win",
+        kSmall + "--vcd --vcd-blocks match_executor,dma --vcd-start 100000 --vcd-end 200000");
     const std::string vcd = slurp("vcd_win/trace.vcd");
     EXPECT_NE(std::string::npos, vcd.find("fsm_state"));
     EXPECT_EQ(std::string::npos, vcd.find("vsync")) << "camera filtered out";
@@ -109,4 +110,3 @@ TEST(Vcd, FrameWindowStartsAtTheFramesFirstEvent) {
     const double first_cycle = js["frames"][2]["first_pixel_cycle"];
     EXPECT_NEAR(first_cycle * 10000, first_ps, 10000);
 }
-

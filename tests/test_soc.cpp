@@ -56,8 +56,8 @@ double exit_rate(const json& js) {
 
 std::string files(const std::string& side, int from, int to) {
     std::string s;
-    for (int i = from; i <= to; ++i) s += " " + kData + "/" + side + (i < 10 ? "0" : "") +
-                                         std::to_string(i) + ".jpg";
+    for (int i = from; i <= to; ++i)
+        s += " " + kData + "/" + side + (i < 10 ? "0" : "") + std::to_string(i) + ".jpg";
     return s;
 }
 
@@ -83,8 +83,9 @@ TEST(Soc, RectifiedFeaturesAndMatchesEqualTheReference) {
     const std::string calib = BINOFEAT_SOURCE_DIR "/configs/opencv_stereo_calib.yml";
     const std::string in = "--left" + files("left", 5, 6) + " --right" + files("right", 5, 6);
     run("sim_rect", "--set rect.calib=" + calib + " " + in);
-    ASSERT_EQ(0, std::system((kRef + " --calib " + calib + " " + in + " --out ref_rect >/dev/null")
-                                 .c_str()));
+    ASSERT_EQ(0,
+              std::system(
+                  (kRef + " --calib " + calib + " " + in + " --out ref_rect >/dev/null").c_str()));
     EXPECT_EQ(slurp("ref_rect/features.csv"), slurp("sim_rect/features.csv"));
     const std::string m = slurp("ref_rect/matches.csv");
     EXPECT_GT(std::count(m.begin(), m.end(), '\n'), 50);
@@ -149,8 +150,8 @@ TEST(Soc, FiguresMoveAsTheHardwareWould) {
     // A starved DDR: the capture FIFOs hold a frame so that capture survives, and the DDR,
     // which captures and rectifier share, sets the pace.
     const json ddr =
-        run("soc_ddr", "--frames 6 " + small +
-                           "--set ddr.bytes_per_cycle=0.3 --set capture.fifo_lines=240");
+        run("soc_ddr",
+            "--frames 6 " + small + "--set ddr.bytes_per_cycle=0.3 --set capture.fifo_lines=240");
     EXPECT_LT(ddr["fps"].get<double>(), base * 0.5);
     EXPECT_GT(ddr["ddr"]["utilisation"].get<double>(), 0.9);
     EXPECT_EQ("ddr", ddr["bottleneck"]);
@@ -163,9 +164,9 @@ TEST(Soc, DownstreamBottlenecksAreMeasuredWhereResultsLeave) {
         const char* args;
         const char* bottleneck;
     };
-    for (const Case c : {Case{"--set eth.rate_mbps=10 --set algo.threshold=5 --frames 12",
-                              "ethernet"},
-                         Case{"--set arm.per_result_cycles=10000 --frames 14", "arm"}}) {
+    for (const Case c :
+         {Case{"--set eth.rate_mbps=10 --set algo.threshold=5 --frames 12", "ethernet"},
+          Case{"--set arm.per_result_cycles=10000 --frames 14", "arm"}}) {
         const json js = run("soc_down", kPaper + c.args);
         const double f = js["fps"].get<double>();
         EXPECT_NEAR(exit_rate(js), f, 0.02 * f) << c.args;
@@ -178,15 +179,15 @@ TEST(Soc, DownstreamBottlenecksAreMeasuredWhereResultsLeave) {
     EXPECT_EQ("match_executor", me["bottleneck"]);
     const double util = me["stages"]["match_executor"]["window_utilisation"].get<double>();
     EXPECT_GT(util, 0.98);
-    EXPECT_GT(me["stages"]["feature_extractor"]["stalled_cycles"]["multi_buffer"].get<double>(),
-              0);
+    EXPECT_GT(me["stages"]["feature_extractor"]["stalled_cycles"]["multi_buffer"].get<double>(), 0);
 }
 
 // --frames auto runs until the figures converge; a downstream bottleneck converges once the
 // back-pressure reaches the cameras, which trigger mode lets happen without losing frames.
 TEST(Soc, FramesAutoRunsUntilSteady) {
-    const json js = run("soc_auto", kPaper + "--frames auto --set eth.rate_mbps=10 "
-                                             "--set algo.threshold=5");
+    const json js = run("soc_auto", kPaper +
+                                        "--frames auto --set eth.rate_mbps=10 "
+                                        "--set algo.threshold=5");
     EXPECT_TRUE(js["steady_state"].get<bool>()) << js["not_steady_because"];
     EXPECT_GE(js["frames_processed"].get<int>(), 8);
     EXPECT_NE(std::string::npos, js["reason"].get<std::string>().find("steady state"));
@@ -400,8 +401,8 @@ TEST(Soc, EthernetPcapDecodesAsOneUdpStreamCarryingEveryMatch) {
 
 TEST(Soc, VideoInputRunsMonocularAndASizeMismatchIsNamed) {
     const std::string video = kData + "/vtest.avi";
-    const json js =
-        run("soc_video", "--frames 3 --video " + video + " --set soc.width=768 --set soc.height=576");
+    const json js = run(
+        "soc_video", "--frames 3 --video " + video + " --set soc.width=768 --set soc.height=576");
     EXPECT_EQ("monocular", js["config"]["soc.mode"]);
     EXPECT_EQ("monocular", js["mode"]);
     EXPECT_GT(js["fps"].get<double>(), 0);

@@ -27,9 +27,9 @@ constexpr double kLatencyTolerance = 0.02;
 // On a tie the block further down the pipeline is named (it is the one being fed at its own
 // pace); the DDR, which every block waits on when it is saturated, ranks above all.
 int rank(const std::string& block) {
-    static const char* order[] = {"camera",           "capture",        "rectifier",
-                                  "feature_extractor", "match_executor", "dma",
-                                  "arm",               "ethernet",       "ddr"};
+    static const char* order[] = {
+        "camera", "capture",  "rectifier", "feature_extractor", "match_executor", "dma",
+        "arm",    "ethernet", "ddr"};
     for (int i = 0; i < 9; ++i)
         if (block.rfind(order[i], 0) == 0) return i;
     return -1;
@@ -63,8 +63,8 @@ nlohmann::ordered_json distribution(std::vector<double> v) {
     j["samples"] = v.size();
     if (v.empty()) return j;
     std::sort(v.begin(), v.end());
-    acc::accumulator_set<double, acc::stats<acc::tag::min, acc::tag::max, acc::tag::mean,
-                                            acc::tag::variance>>
+    acc::accumulator_set<
+        double, acc::stats<acc::tag::min, acc::tag::max, acc::tag::mean, acc::tag::variance>>
         a;
     for (double x : v) a(x);
     j["min"] = acc::min(a);
@@ -226,8 +226,9 @@ nlohmann::ordered_json stats_json(const Stats& stats, const Performance& p, doub
     std::vector<double> latency;
     std::map<std::string, std::vector<double>> durations;
     for (const auto& f : stats.frames()) {
-        if (f.done) latency.push_back(static_cast<double>(f.done_ps - f.first_pixel_ps) /
-                                      static_cast<double>(stats.pl_ps()));
+        if (f.done)
+            latency.push_back(static_cast<double>(f.done_ps - f.first_pixel_ps) /
+                              static_cast<double>(stats.pl_ps()));
         for (const auto& [name, sp] : f.stages) {
             if (sp.end_ps >= sp.start_ps && sp.start_ps != ~std::uint64_t{0})
                 durations[name].push_back(static_cast<double>(stats.cycles(sp.end_ps)) -
@@ -266,10 +267,9 @@ nlohmann::ordered_json stats_json(const Stats& stats, const Performance& p, doub
         long double weighted = b.weighted;
         if (end.value() > b.last_ps)
             weighted += static_cast<long double>(b.last) * (end.value() - b.last_ps);
-        buffers[name] = {
-            {"capacity", b.capacity},
-            {"max", b.max},
-            {"mean", end.value() ? static_cast<double>(weighted / end.value()) : 0.0}};
+        buffers[name] = {{"capacity", b.capacity},
+                         {"max", b.max},
+                         {"mean", end.value() ? static_cast<double>(weighted / end.value()) : 0.0}};
     }
     j["buffers"] = buffers;
     j["counters"] = stats.counters();

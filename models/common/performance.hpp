@@ -26,7 +26,7 @@ struct Performance {
     std::string bottleneck;          // the block that sets the rate ("" if too few frames)
     std::string measured_at;         // the stage whose departures give fps
     bool steady_state = false;
-    std::vector<std::string> not_steady;  // why not, one line each
+    std::vector<std::string> not_steady;      // why not, one line each
     int window_first = -1, window_last = -1;  // processed frames of the measurement window
     std::uint64_t window_start_ps = 0, window_end_ps = 0;
     std::vector<StageFigures> stages;  // pipeline order
