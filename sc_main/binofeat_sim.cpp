@@ -239,7 +239,7 @@ int sc_main(int argc, char** argv) {
         js["status"] = soc.status;
         js["reason"] = soc.reason;
         js["mode"] = o.cfg.mode;
-        const J figures = stats_json(soc.stats, perf, o.cfg.pl_clock_mhz, end);
+        const J figures = stats_json(soc.stats, perf, end);
         for (const auto& [k, v] : figures.items()) js[k] = v;
         js["ddr"] = {
             {"bytes_read", soc.ddr_bytes_read()},

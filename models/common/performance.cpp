@@ -207,7 +207,7 @@ Performance analyse(const Stats& stats, double pl_mhz, const std::vector<std::st
     return p;
 }
 
-nlohmann::ordered_json stats_json(const Stats& stats, const Performance& p, double pl_mhz,
+nlohmann::ordered_json stats_json(const Stats& stats, const Performance& p,
                                   const sc_core::sc_time& end) {
     using J = nlohmann::ordered_json;
     const std::uint64_t end_cycles = stats.cycles(end);
@@ -301,7 +301,6 @@ nlohmann::ordered_json stats_json(const Stats& stats, const Performance& p, doub
     }
     j["frames"] = frames;
     j["ddr_timeline"] = {{"bin_cycles", Stats::kDdrBinCycles}, {"bytes", stats.ddr_bins()}};
-    (void)pl_mhz;
     return j;
 }
 

@@ -36,7 +36,7 @@ struct Performance {
 Performance analyse(const Stats& stats, double pl_mhz, const std::vector<std::string>& blocks);
 
 // The "stats" part of stats.json: the figures, per-stage details, buffers, counters, frames.
-nlohmann::ordered_json stats_json(const Stats& stats, const Performance& perf, double pl_mhz,
+nlohmann::ordered_json stats_json(const Stats& stats, const Performance& perf,
                                   const sc_core::sc_time& end);
 
 }  // namespace binofeat::model

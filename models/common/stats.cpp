@@ -39,6 +39,7 @@ Activity& Stats::activity(const std::string& block, Probe busy) {
 }
 
 void Stats::stall(const std::string& block, const std::string& queue, const sc_core::sc_time& d) {
+    if (d == sc_core::SC_ZERO_TIME) return;
     stall_ps_[block][queue] += d.value();
 }
 
