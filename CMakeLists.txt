@@ -90,6 +90,21 @@ if(BINOFEAT_BENCH)
   target_compile_definitions(bench_algorithm PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}")
 endif()
 
+# The DDR3 device timing (plain C++, no SystemC) and its built-in part: the ZC706's timing
+# file, compiled in so the simulator runs from anywhere.
+set(BINOFEAT_DDR3_DEFAULT ${CMAKE_SOURCE_DIR}/configs/ddr3/zc706_ddr3_1066_x32.cfg)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BINOFEAT_DDR3_DEFAULT})
+file(READ ${BINOFEAT_DDR3_DEFAULT} BINOFEAT_DDR3_TEXT)
+file(WRITE ${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp.tmp
+  "// Generated from configs/ddr3/zc706_ddr3_1066_x32.cfg by CMake.\n#pragma once\n"
+  "inline constexpr const char* kDefaultDdr3Timing = R\"cfg(${BINOFEAT_DDR3_TEXT})cfg\";\n")
+configure_file(${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp.tmp
+  ${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp COPYONLY)
+add_library(binofeat_ddr3 STATIC models/ddr3_device.cpp)
+target_include_directories(binofeat_ddr3 PUBLIC models src)
+target_link_libraries(binofeat_ddr3 PUBLIC binofeat_core)
+binofeat_test(test_ddr3 LIBS binofeat_ddr3 LABELS fast)
+
 # The SoC model: one SystemC module per block (models/), the top level (sc_main/).
 add_library(binofeat_models STATIC
   models/common/tracer.cpp models/common/stats.cpp models/common/performance.cpp
@@ -98,7 +113,8 @@ add_library(binofeat_models STATIC
   models/multi_buffer.cpp models/feature_extractor.cpp models/match_executor.cpp models/dma.cpp
   models/arm.cpp models/ethernet.cpp sc_main/soc.cpp)
 target_include_directories(binofeat_models PUBLIC models sc_main)
-target_link_libraries(binofeat_models PUBLIC binofeat_io PkgConfig::SYSTEMC)
+target_include_directories(binofeat_models PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(binofeat_models PUBLIC binofeat_io binofeat_ddr3 PkgConfig::SYSTEMC)
 
 add_executable(binofeat-sim sc_main/binofeat_sim.cpp)
 target_link_libraries(binofeat-sim PRIVATE binofeat_models binofeat_cli)

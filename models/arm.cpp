@@ -43,8 +43,7 @@ void Arm::run() {
     if (cfg_.binocular()) reg(arm2cap_r, 0x0, true, 1);
     const std::size_t per_packet =
         static_cast<std::size_t>(cfg_.eth.max_payload - static_cast<int>(kPayloadHeader)) / 8;
-    const unsigned burst = static_cast<unsigned>(cfg_.ddr.beat_bytes * cfg_.ddr.burst_beats);
-    const auto outstanding = static_cast<unsigned>(cfg_.ddr.outstanding);
+    const AxiMaster master = axi_master(cfg_.ddr, axi_id::arm);
     std::vector<std::uint8_t> bytes;
     std::vector<std::uint64_t> words;
     while (true) {
@@ -63,12 +62,11 @@ void Arm::run() {
             bytes.size(), static_cast<std::size_t>(cfg_.dma.ring_bytes) - first);
         const sc_core::sc_time head_done =
             sc_core::sc_time_stamp() +
-            burst_run(arm2ddr, tlm::TLM_READ_COMMAND, addr, bytes.data(), head, burst, outstanding)
-                .response;
+            burst_run(arm2ddr, master, tlm::TLM_READ_COMMAND, addr, bytes.data(), head).response;
         const sc_core::sc_time tail_done =
-            sc_core::sc_time_stamp() + burst_run(arm2ddr, tlm::TLM_READ_COMMAND,
+            sc_core::sc_time_stamp() + burst_run(arm2ddr, master, tlm::TLM_READ_COMMAND,
                                                  AddressMap::kResultBase, bytes.data() + head,
-                                                 bytes.size() - head, burst, outstanding)
+                                                 bytes.size() - head)
                                            .response;
         const sc_core::sc_time done = std::max(head_done, tail_done);
         if (done > sc_core::sc_time_stamp()) sc_core::wait(done - sc_core::sc_time_stamp());

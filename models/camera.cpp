@@ -45,12 +45,11 @@ Camera::Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, Fr
     SC_THREAD(run);
 }
 
-void Camera::send(std::uint8_t* data, unsigned beats, StreamExt& ext) {
-    tlm::tlm_generic_payload p;
-    stream_payload(p, data, beats, ext);
+void Camera::send(StreamTransfer& t) {
+    t.status = StreamTransfer::Status::Incomplete;
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
-    cam2cap->b_transport(p, delay);
-    p.clear_extension(&ext);
+    cam2cap->b_transport(t, delay);
+    if (!t.ok()) SC_REPORT_ERROR(name(), "the capture block refused a DVP transfer");
 }
 
 void Camera::run() {
@@ -73,23 +72,23 @@ void Camera::run() {
         frame_.set(static_cast<std::uint64_t>(n));
         vsync_.set(1);
         vsync_.set(0, pclk_.at(t0 + line_period_));
-        StreamExt ext;
-        ext.frame = n;
-        ext.camera = index_;
-        ext.sof = true;
-        ext.beat_period = beat_period_;
-        send(nullptr, 0, ext);
-        const ImageU8* img = ext.wanted ? &source_.frame(index_, n) : nullptr;
+        StreamTransfer vs;
+        vs.kind = StreamTransfer::Kind::Vsync;
+        vs.frame = n;
+        vs.camera = index_;
+        vs.beat_period = beat_period_;
+        send(vs);
+        const ImageU8* img = vs.wanted ? &source_.frame(index_, n) : nullptr;
         // The sensor is busy for a frame period with each frame the SoC takes.
-        if (ext.wanted) activity_.add(pclk_.at(t0), pclk_.at(t0 + frame_period_));
+        if (vs.wanted) activity_.add(pclk_.at(t0), pclk_.at(t0 + frame_period_));
         for (int y = 0; y < height_; ++y) {
             const std::uint64_t ls = t0 + static_cast<std::uint64_t>(y) * line_period_;
             pclk_.wait_until(ls);
             line_.set(static_cast<std::uint64_t>(y));
             href_.set(1);
             href_.set(0, pclk_.at(ls + active_pclk_));
-            auto* row = img ? const_cast<std::uint8_t*>(img->row(y)) : nullptr;
-            StreamExt le;
+            const std::uint8_t* row = img ? img->row(y) : nullptr;
+            StreamTransfer le;
             le.frame = n;
             le.camera = index_;
             le.line = y;
@@ -97,7 +96,9 @@ void Camera::run() {
             if (!check_mode_) {
                 le.eol = true;
                 le.eof = y == height_ - 1;
-                send(row, static_cast<unsigned>(width_), le);
+                le.data = row;
+                le.beats = static_cast<unsigned>(width_);
+                send(le);
                 continue;
             }
             for (int x = 0; x < width_; ++x) {
@@ -106,7 +107,9 @@ void Camera::run() {
                 le.first_beat = x;
                 le.eol = x == width_ - 1;
                 le.eof = le.eol && y == height_ - 1;
-                send(row ? row + x : nullptr, 1, le);
+                le.data = row ? row + x : nullptr;
+                le.beats = 1;
+                send(le);
             }
         }
     }

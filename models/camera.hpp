@@ -1,12 +1,10 @@
 // A DVP camera: sensor timing with pixel clock, HREF per line and VSYNC per frame, 8-bit data.
-// It sends a zero-beat VSYNC marker, then each line (or, in check mode, each beat) to its
-// capture block. It cannot be stalled: DVP has no back-pressure. Free running, a frame starts
-// every frame period; in trigger (snapshot) mode, a frame starts `exposure_us` after each
-// trigger, but never sooner than a frame period after the previous one. Frame n shows input
-// frame n; at the end of a finite input (files, a video) the camera stops.
+// It pulses VSYNC (a Vsync transfer of the stream protocol), then sends each line (or, in check
+// mode, each beat) to its capture block. It cannot be stalled: DVP has no back-pressure. Free
+// running, a frame starts every frame period; in trigger (snapshot) mode, a frame starts
+// `exposure_us` after each trigger, but never sooner than a frame period after the previous one.
+// Frame n shows input frame n; at the end of a finite input (files, a video) the camera stops.
 #pragma once
-
-#include <tlm_utils/simple_initiator_socket.h>
 
 #include <functional>
 #include <systemc>
@@ -23,7 +21,7 @@ namespace binofeat::model {
 
 class Camera : public sc_core::sc_module {
   public:
-    tlm_utils::simple_initiator_socket<Camera> cam2cap;
+    StreamInitiatorSocket cam2cap;  // DVP
 
     Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, FrameSource& source,
            Stats& stats, Tracer& tracer);
@@ -41,7 +39,7 @@ class Camera : public sc_core::sc_module {
 
   private:
     void run();
-    void send(std::uint8_t* data, unsigned beats, StreamExt& ext);
+    void send(StreamTransfer& t);
 
     int index_;
     int width_, height_;

@@ -10,7 +10,7 @@ namespace binofeat::model {
 Capture::Capture(sc_core::sc_module_name name, int camera, const SocConfig& cfg, const Clock& pl,
                  const AddressMap& map, FrameBuffers& buffers, Stats& stats, Tracer& tracer)
     : sc_module(name),
-      cam2cap("cam2cap"),
+      cam2cap("cam2cap", this, &Capture::stream),
       cap2ddr("cap2ddr"),
       regs("regs"),
       camera_(camera),
@@ -25,7 +25,6 @@ Capture::Capture(sc_core::sc_module_name name, int camera, const SocConfig& cfg,
                 {0x8, "LOST_LINES", Access::RO, 0, "lines lost to a full line FIFO"}}),
       line_(static_cast<std::size_t>(cfg.width)),
       activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
-    cam2cap.register_b_transport(this, &Capture::stream);
     regs.register_b_transport(&regfile_, &RegisterFile::b_transport);
     regfile_.set_access_time(pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles)));
     regfile_.on_write([this](const std::string& reg, std::uint32_t v) {
@@ -55,26 +54,31 @@ void Capture::level(const sc_core::sc_time& t) {
                  static_cast<std::uint64_t>(lines_), t);
 }
 
-void Capture::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
-    auto* ext = p.get_extension<StreamExt>();
-    p.set_response_status(tlm::TLM_OK_RESPONSE);
-    if (ext->sof) {  // VSYNC
-        frame_ = ext->frame;
+void Capture::stream(int, StreamTransfer& t, sc_core::sc_time& delay) {
+    if (t.kind == StreamTransfer::Kind::Vsync) {
+        t.status = StreamTransfer::Status::Ok;
+        frame_ = t.frame;
         bank_ = buffers_.acquire(camera_, frame_, sc_core::sc_time_stamp() + delay);
-        ext->wanted = bank_ >= 0;
+        t.wanted = bank_ >= 0;
         if (bank_ >= 0) bank_probe_.set(static_cast<std::uint64_t>(bank_));
         return;
     }
+    if (t.frame != frame_ || t.first_beat < 0 ||
+        t.first_beat + static_cast<long>(t.beats) > cfg_.width) {
+        t.status = StreamTransfer::Status::Error;  // not of the current frame, or off the line
+        return;
+    }
+    t.status = StreamTransfer::Status::Ok;
     // The beats arrive back to back; act when the last of them has been sampled.
-    sc_core::wait(delay + ext->beat_period * p.get_data_length());
+    sc_core::wait(delay + t.beat_period * t.beats);
     delay = sc_core::SC_ZERO_TIME;
     if (bank_ < 0) return;
-    std::memcpy(line_.data() + ext->first_beat, p.get_data_ptr(), p.get_data_length());
-    if (!ext->eol) return;
+    std::memcpy(line_.data() + t.first_beat, t.data, t.beats);
+    if (!t.eol) return;
     const std::uint64_t ready = pl_.edge_at_or_after(sc_core::sc_time_stamp()) +
                                 static_cast<std::uint64_t>(cfg_.capture.cdc_cycles);
-    crossing_.push_back({frame_, bank_, ext->line, ready, true, line_});
-    if (ext->eof) crossing_.push_back({frame_, bank_, -1, ready, true, {}});  // end of frame
+    crossing_.push_back({frame_, bank_, t.line, ready, true, line_});
+    if (t.eof) crossing_.push_back({frame_, bank_, -1, ready, true, {}});  // end of frame
     crossed_.notify(sc_core::SC_ZERO_TIME);
 }
 
@@ -112,8 +116,7 @@ void Capture::lost_line() {
 }
 
 void Capture::writer() {
-    const unsigned burst = static_cast<unsigned>(cfg_.ddr.beat_bytes * cfg_.ddr.burst_beats);
-    const auto outstanding = static_cast<unsigned>(cfg_.ddr.outstanding);
+    const AxiMaster master = axi_master(cfg_.ddr, static_cast<unsigned>(camera_));
     sc_core::sc_time first_write;
     while (true) {
         while (fifo_.empty()) sc_core::wait(pushed_);
@@ -143,8 +146,8 @@ void Capture::writer() {
             map_.bank(camera_, job.bank) + static_cast<std::uint64_t>(job.y) * cfg_.width;
         // The line's bursts are outstanding together; its FIFO slot is free once the controller
         // has taken the last beat, while the write responses may still be on their way.
-        const Phases ph = burst_run(cap2ddr, tlm::TLM_WRITE_COMMAND, base, job.bytes.data(),
-                                    job.bytes.size(), burst, outstanding);
+        const Phases ph = burst_run(cap2ddr, master, tlm::TLM_WRITE_COMMAND, base, job.bytes.data(),
+                                    job.bytes.size());
         last_response_ = std::max(last_response_, sc_core::sc_time_stamp() + ph.response);
         sc_core::wait(ph.data_end);
         fifo_.pop_front();

@@ -16,6 +16,7 @@
 #include "common/clock.hpp"
 #include "common/registers.hpp"
 #include "common/stats.hpp"
+#include "common/stream.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
 #include "ddr.hpp"
@@ -25,7 +26,7 @@ namespace binofeat::model {
 
 class Capture : public sc_core::sc_module {
   public:
-    tlm_utils::simple_target_socket<Capture> cam2cap;
+    StreamTargetSocket<Capture> cam2cap;  // DVP
     tlm_utils::simple_initiator_socket<Capture> cap2ddr;
     tlm_utils::simple_target_socket<RegisterFile> regs;  // AXI-Lite
 
@@ -44,7 +45,7 @@ class Capture : public sc_core::sc_module {
         bool ok;  // end-of-frame marker (y < 0): whether every line made it
         std::vector<std::uint8_t> bytes;
     };
-    void stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
+    void stream(int, StreamTransfer& t, sc_core::sc_time& delay);
     void cdc();
     void writer();
     void trigger();

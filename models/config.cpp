@@ -39,11 +39,20 @@ void register_params(ParamTable& t, SocConfig& c) {
           "line FIFO of each capture block");
     t.add("capture.cdc_cycles", &c.capture.cdc_cycles, 0, 100, "cycles",
           "clock-domain crossing from pclk into the PL");
-    t.add("ddr.beat_bytes", &c.ddr.beat_bytes, 1, 128, "bytes", "AXI data width");
-    t.add("ddr.burst_beats", &c.ddr.burst_beats, 1, 256, "beats", "AXI burst length");
+    t.add("ddr.model", &c.ddr.model, {"ddr3", "ideal"},
+          "ddr3: Zynq HP ports, DDR controller and a DDR3 device with banks, JEDEC timing and "
+          "refresh; ideal: one bandwidth counter (ddr.bytes_per_cycle)");
+    t.add("ddr.timing", &c.ddr.timing, {},
+          "ddr3: DDR3 timing file (configs/ddr3/*.cfg); empty: the ZC706's DDR3-1066 x32");
+    t.add("ddr.beat_bytes", &c.ddr.beat_bytes, 1, 128, "bytes",
+          "AXI data width (ddr3: of each HP port, a power of two)");
+    t.add("ddr.burst_beats", &c.ddr.burst_beats, 1, 256, "beats",
+          "AXI burst length (ddr3: at most 16, AXI3)");
     t.add("ddr.bytes_per_cycle", &c.ddr.bytes_per_cycle, 0.01, 1024, "B/cycle",
-          "DDR controller bandwidth at the PL clock");
-    t.add("ddr.latency_cycles", &c.ddr.latency_cycles, 0, 100000, "cycles", "DDR access latency");
+          "ideal: DDR controller bandwidth at the PL clock");
+    t.add("ddr.latency_cycles", &c.ddr.latency_cycles, 0, 100000, "cycles",
+          "fixed latency of the interconnect and controller per transaction (ideal: the whole "
+          "latency; ddr3: on top of the device's command timing)");
     t.add("ddr.outstanding", &c.ddr.outstanding, 1, 256, "bursts",
           "bursts one AXI master may have waiting for their response");
     t.add("rect.line_buffer_lines", &c.rect.line_buffer_lines, 1, 1024, "lines",
@@ -52,6 +61,12 @@ void register_params(ParamTable& t, SocConfig& c) {
           "stereo calibration file (OpenCV YAML/XML); empty: identity");
     t.add("rect.frac_bits", &c.rect.frac_bits, 0, 8, "bits",
           "fraction bits of the rectification LUT");
+    t.add("rect.map", &c.rect.map, {"lut_ddr", "lut_bram"},
+          "a real map's LUT: read from DDR a row ahead of the output, or held on chip");
+    t.add("rect.lut_fifo_rows", &c.rect.lut_fifo_rows, 1, 1024, "rows",
+          "lut_ddr: LUT rows the rectifier fetches ahead of its output");
+    t.add("fe.count", &c.fe.count, 1, 2, "extractors",
+          "1: one extractor takes the left then the right image; 2: one per camera, in parallel");
     t.add("fe.pipeline_cycles", &c.fe.pipeline_cycles, 0, 100000, "cycles",
           "feature extractor pipeline depth after the window that completes a key point");
     t.add("me.cores", &c.me.cores, 0, 4096, "groups",
@@ -80,6 +95,16 @@ void validate(SocConfig& c) {
     binofeat::validate(c.algo, c.width, c.height);
     if (c.me.cores < 1)
         throw ParamError("me.cores must be at least 1 (got " + std::to_string(c.me.cores) + ")");
+    if (c.fe.count == 2 && !c.binocular())
+        throw ParamError("fe.count=2 needs soc.mode=binocular (one extractor per camera)");
+    if (c.ddr.ddr3()) {
+        if (c.ddr.burst_beats > 16)
+            throw ParamError("ddr.burst_beats=" + std::to_string(c.ddr.burst_beats) +
+                             " exceeds the 16 beats of an AXI3 burst on a Zynq HP port");
+        if ((c.ddr.beat_bytes & (c.ddr.beat_bytes - 1)) != 0)
+            throw ParamError("ddr.beat_bytes=" + std::to_string(c.ddr.beat_bytes) +
+                             " is not a power of two (an AXI data width)");
+    }
     const int burst = c.ddr.beat_bytes * c.ddr.burst_beats;
     if (c.dma.ring_bytes % burst != 0)
         throw ParamError("dma.ring_bytes=" + std::to_string(c.dma.ring_bytes) +

@@ -35,21 +35,27 @@ struct CaptureConfig {
 };
 
 struct AxiDdrConfig {
-    int beat_bytes = 8;           // AXI data width
-    int burst_beats = 16;         // AXI burst length
-    double bytes_per_cycle = 16;  // DDR controller bandwidth at the PL clock
-    int latency_cycles = 30;      // DDR access latency (PL cycles)
+    std::string model = "ddr3";   // or "ideal" (one bandwidth counter)
+    std::string timing;           // ddr3: DDR3 timing file; empty: the built-in ZC706 part
+    int beat_bytes = 8;           // AXI data width (ddr3: the HP ports' width)
+    int burst_beats = 16;         // AXI burst length (ddr3: at most 16, AXI3)
+    double bytes_per_cycle = 16;  // ideal: DDR controller bandwidth at the PL clock
+    int latency_cycles = 30;      // fixed latency of interconnect and controller (PL cycles)
     int outstanding = 8;          // bursts one master may have in flight
+    bool ddr3() const { return model == "ddr3"; }
 };
 
 struct RectifierConfig {
-    int line_buffer_lines = 48;  // source rows the rectifier holds
-    std::string calib;           // OpenCV stereo calibration; empty: identity maps
-    int frac_bits = 4;           // LUT fraction bits
+    int line_buffer_lines = 48;   // source rows the rectifier holds
+    std::string calib;            // OpenCV stereo calibration; empty: identity maps
+    int frac_bits = 4;            // LUT fraction bits
+    std::string map = "lut_ddr";  // where a real map's LUT lives: "lut_ddr" or "lut_bram"
+    int lut_fifo_rows = 4;        // lut_ddr: LUT rows fetched ahead of the output engine
 };
 
 struct ExtractorConfig {
     int pipeline_cycles = 20;  // Hessian cores + NMS + compare pipeline depth
+    int count = 1;             // extractors: 1 (left then right) or 2 (one per camera)
 };
 
 struct MatcherConfig {

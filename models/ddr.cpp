@@ -1,13 +1,36 @@
 #include "ddr.hpp"
 
 #include <algorithm>
+#include <boost/histogram.hpp>
 #include <cmath>
 #include <cstring>
 #include <string>
 
-#include "common/axi.hpp"
+#include "ddr3_default.hpp"  // generated from configs/ddr3/zc706_ddr3_1066_x32.cfg
 
 namespace binofeat::model {
+
+namespace {
+namespace bh = boost::histogram;
+using LatencyHistogram = decltype(bh::make_histogram(bh::axis::integer<std::int64_t>(0, 1 << 14)));
+}  // namespace
+
+struct Ddr::Port {
+    std::string name, master;
+    std::uint64_t read_free = 0, write_free = 0;  // the channels' first free PL cycle
+    std::uint64_t bytes_read = 0, bytes_written = 0, transactions = 0;
+    std::uint64_t hits = 0, misses = 0, conflicts = 0;
+    LatencyHistogram latency = bh::make_histogram(bh::axis::integer<std::int64_t>(0, 1 << 14));
+    double latency_sum = 0;
+    std::uint64_t latency_max = 0;
+    Activity* read_busy = nullptr;
+    Activity* write_busy = nullptr;
+};
+
+Ddr3Timing ddr3_timing(const AxiDdrConfig& cfg) {
+    if (!cfg.timing.empty()) return load_ddr3_timing(cfg.timing);
+    return parse_ddr3_timing(kDefaultDdr3Timing, "configs/ddr3/zc706_ddr3_1066_x32.cfg");
+}
 
 Ddr::Ddr(sc_core::sc_module_name name, const Clock& pl, const AxiDdrConfig& cfg,
          const AddressMap& map, Stats& stats, Tracer& tracer)
@@ -17,40 +40,119 @@ Ddr::Ddr(sc_core::sc_module_name name, const Clock& pl, const AxiDdrConfig& cfg,
       cfg_(cfg),
       map_(map),
       stats_(stats),
+      tracer_(tracer),
       activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
     axi.register_b_transport(this, &Ddr::b_transport);
     frames_.assign(map.frames_bytes(), 0);
     results_.assign(map.result_bytes, 0);
+    luts_.assign(2 * map.lut_bytes, 0);
+    if (cfg.ddr3()) device_ = std::make_unique<Ddr3Device>(ddr3_timing(cfg));
     reading_ = tracer.probe(basename(), "read_port", 4);
     writing_ = tracer.probe(basename(), "write_port", 4);
 }
 
+Ddr::~Ddr() = default;
+
+void Ddr::add_port(const std::string& port, const std::string& master) {
+    auto p = std::make_unique<Port>();
+    p->name = port;
+    p->master = master;
+    const std::string base = std::string(basename()) + "." + port;
+    p->read_busy = &stats_.activity(base + ".read", tracer_.probe(basename(), port + "_read", 1));
+    p->write_busy =
+        &stats_.activity(base + ".write", tracer_.probe(basename(), port + "_write", 1));
+    stats_.part_of(base + ".read", basename());
+    stats_.part_of(base + ".write", basename());
+    ports_.push_back(std::move(p));
+}
+
+void Ddr::preload(std::uint64_t address, const std::vector<std::uint8_t>& bytes) {
+    if (bytes.empty()) return;
+    std::uint8_t* mem = locate(address, static_cast<unsigned>(bytes.size()));
+    if (mem == nullptr) throw std::logic_error("ddr: preload outside memory");
+    std::memcpy(mem, bytes.data(), bytes.size());
+}
+
 std::uint8_t* Ddr::locate(std::uint64_t a, unsigned len) {
-    if (a + len <= frames_.size()) return frames_.data() + a;
-    if (a >= AddressMap::kResultBase && a + len <= AddressMap::kResultBase + results_.size()) {
-        return results_.data() + (a - AddressMap::kResultBase);
+    auto in = [&](std::uint64_t base, std::vector<std::uint8_t>& region) -> std::uint8_t* {
+        if (a >= base && a + len <= base + region.size()) return region.data() + (a - base);
+        return nullptr;
+    };
+    if (std::uint8_t* m = in(0, frames_)) return m;
+    if (std::uint8_t* m = in(AddressMap::kResultBase, results_)) return m;
+    return in(AddressMap::kLutBase, luts_);
+}
+
+// What the target takes: INCR bursts (streaming width = length) within one region; byte
+// enables are honoured on writes. With the DDR3 path, a master's AXI attributes must obey AXI3
+// (at most 16 beats of at most the port's width, no crossing of a 4 KB boundary).
+bool Ddr::check(int port, tlm::tlm_generic_payload& p) {
+    (void)port;
+    const unsigned len = p.get_data_length();
+    if (p.get_command() == tlm::TLM_IGNORE_COMMAND) {
+        p.set_response_status(tlm::TLM_COMMAND_ERROR_RESPONSE);
+        return false;
     }
-    return nullptr;
+    if (len == 0 || p.get_streaming_width() != len) {
+        p.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
+        return false;
+    }
+    if (cfg_.ddr3()) {
+        const auto* a = p.get_extension<AxiAttributes>();
+        const std::uint64_t at = p.get_address();
+        const bool crosses = at / kAxiBoundary != (at + len - 1) / kAxiBoundary;
+        if (a != nullptr &&
+            (a->beats > 16 || a->beat_bytes > static_cast<unsigned>(cfg_.beat_bytes) ||
+             a->burst != AxiAttributes::Burst::Incr ||
+             static_cast<std::uint64_t>(a->beats) * a->beat_bytes < len || crosses)) {
+            p.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
+            return false;
+        }
+    }
+    return true;
+}
+
+void Ddr::move_data(tlm::tlm_generic_payload& p, std::uint8_t* mem) {
+    const unsigned len = p.get_data_length();
+    if (p.is_read()) {
+        std::memcpy(p.get_data_ptr(), mem, len);
+        bytes_read_ += len;
+        return;
+    }
+    const unsigned char* be = p.get_byte_enable_ptr();
+    if (be == nullptr) {
+        std::memcpy(mem, p.get_data_ptr(), len);
+    } else {
+        const unsigned n = p.get_byte_enable_length();
+        for (unsigned i = 0; i < len; ++i)
+            if (be[i % n] == TLM_BYTE_ENABLED) mem[i] = p.get_data_ptr()[i];
+    }
+    bytes_written_ += len;
 }
 
 // Requests made in the same delta cycle form one arbitration round: the first requester to
 // resume after one delta grants them all, by arrival cycle and then port number (fixed
-// priority: capture L, capture R, rectifier, DMA, ARM), so the order in which SystemC happens to
-// run the initiators' processes never decides who goes first.
+// priority: capture L, capture R, rectifier, DMA, processor), so the order in which SystemC
+// happens to run the initiators' processes never decides who goes first.
 void Ddr::arbitrate() {
     std::stable_sort(round_.begin(), round_.end(), [](const Request* a, const Request* b) {
         return a->arrival != b->arrival ? a->arrival < b->arrival : a->port < b->port;
     });
     for (Request* r : round_) {
-        r->start = std::max(r->arrival, next_free_);
-        r->occupancy = static_cast<std::uint64_t>(std::ceil(r->length / cfg_.bytes_per_cycle));
-        next_free_ = r->start + r->occupancy;
+        if (device_) {
+            r->access = device_->access(r->address, r->length, r->write, pl_.at(r->start).value());
+        } else {
+            r->start = std::max(r->arrival, next_free_);
+            r->occupancy = static_cast<std::uint64_t>(std::ceil(r->length / cfg_.bytes_per_cycle));
+            next_free_ = r->start + r->occupancy;
+        }
         r->granted = true;
     }
     round_.clear();
 }
 
 void Ddr::b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
+    if (!check(port, p)) return;
     const unsigned len = p.get_data_length();
     std::uint8_t* mem = locate(p.get_address(), len);
     if (mem == nullptr) {
@@ -59,31 +161,165 @@ void Ddr::b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& d
     }
     Request r;
     r.port = port;
+    r.address = p.get_address();
     r.arrival = pl_.edge_at_or_after(sc_core::sc_time_stamp() + delay);
     r.length = len;
+    r.write = p.is_write();
+    if (device_) {
+        ddr3(r, p, delay);
+    } else {
+        ideal(r, p, delay);
+    }
+    move_data(p, mem);
+    stats_.ddr_bytes(sc_core::sc_time_stamp(), len);
+    p.set_response_status(tlm::TLM_OK_RESPONSE);
+}
+
+void Ddr::ideal(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     round_.push_back(&r);
     sc_core::wait(sc_core::SC_ZERO_TIME);
     if (!r.granted) arbitrate();
     const std::uint64_t start = r.start, end = r.start + r.occupancy;
     const std::uint64_t done = end + static_cast<std::uint64_t>(cfg_.latency_cycles);
-    if (p.is_write()) {
-        std::memcpy(mem, p.get_data_ptr(), len);
-        bytes_written_ += len;
-        writing_.set(static_cast<std::uint64_t>(port) + 1, pl_.at(start));
-        writing_.set(0, pl_.at(end));
-    } else {
-        std::memcpy(p.get_data_ptr(), mem, len);
-        bytes_read_ += len;
-        reading_.set(static_cast<std::uint64_t>(port) + 1, pl_.at(start));
-        reading_.set(0, pl_.at(end));
-    }
+    Probe& probe = r.write ? writing_ : reading_;
+    probe.set(static_cast<std::uint64_t>(r.port) + 1, pl_.at(start));
+    probe.set(0, pl_.at(end));
     busy_cycles_ += r.occupancy;
     activity_.add(pl_.at(start), pl_.at(end));
-    stats_.ddr_bytes(pl_.at(start), len);
     delay = pl_.at(done) - sc_core::sc_time_stamp();
     if (auto* timing = p.get_extension<AxiTiming>())
         timing->data_end = pl_.at(end) - sc_core::sc_time_stamp();
-    p.set_response_status(tlm::TLM_OK_RESPONSE);
+}
+
+void Ddr::ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
+    Port& port = *ports_.at(static_cast<std::size_t>(r.port));
+    const auto beats =
+        static_cast<std::uint64_t>((r.length + cfg_.beat_bytes - 1) / cfg_.beat_bytes);
+    // A write's data crosses the port's write channel first, one beat per cycle; the call
+    // returns when the port has taken the last beat, and the controller takes the burst then.
+    r.start = r.arrival;
+    if (r.write) {
+        r.start = std::max(r.arrival, port.write_free) + beats;
+        port.write_free = r.start;
+        port.write_busy->add(pl_.at(r.start - beats), pl_.at(r.start));
+    }
+    pl_.wait_until(r.start);
+    r.arrival = r.start;  // the controller's order: when it has the request
+    round_.push_back(&r);
+    sc_core::wait(sc_core::SC_ZERO_TIME);
+    if (!r.granted) arbitrate();
+    const Ddr3Access& a = r.access;
+    port.hits += static_cast<std::uint64_t>(a.row_hits);
+    port.misses += static_cast<std::uint64_t>(a.row_misses);
+    port.conflicts += static_cast<std::uint64_t>(a.row_conflicts);
+    const sc_core::sc_time first_data(static_cast<double>(a.first_data_ps), sc_core::SC_PS),
+        data_end(static_cast<double>(a.data_end_ps), sc_core::SC_PS);
+    // The device is busy from when the controller took the burst to its last data beat.
+    activity_.add(pl_.at(r.start), data_end);
+    Probe& probe = r.write ? writing_ : reading_;
+    probe.set(static_cast<std::uint64_t>(r.port) + 1, first_data);
+    probe.set(0, data_end);
+    std::uint64_t response = 0;
+    if (r.write) {
+        response = pl_.edge_at_or_after(data_end);
+        port.bytes_written += r.length;
+    } else {
+        // The read data crosses the port's read channel as it comes, one beat per cycle.
+        const std::uint64_t from = std::max(pl_.edge_at_or_after(first_data), port.read_free);
+        const std::uint64_t end = std::max(from + beats, pl_.edge_at_or_after(data_end));
+        port.read_free = end;
+        port.read_busy->add(pl_.at(from), pl_.at(end));
+        response = end;
+        port.bytes_read += r.length;
+    }
+    response += static_cast<std::uint64_t>(cfg_.latency_cycles);
+    ++port.transactions;
+    const std::uint64_t latency = response - (r.write ? r.start - beats : r.start);
+    port.latency(static_cast<std::int64_t>(latency));
+    port.latency_sum += static_cast<double>(latency);
+    port.latency_max = std::max(port.latency_max, latency);
+    busy_cycles_ = stats_.cycles(activity_.total_ps());
+    delay = pl_.at(response) - sc_core::sc_time_stamp();
+    if (auto* timing = p.get_extension<AxiTiming>())
+        timing->data_end = r.write ? sc_core::SC_ZERO_TIME : delay;
+}
+
+nlohmann::ordered_json Ddr::figures(const sc_core::sc_time& end) const {
+    using J = nlohmann::ordered_json;
+    const std::uint64_t cycles = stats_.cycles(end);
+    const double seconds = end.to_seconds();
+    J j;
+    j["model"] = cfg_.model;
+    j["bytes_read"] = bytes_read_;
+    j["bytes_written"] = bytes_written_;
+    j["busy_cycles"] = stats_.cycles(activity_.total_ps());
+    j["utilisation"] =
+        cycles ? static_cast<double>(stats_.cycles(activity_.total_ps())) / cycles : 0.0;
+    if (!device_) {
+        j["bytes_per_cycle"] = cfg_.bytes_per_cycle;
+        return j;
+    }
+    const Ddr3Timing& t = device_->timing();
+    const double end_ps = static_cast<double>(end.value());
+    const std::uint64_t all =
+        device_->row_hits() + device_->row_misses() + device_->row_conflicts();
+    const double peak = t.peak_bytes_per_ps() * 1e6;  // MB/s
+    j["device"] = {
+        {"part", t.part},
+        {"peak_MBps", peak},
+        {"data_MBps", seconds > 0 ? (bytes_read_ + bytes_written_) / seconds / 1e6 : 0.0},
+        {"data_bus_utilisation", end_ps > 0 ? device_->data_busy_ps() / end_ps : 0.0},
+        {"efficiency", activity_.total_ps() > 0 ? static_cast<double>(device_->data_busy_ps()) /
+                                                      static_cast<double>(activity_.total_ps())
+                                                : 0.0},
+        {"refreshes", device_->refreshes()},
+        {"refresh_share", end_ps > 0 ? device_->refresh_ps() / end_ps : 0.0},
+        {"row_hits", device_->row_hits()},
+        {"row_misses", device_->row_misses()},
+        {"row_conflicts", device_->row_conflicts()},
+        {"row_hit_rate", all ? static_cast<double>(device_->row_hits()) / all : 0.0},
+        {"page_policy", t.page_policy},
+        {"address_mapping", t.address_mapping}};
+    J ports = J::object();
+    for (const auto& p : ports_) {
+        J latency;
+        latency["samples"] = p->transactions;
+        if (p->transactions > 0) {
+            latency["mean"] = p->latency_sum / static_cast<double>(p->transactions);
+            for (const auto& [key, q] :
+                 {std::pair<const char*, double>{"p50", 0.50}, {"p95", 0.95}, {"p99", 0.99}}) {
+                const auto want = static_cast<double>(p->transactions) * q;
+                double seen = 0;
+                std::int64_t value = 1 << 14;  // in the overflow bin
+                for (auto&& bin : bh::indexed(p->latency)) {
+                    seen += *bin;
+                    if (seen >= want) {
+                        value = bin.bin();
+                        break;
+                    }
+                }
+                latency[key] = value;
+            }
+            latency["max"] = p->latency_max;
+        }
+        const std::uint64_t n = p->hits + p->misses + p->conflicts;
+        const double bytes = static_cast<double>(p->bytes_read + p->bytes_written);
+        ports[p->name] = {
+            {"master", p->master},
+            {"bytes_read", p->bytes_read},
+            {"bytes_written", p->bytes_written},
+            {"MBps", seconds > 0 ? bytes / seconds / 1e6 : 0.0},
+            {"peak_MBps", cfg_.beat_bytes * pl_.mhz()},
+            {"read_channel_utilisation",
+             end_ps > 0 ? static_cast<double>(p->read_busy->total_ps()) / end_ps : 0.0},
+            {"write_channel_utilisation",
+             end_ps > 0 ? static_cast<double>(p->write_busy->total_ps()) / end_ps : 0.0},
+            {"transactions", p->transactions},
+            {"latency_cycles", latency},
+            {"row_hit_rate", n ? static_cast<double>(p->hits) / n : 0.0}};
+    }
+    j["ports"] = ports;
+    return j;
 }
 
 }  // namespace binofeat::model

@@ -1,30 +1,60 @@
-// The AXI interconnect and DDR controller. Every initiator
-// (capture x2, rectifier, DMA, ARM) binds to one multi-port target socket; requests are served
-// in order of arrival cycle, same-cycle requests by port (fixed priority). A burst occupies the
-// controller for ceil(bytes / bytes_per_cycle) PL cycles after it starts, and its response returns
-// latency_cycles after that; the delay is returned in the TLM call and the initiator waits for it.
-// The memory holds real bytes.
+// The memory path from the PL to DDR. Every AXI master (captures, rectifier, DMA, processor)
+// binds to one multi-port target socket, each binding a port declared with add_port(). A
+// standard TLM-2.0 base-protocol target: transactions are generic payloads; the AxiAttributes
+// and AxiTiming extensions are used when present and ignorable otherwise, so an external DRAM
+// simulator (DRAMSys, say) with a base-protocol target socket can take this module's place
+// (docs/ddr.md). The memory holds real bytes.
+//
+// Two timing models (`ddr.model`):
+// - ddr3 (default): the Zynq-7000 path of a ZC706. Each master has its own port: an HP port
+//   (AXI3, `ddr.beat_bytes` wide at the PL clock, separate read and write channels, at most 16
+//   beats a burst, no burst across 4 KB) or the processor's port. A write's data crosses its
+//   port's write channel at one beat per cycle (the call returns when the port has taken it);
+//   then the controller takes it. A read is taken at once; its data crosses the read channel as
+//   it comes from the device. The controller serves what it has taken in order of readiness,
+//   same-cycle requests by port priority (capture L, capture R, rectifier, DMA, processor), on
+//   a DDR3 device with banks, row buffers, JEDEC timing and refresh (Ddr3Device, timing from a
+//   configs/ddr3 file). Every response comes `ddr.latency_cycles` after its data phase.
+// - ideal: one server. A burst occupies it ceil(bytes / ddr.bytes_per_cycle) PL cycles after
+//   it starts, and its response returns ddr.latency_cycles after that.
 #pragma once
 
 #include <tlm_utils/multi_passthrough_target_socket.h>
 
+#include <array>
 #include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <systemc>
 #include <tlm>
 #include <vector>
 
+#include "common/axi.hpp"
 #include "common/clock.hpp"
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
+#include "ddr3_device.hpp"
 
 namespace binofeat::model {
 
-// Address map: the frame banks (`banks` per camera) from 0, the result ring at kResultBase.
+// The AXI masters, by ID.
+namespace axi_id {
+constexpr unsigned capture_L = 0, capture_R = 1, rectifier = 2, dma = 3, arm = 4;
+}
+
+inline AxiMaster axi_master(const AxiDdrConfig& d, unsigned id) {
+    return {id, static_cast<unsigned>(d.beat_bytes), static_cast<unsigned>(d.burst_beats),
+            static_cast<unsigned>(d.outstanding)};
+}
+
+// Address map: the frame banks (`banks` per camera) from 0, the result ring at kResultBase,
+// the rectification LUTs (one per camera, `lut_bytes` each) at kLutBase.
 struct AddressMap {
     std::uint64_t frame_bytes = 0;
     int banks = 2;
     std::uint64_t result_bytes = 1 << 20;
+    std::uint64_t lut_bytes = 0;
     std::uint64_t bank(int camera, int b) const {
         return (static_cast<std::uint64_t>(camera) * static_cast<std::uint64_t>(banks) +
                 static_cast<std::uint64_t>(b)) *
@@ -33,8 +63,15 @@ struct AddressMap {
     std::uint64_t frames_bytes() const {
         return 2 * static_cast<std::uint64_t>(banks) * frame_bytes;
     }
+    std::uint64_t lut(int camera) const {
+        return kLutBase + static_cast<std::uint64_t>(camera) * lut_bytes;
+    }
     static constexpr std::uint64_t kResultBase = 0x10000000;
+    static constexpr std::uint64_t kLutBase = 0x20000000;
 };
+
+// The DDR3 timing a run uses: `ddr.timing`, or the built-in ZC706 part.
+Ddr3Timing ddr3_timing(const AxiDdrConfig& cfg);
 
 class Ddr : public sc_core::sc_module {
   public:
@@ -42,28 +79,49 @@ class Ddr : public sc_core::sc_module {
 
     Ddr(sc_core::sc_module_name name, const Clock& pl, const AxiDdrConfig& cfg,
         const AddressMap& map, Stats& stats, Tracer& tracer);
+    ~Ddr() override;
+
+    // Declares the port the next binding of `axi` uses: its Zynq name (S_AXI_HP0..3, or the
+    // processor's port) and the master on it.
+    void add_port(const std::string& port, const std::string& master);
+    // Writes bytes into memory before the run (what a boot loader would have put there).
+    void preload(std::uint64_t address, const std::vector<std::uint8_t>& bytes);
 
     std::uint64_t bytes_read() const { return bytes_read_; }
     std::uint64_t bytes_written() const { return bytes_written_; }
     std::uint64_t busy_cycles() const { return busy_cycles_; }
+    // The memory path's figures for stats.json: per port bandwidth, latency, row hits; the
+    // device's efficiency and refresh share over [0, end).
+    nlohmann::ordered_json figures(const sc_core::sc_time& end) const;
 
   private:
     struct Request {
         int port = 0;
+        std::uint64_t address = 0;
         std::uint64_t arrival = 0, start = 0, occupancy = 0;
         unsigned length = 0;
+        bool write = false;
         bool granted = false;
+        Ddr3Access access;
     };
+    struct Port;
     void b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
     void arbitrate();
     std::uint8_t* locate(std::uint64_t address, unsigned length);
+    bool check(int port, tlm::tlm_generic_payload& p);
+    void move_data(tlm::tlm_generic_payload& p, std::uint8_t* mem);
+    void ideal(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
+    void ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
 
     const Clock& pl_;
     AxiDdrConfig cfg_;
     AddressMap map_;
     Stats& stats_;
-    std::vector<std::uint8_t> frames_, results_;
-    std::uint64_t next_free_ = 0;  // first cycle the controller is free
+    Tracer& tracer_;
+    std::vector<std::uint8_t> frames_, results_, luts_;
+    std::unique_ptr<Ddr3Device> device_;
+    std::vector<std::unique_ptr<Port>> ports_;
+    std::uint64_t next_free_ = 0;  // ideal: first cycle the controller is free
     std::vector<Request*> round_;  // requests of the current arbitration round
     std::uint64_t bytes_read_ = 0, bytes_written_ = 0, busy_cycles_ = 0;
     Activity& activity_;

@@ -63,11 +63,16 @@ void Dma::burst(std::vector<std::uint8_t>& bytes) {
         stats_.stall(basename(), "result_ring", sc_core::sc_time_stamp() - wait_from);
     const std::uint64_t at = offset_ % ring_;
     const std::size_t head = std::min<std::size_t>(bytes.size(), ring_ - at);
-    sc_core::sc_time d = transact(dma2ddr, tlm::TLM_WRITE_COMMAND, AddressMap::kResultBase + at,
-                                  bytes.data(), static_cast<unsigned>(head));
+    // At most a burst, so at most two transactions (at a 4 KB boundary), never waited for.
+    AxiMaster master = axi_master(cfg_.ddr, axi_id::dma);
+    master.outstanding = 2;
+    sc_core::sc_time d = burst_run(dma2ddr, master, tlm::TLM_WRITE_COMMAND,
+                                   AddressMap::kResultBase + at, bytes.data(), head)
+                             .response;
     if (head < bytes.size()) {
-        d = std::max(d, transact(dma2ddr, tlm::TLM_WRITE_COMMAND, AddressMap::kResultBase,
-                                 bytes.data() + head, static_cast<unsigned>(bytes.size() - head)));
+        d = std::max(d, burst_run(dma2ddr, master, tlm::TLM_WRITE_COMMAND, AddressMap::kResultBase,
+                                  bytes.data() + head, bytes.size() - head)
+                            .response);
     }
     last_response_ = std::max(last_response_, sc_core::sc_time_stamp() + d);
     offset_ += bytes.size();

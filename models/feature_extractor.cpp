@@ -2,93 +2,122 @@
 
 #include <cstring>
 
-#include "common/stream.hpp"
-
 namespace binofeat::model {
 
 FeatureExtractor::FeatureExtractor(sc_core::sc_module_name name, const SocConfig& cfg,
                                    const Clock& pl, MultiBuffer& mb, Stats& stats, Tracer& tracer)
     : sc_module(name),
-      rect2fe("rect2fe"),
       fe2mb("fe2mb"),
       cfg_(cfg),
       pl_(pl),
       mb_(mb),
       stats_(stats),
-      extractor_(cfg.width, cfg.height, cfg.algo.extractor),
-      row_(static_cast<std::size_t>(cfg.width)),
       activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
-    rect2fe.register_b_transport(this, &FeatureExtractor::stream);
-    line_ = tracer.probe(basename(), "line", 11);
-    frame_ = tracer.probe(basename(), "frame", 16);
-    keypoints_ = tracer.probe(basename(), "keypoints", 16);
-    stall_ = tracer.probe(basename(), "stall", 1);
+    const int lanes = cfg.fe.count;
+    for (int l = 0; l < lanes; ++l) {
+        auto lane = std::make_unique<Lane>(cfg.width, cfg.height, cfg.algo.extractor);
+        const std::string suffix = lanes == 1 ? "" : (l ? "_R" : "_L");
+        lane->in = std::make_unique<StreamTargetSocket<FeatureExtractor>>(
+            ("rect2fe" + suffix).c_str(), this, &FeatureExtractor::stream, l);
+        lane->row.resize(static_cast<std::size_t>(cfg.width));
+        lane->line = tracer.probe(basename(), "line" + suffix, 11);
+        lane->frame = tracer.probe(basename(), "frame" + suffix, 16);
+        lane->keypoints = tracer.probe(basename(), "keypoints" + suffix, 16);
+        lane->stall = tracer.probe(basename(), "stall" + suffix, 1);
+        lanes_.push_back(std::move(lane));
+    }
     SC_HAS_PROCESS(FeatureExtractor);
-    SC_THREAD(output);
+    SC_THREAD(output_0);
+    if (lanes > 1) SC_THREAD(output_1);
 }
 
-void FeatureExtractor::stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
-    auto* ext = p.get_extension<StreamExt>();
+void FeatureExtractor::stream(int l, StreamTransfer& t, sc_core::sc_time& delay) {
+    Lane& lane = *lanes_[static_cast<std::size_t>(l)];
     if (delay != sc_core::SC_ZERO_TIME) sc_core::wait(delay);
     delay = sc_core::SC_ZERO_TIME;
-    if (ext == nullptr) {
-        p.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
+    if (t.kind != StreamTransfer::Kind::Pixels || t.first_beat < 0 ||
+        t.first_beat + static_cast<long>(t.beats) > cfg_.width || (t.sof && t.first_beat != 0) ||
+        (!t.sof && lane.section < 0)) {
+        t.status = StreamTransfer::Status::Error;
         return;
     }
-    if (ext->sof) {
+    if (t.sof) {
         const sc_core::sc_time wait_from = sc_core::sc_time_stamp();
-        stall_.set(1);
-        section_ = mb_.acquire(ext->frame, ext->camera);  // may stall the stream
-        stall_.set(0);
+        lane.stall.set(1);
+        lane.section = mb_.acquire(t.frame, t.camera);  // may stall the stream
+        lane.stall.set(0);
         stats_.stall(basename(), "multi_buffer", sc_core::sc_time_stamp() - wait_from);
-        frame_.set(static_cast<std::uint64_t>(ext->frame));
+        lane.frame.set(static_cast<std::uint64_t>(t.frame));
     }
     const std::uint64_t first = pl_.now_edge();
-    if (ext->sof) image_start_ = first;
-    if (ext->first_beat == 0) {
-        row_start_ = first;
-        line_.set(static_cast<std::uint64_t>(ext->line), pl_.at(first));
+    if (t.sof) lane.image_start = first;
+    if (t.first_beat == 0) {
+        lane.row_start = first;
+        lane.line.set(static_cast<std::uint64_t>(t.line), pl_.at(first));
     }
-    const unsigned beats = p.get_data_length();
-    std::memcpy(row_.data() + ext->first_beat, p.get_data_ptr(), beats);
+    const unsigned beats = t.beats;
+    std::memcpy(lane.row.data() + t.first_beat, t.data, beats);
     activity_.add(pl_.at(first), pl_.at(first + beats));  // recorded as it starts
     pl_.wait_until(first + beats);                        // one beat per clock
-    p.set_response_status(tlm::TLM_OK_RESPONSE);
-    if (!ext->eol) return;
-    found_.clear();
-    extractor_.push_row(row_.data(), found_);
+    t.status = StreamTransfer::Status::Ok;
+    if (!t.eol) return;
+    lane.found.clear();
+    lane.extractor.push_row(lane.row.data(), lane.found);
     const auto pipe = static_cast<std::uint64_t>(cfg_.fe.pipeline_cycles);
     const auto reach = static_cast<std::uint64_t>(Extractor::emit_delay_rows());
-    for (const Feature& f : found_) {
-        out_.push_back(
-            {row_start_ + static_cast<std::uint64_t>(f.x) + reach + pipe, section_, false, f});
+    for (const Feature& f : lane.found) {
+        lane.out.push_back({lane.row_start + static_cast<std::uint64_t>(f.x) + reach + pipe,
+                            lane.section, false, f});
     }
-    if (ext->eof) {
+    if (t.eof) {
         const std::uint64_t end = first + beats + pipe;
-        out_.push_back({end, section_, true, {}});
+        lane.out.push_back({end, lane.section, true, {}});
         // The pipeline drains while the next image may already be entering: counted once.
         activity_.add(pl_.at(first + beats), pl_.at(end));
-        stats_.stage(basename(), ext->frame, pl_.at(image_start_), pl_.at(end), ext->camera);
+        stats_.stage(basename(), t.frame, pl_.at(lane.image_start), pl_.at(end), t.camera);
     }
-    if (!out_.empty()) posted_.notify(sc_core::SC_ZERO_TIME);
+    if (!lane.out.empty()) lane.posted.notify(sc_core::SC_ZERO_TIME);
 }
 
-void FeatureExtractor::output() {
+void FeatureExtractor::write(std::uint64_t address, const void* data, unsigned length) {
+    tlm::tlm_generic_payload p;
+    p.set_command(tlm::TLM_WRITE_COMMAND);
+    p.set_address(address);
+    p.set_data_ptr(const_cast<unsigned char*>(static_cast<const unsigned char*>(data)));
+    p.set_data_length(length);
+    p.set_streaming_width(length);
+    p.set_byte_enable_ptr(nullptr);
+    p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+    sc_core::sc_time d = sc_core::SC_ZERO_TIME;
+    fe2mb->b_transport(p, d);
+    if (!p.is_response_ok())
+        SC_REPORT_ERROR(name(), ("multi-buffer write failed: " + p.get_response_string()).c_str());
+}
+
+// The record write port: each key point goes to the next slot of its section at its cycle;
+// the section is closed with the count of records offered (the slots stop at the capacity).
+void FeatureExtractor::output(int l) {
+    Lane& lane = *lanes_[static_cast<std::size_t>(l)];
+    const auto capacity = static_cast<std::uint32_t>(cfg_.algo.max_records);
+    std::uint32_t offered = 0;
     while (true) {
-        while (out_.empty()) sc_core::wait(posted_);
-        Out o = out_.front();
-        out_.pop_front();
+        while (lane.out.empty()) sc_core::wait(lane.posted);
+        Out o = lane.out.front();
+        lane.out.pop_front();
         pl_.wait_until(o.cycle);
-        tlm::tlm_generic_payload p;
-        p.set_command(tlm::TLM_WRITE_COMMAND);
-        p.set_address(static_cast<std::uint64_t>(o.section));
-        p.set_data_ptr(reinterpret_cast<unsigned char*>(&o.f));
-        p.set_data_length(o.close ? 0 : static_cast<unsigned>(sizeof(Feature)));
-        p.set_streaming_width(p.get_data_length());
-        p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-        sc_core::sc_time d = sc_core::SC_ZERO_TIME;
-        fe2mb->b_transport(p, d);
-        if (!o.close) keypoints_.set(++keypoint_count_);
+        const auto section = static_cast<std::uint64_t>(o.section);
+        if (o.close) {
+            write(mb_.control_base() + 4 * section, &offered, 4);
+            offered = 0;
+            continue;
+        }
+        if (offered < capacity) {
+            write(
+                section * mb_.section_bytes() + offered * std::uint64_t{MultiBuffer::kRecordBytes},
+                &o.f, MultiBuffer::kRecordBytes);
+            lane.keypoints.set(++lane.keypoint_count);
+        }
+        ++offered;
     }
 }
 

@@ -1,12 +1,16 @@
 // The feature extractor (Figure 3) as a timed shell around the golden streaming Extractor.
-// It takes one pixel per clock from rect2fe; each row goes through Extractor::push_row, and a
-// key point leaves for the multi buffer `pipeline_cycles` after the pixel that completes its
-// windows (28 rows and 28 columns after the key point) has entered. The pipeline drains while
-// the next image enters. At start of image it waits for a free multi-buffer section (stall).
+// It takes one pixel per clock from its AXI4-Stream input; each row goes through
+// Extractor::push_row, and a key point leaves for the multi buffer `pipeline_cycles` after the
+// pixel that completes its windows (28 rows and 28 columns after the key point) has entered.
+// The pipeline drains while the next image enters. At start of image it waits for a free
+// multi-buffer section (stall).
+//
+// `fe.count = 2` instantiates the datapath twice (two lanes, left and right), each with its own
+// window buffers, input and output; `fe.count = 1` is the paper's single extractor, which
+// takes the left and then the right image.
 #pragma once
 
 #include <tlm_utils/simple_initiator_socket.h>
-#include <tlm_utils/simple_target_socket.h>
 
 #include <deque>
 #include <memory>
@@ -15,6 +19,7 @@
 
 #include "common/clock.hpp"
 #include "common/stats.hpp"
+#include "common/stream.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
 #include "extractor.hpp"
@@ -24,11 +29,14 @@ namespace binofeat::model {
 
 class FeatureExtractor : public sc_core::sc_module {
   public:
-    tlm_utils::simple_target_socket<FeatureExtractor> rect2fe;
-    tlm_utils::simple_initiator_socket<FeatureExtractor> fe2mb;
+    tlm_utils::simple_initiator_socket<FeatureExtractor> fe2mb;  // the multi buffer's write port
+    StreamTargetSocket<FeatureExtractor>& rect2fe(int lane) {
+        return *lanes_[static_cast<std::size_t>(lane)]->in;
+    }
 
     FeatureExtractor(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
                      MultiBuffer& mb, Stats& stats, Tracer& tracer);
+    int lanes() const { return static_cast<int>(lanes_.size()); }
 
   private:
     struct Out {
@@ -37,23 +45,31 @@ class FeatureExtractor : public sc_core::sc_module {
         bool close;
         Feature f;
     };
-    void stream(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
-    void output();
+    struct Lane {
+        Lane(int width, int height, const ExtractorParams& p) : extractor(width, height, p) {}
+        std::unique_ptr<StreamTargetSocket<FeatureExtractor>> in;
+        Extractor extractor;
+        std::vector<std::uint8_t> row;
+        std::vector<Feature> found;
+        std::deque<Out> out;
+        sc_core::sc_event posted;
+        int section = -1;
+        std::uint64_t row_start = 0, image_start = 0;
+        Probe line, frame, keypoints, stall;
+        std::uint64_t keypoint_count = 0;
+    };
+    void stream(int lane, StreamTransfer& t, sc_core::sc_time& delay);
+    void output(int lane);
+    void output_0() { output(0); }
+    void output_1() { output(1); }
+    void write(std::uint64_t address, const void* data, unsigned length);
 
     const SocConfig& cfg_;
     const Clock& pl_;
     MultiBuffer& mb_;
     Stats& stats_;
-    Extractor extractor_;
-    std::vector<std::uint8_t> row_;
-    std::vector<Feature> found_;
-    std::deque<Out> out_;
-    sc_core::sc_event posted_;
-    int section_ = -1;
-    std::uint64_t row_start_ = 0, image_start_ = 0;
+    std::vector<std::unique_ptr<Lane>> lanes_;
     Activity& activity_;
-    Probe line_, frame_, keypoints_, stall_;
-    std::uint64_t keypoint_count_ = 0;
 };
 
 }  // namespace binofeat::model

@@ -60,18 +60,29 @@ MatchParams MatchExecutor::registers() const {
     return p;
 }
 
-std::vector<Feature> MatchExecutor::fetch(int section) {
-    std::vector<Feature> out(section >= 0 ? mb_.records(section) : 0);
-    if (out.empty()) return out;
+void MatchExecutor::read(std::uint64_t address, void* data, unsigned length) {
     tlm::tlm_generic_payload p;
     p.set_command(tlm::TLM_READ_COMMAND);
-    p.set_address(static_cast<std::uint64_t>(section));
-    p.set_data_ptr(reinterpret_cast<unsigned char*>(out.data()));
-    p.set_data_length(static_cast<unsigned>(out.size() * sizeof(Feature)));
-    p.set_streaming_width(p.get_data_length());
+    p.set_address(address);
+    p.set_data_ptr(static_cast<unsigned char*>(data));
+    p.set_data_length(length);
+    p.set_streaming_width(length);
+    p.set_byte_enable_ptr(nullptr);
     p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
     sc_core::sc_time d = sc_core::SC_ZERO_TIME;
     mb2me->b_transport(p, d);
+    if (!p.is_response_ok())
+        SC_REPORT_ERROR(name(), ("multi-buffer read failed: " + p.get_response_string()).c_str());
+}
+
+// A section's records: its count from the control word, then the records.
+std::vector<Feature> MatchExecutor::fetch(int section) {
+    if (section < 0) return {};
+    const auto s = static_cast<std::uint64_t>(section);
+    std::uint32_t n = 0;
+    read(mb_.control_base() + 4 * s, &n, 4);
+    std::vector<Feature> out(n);
+    if (n > 0) read(s * mb_.section_bytes(), out.data(), n * MultiBuffer::kRecordBytes);
     return out;
 }
 

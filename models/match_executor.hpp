@@ -58,6 +58,7 @@ class MatchExecutor : public sc_core::sc_module {
   private:
     void run();
     std::vector<Feature> fetch(int section);
+    void read(std::uint64_t address, void* data, unsigned length);
     void state(Fsm s) { fsm_.set(static_cast<std::uint64_t>(s)); }
     MatchParams registers() const;
 

@@ -1,5 +1,6 @@
 #include "multi_buffer.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace binofeat::model {
@@ -40,21 +41,49 @@ int MultiBuffer::acquire(int frame, int camera) {
     }
 }
 
+namespace {
+bool plain(const tlm::tlm_generic_payload& p) {
+    return p.get_byte_enable_ptr() == nullptr && p.get_streaming_width() == p.get_data_length();
+}
+}  // namespace
+
 void MultiBuffer::write(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
-    (void)delay;
-    const int s = static_cast<int>(p.get_address());
-    Section& sec = sections_[s];
+    (void)delay;  // the write port takes a record per cycle: the extractor's own clocking
     p.set_response_status(tlm::TLM_OK_RESPONSE);
-    if (p.get_data_length() == 0) {  // end of image
+    const std::uint64_t a = p.get_address();
+    if (!p.is_write()) {
+        p.set_response_status(tlm::TLM_COMMAND_ERROR_RESPONSE);
+        return;
+    }
+    if (!plain(p)) {
+        p.set_response_status(p.get_byte_enable_ptr() ? tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE
+                                                      : tlm::TLM_BURST_ERROR_RESPONSE);
+        return;
+    }
+    if (a >= control_base()) {  // close a section: the data is the number of records offered
+        const std::uint64_t s = (a - control_base()) / 4;
+        if ((a - control_base()) % 4 != 0 || s >= kSections || p.get_data_length() != 4 ||
+            sections_[s].state != State::Writing) {
+            p.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
+            return;
+        }
+        std::uint32_t offered = 0;
+        std::memcpy(&offered, p.get_data_ptr(), 4);
+        Section& sec = sections_[s];
+        sec.dropped = offered - std::min<std::size_t>(offered, sec.records.size());
+        if (sec.dropped > 0) stats_.count("records_dropped", sec.dropped);
         written_.push_back({sec.frame, sec.camera ? 'R' : 'L', sec.records, sec.dropped});
         stats_.frame_value(sec.frame, sec.camera ? "features_R" : "features_L", sec.records.size());
         stats_.frame_value(sec.frame, sec.camera ? "dropped_R" : "dropped_L", sec.dropped);
-        set_state(s, State::Full);
+        set_state(static_cast<int>(s), State::Full);
         return;
     }
-    if (sec.records.size() >= static_cast<std::size_t>(cfg_.algo.max_records)) {
-        ++sec.dropped;
-        stats_.count("records_dropped");
+    const std::uint64_t s = a / section_bytes(), offset = a % section_bytes();
+    Section& sec = sections_[s];
+    // Records are written in order, each to the next slot of a section being written.
+    if (p.get_data_length() != kRecordBytes || offset != sec.records.size() * kRecordBytes ||
+        sec.state != State::Writing) {
+        p.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
         return;
     }
     Feature f;
@@ -67,14 +96,39 @@ void MultiBuffer::write(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
 }
 
 void MultiBuffer::read(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
-    (void)delay;
-    const Section& sec = sections_[p.get_address()];
-    const std::size_t bytes = sec.records.size() * sizeof(Feature);
-    if (p.get_data_length() < bytes) {
-        p.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
+    (void)delay;  // one record per cycle: the match executor's LOAD and RUNNING states count it
+    const std::uint64_t a = p.get_address();
+    if (!p.is_read()) {
+        p.set_response_status(tlm::TLM_COMMAND_ERROR_RESPONSE);
         return;
     }
-    std::memcpy(p.get_data_ptr(), static_cast<const void*>(sec.records.data()), bytes);
+    if (!plain(p)) {
+        p.set_response_status(p.get_byte_enable_ptr() ? tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE
+                                                      : tlm::TLM_BURST_ERROR_RESPONSE);
+        return;
+    }
+    if (a >= control_base()) {
+        const std::uint64_t s = (a - control_base()) / 4;
+        if ((a - control_base()) % 4 != 0 || s >= kSections || p.get_data_length() != 4) {
+            p.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
+            return;
+        }
+        const auto n = static_cast<std::uint32_t>(sections_[s].records.size());
+        std::memcpy(p.get_data_ptr(), &n, 4);
+        p.set_response_status(tlm::TLM_OK_RESPONSE);
+        return;
+    }
+    const std::uint64_t s = a / section_bytes(), offset = a % section_bytes();
+    const Section& sec = sections_[s];
+    const std::uint64_t stored = sec.records.size() * kRecordBytes;
+    if (sec.state != State::Reading || offset % kRecordBytes != 0 ||
+        offset + p.get_data_length() > stored || p.get_data_length() % kRecordBytes != 0) {
+        p.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
+        return;
+    }
+    std::memcpy(p.get_data_ptr(),
+                reinterpret_cast<const std::uint8_t*>(sec.records.data()) + offset,
+                p.get_data_length());
     p.set_response_status(tlm::TLM_OK_RESPONSE);
 }
 

@@ -2,6 +2,15 @@
 // x + 10-bit y). Two are written (current left and right), three are read (RP previous left,
 // RL current left, RR current right). Section state is explicit; records beyond a section's
 // capacity are dropped and counted. Writes come over fe2mb, reads over mb2me.
+//
+// Both ports are memory mapped (base protocol): section s holds its records from
+// s * section_bytes() (record i at i * kRecordBytes, `algo.max_records` of them), and the
+// control words from control_base(): word s is section s's record count. The extractor writes
+// each record to its slot and closes the section by writing to its control word the number of
+// records it offered (those past the capacity were not written: the difference is the drop
+// count). The match executor reads a section's control word, then its records. Anything else
+// (a read on the write port, a write on the read port, a misaligned or partial record, a
+// section not in the state the access needs, byte enables) is answered with an error status.
 #pragma once
 
 #include <tlm_utils/simple_target_socket.h>
@@ -22,8 +31,9 @@ constexpr int kSections = 5;
 class MultiBuffer : public sc_core::sc_module {
   public:
     enum class State { Free, Writing, Full, Reading };
-    tlm_utils::simple_target_socket<MultiBuffer> fe2mb;  // address = section; length 0 closes
-    tlm_utils::simple_target_socket<MultiBuffer> mb2me;  // address = section; reads its records
+    tlm_utils::simple_target_socket<MultiBuffer> fe2mb;  // write port
+    tlm_utils::simple_target_socket<MultiBuffer> mb2me;  // read port
+    static constexpr unsigned kRecordBytes = sizeof(Feature);
 
     MultiBuffer(sc_core::sc_module_name name, const SocConfig& cfg, Stats& stats, Tracer& tracer,
                 std::vector<ImageFeatures>& written);
@@ -36,7 +46,10 @@ class MultiBuffer : public sc_core::sc_module {
     // Blocks until frame k's images are complete; RP is frame k-1's left section (-1 for k = 0).
     FrameSections wait_frame(int k);
     void release(int section);
-    std::size_t records(int section) const { return sections_[section].records.size(); }
+    std::uint64_t section_bytes() const {
+        return static_cast<std::uint64_t>(cfg_.algo.max_records) * kRecordBytes;
+    }
+    std::uint64_t control_base() const { return kSections * section_bytes(); }
 
   private:
     struct Section {

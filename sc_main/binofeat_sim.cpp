@@ -241,11 +241,7 @@ int sc_main(int argc, char** argv) {
         js["mode"] = o.cfg.mode;
         const J figures = stats_json(soc.stats, perf, end);
         for (const auto& [k, v] : figures.items()) js[k] = v;
-        js["ddr"] = {
-            {"bytes_read", soc.ddr_bytes_read()},
-            {"bytes_written", soc.ddr_bytes_written()},
-            {"busy_cycles", soc.ddr_busy_cycles()},
-            {"utilisation", cycles ? static_cast<double>(soc.ddr_busy_cycles()) / cycles : 0.0}};
+        js["ddr"] = soc.ddr_figures(end);
         js["frames_processed"] = soc.stats.frames_done();
         js["frames_in_flight"] =
             static_cast<int>(soc.stats.frames().size()) - soc.stats.frames_done();

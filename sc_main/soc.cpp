@@ -40,8 +40,18 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     address_map_.banks = cfg.frame_buffers.banks;
     address_map_.result_bytes = static_cast<std::uint64_t>(cfg.dma.ring_bytes);
     const int cams = cfg.cameras();
+    // The rectification LUTs a real map needs, unless they are held on chip.
+    std::vector<std::uint8_t> luts[2];
+    if (cfg.rect.map == "lut_ddr") {
+        for (int c = 0; c < cams; ++c)
+            if (!maps_[c].is_identity()) luts[c] = pack_lut(maps_[c]);
+        address_map_.lut_bytes = std::max(luts[0].size(), luts[1].size());
+    }
     ddr = std::make_unique<Ddr>("ddr", pl_, cfg.ddr, address_map_, stats, tracer);
+    for (int c = 0; c < cams; ++c) ddr->preload(address_map_.lut(c), luts[c]);
     frame_buffers = std::make_unique<FrameBuffers>("frame_buffers", cfg_, stats, tracer);
+    // The Zynq's ports: the PL masters on the four HP ports, the processor on its own.
+    const char* hp[] = {"S_AXI_HP0", "S_AXI_HP1"};
     for (int c = 0; c < cams; ++c) {
         const std::string side = c ? "R" : "L";
         camera[c] =
@@ -49,6 +59,7 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
         capture[c] = std::make_unique<Capture>(("capture_" + side).c_str(), c, cfg_, pl_,
                                                address_map_, *frame_buffers, stats, tracer);
         camera[c]->cam2cap.bind(capture[c]->cam2cap);
+        ddr->add_port(hp[c], "capture_" + side);
         capture[c]->cap2ddr.bind(ddr->axi);
         // One sensor-enable line for both cameras: they start on the same pixel-clock edge,
         // once every capture block has been enabled.
@@ -77,11 +88,15 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     dma = std::make_unique<Dma>("dma", cfg_, pl_, *tx_fifo, stats, tracer);
     arm = std::make_unique<Arm>("arm", cfg_, pl_, stats, tracer);
     ethernet = std::make_unique<EthernetMac>("ethernet", cfg_, stats, tracer);
+    ddr->add_port("S_AXI_HP2", "rectifier");
     rectifier->rect2ddr.bind(ddr->axi);
-    rectifier->rect2fe.bind(feature_extractor->rect2fe);
+    for (int l = 0; l < rectifier->lanes(); ++l)
+        rectifier->rect2fe(l).bind(feature_extractor->rect2fe(l));
     feature_extractor->fe2mb.bind(multi_buffer->fe2mb);
     match_executor->mb2me.bind(multi_buffer->mb2me);
+    ddr->add_port("S_AXI_HP3", "dma");
     dma->dma2ddr.bind(ddr->axi);
+    ddr->add_port("cpu", "arm");
     arm->arm2ddr.bind(ddr->axi);
     arm->arm2dma.bind(dma->regs);
     arm->arm2me.bind(match_executor->regs);
@@ -104,8 +119,8 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     } else {
         const double camera_ps =
             static_cast<double>(camera[0]->frame_period_pclk()) * 1e6 / cfg.camera.pclk_mhz;
-        const double extractor_ps =
-            static_cast<double>(cams) * cfg.width * cfg.height * static_cast<double>(stats.pl_ps());
+        const double extractor_ps = static_cast<double>(cams) / cfg.fe.count * cfg.width *
+                                    cfg.height * static_cast<double>(stats.pl_ps());
         watchdog_ps_ = static_cast<std::uint64_t>(4 * std::max(camera_ps, extractor_ps));
     }
     SC_HAS_PROCESS(Soc);

@@ -65,9 +65,10 @@ TEST(CheckMode, MatcherBoundWithOneCore) {
 TEST(CheckMode, StarvedDdrWithRectification) {
     // 640x480 with a real rectification map: the DDR, shared by both captures and the
     // rectifier, sets the pace.
-    expect_same("cm_ddr",
-                "--frames 4 --set camera.pclk_mhz=24 --set ddr.bytes_per_cycle=0.6 "
-                "--set rect.calib=" BINOFEAT_SOURCE_DIR "/configs/opencv_stereo_calib.yml");
+    expect_same(
+        "cm_ddr",
+        "--frames 4 --set camera.pclk_mhz=24 --set ddr.model=ideal --set ddr.bytes_per_cycle=0.6 "
+        "--set rect.calib=" BINOFEAT_SOURCE_DIR "/configs/opencv_stereo_calib.yml");
 }
 
 TEST(CheckMode, MonocularCameraBound) {

@@ -151,7 +151,8 @@ TEST(Soc, FiguresMoveAsTheHardwareWould) {
     // which captures and rectifier share, sets the pace.
     const json ddr =
         run("soc_ddr",
-            "--frames 6 " + small + "--set ddr.bytes_per_cycle=0.3 --set capture.fifo_lines=240");
+            "--frames 6 " + small +
+                "--set ddr.model=ideal --set ddr.bytes_per_cycle=0.3 --set capture.fifo_lines=240");
     EXPECT_LT(ddr["fps"].get<double>(), base * 0.5);
     EXPECT_GT(ddr["ddr"]["utilisation"].get<double>(), 0.9);
     EXPECT_EQ("ddr", ddr["bottleneck"]);
@@ -221,7 +222,7 @@ TEST(Soc, OneMatchCoreFollowsTheFsmCycleByCycle) {
 
 // A configuration that cannot keep up writes what it measured, with a status, and exits 3.
 TEST(Soc, ARunThatCannotKeepUpStillReports) {
-    EXPECT_EQ(3, sim("soc_slow_ddr", kPaper + "--set ddr.bytes_per_cycle=1"));
+    EXPECT_EQ(3, sim("soc_slow_ddr", kPaper + "--set ddr.model=ideal --set ddr.bytes_per_cycle=1"));
     const json js = stats("soc_slow_ddr");
     ASSERT_TRUE(js.is_object());
     EXPECT_EQ("unsustainable", js["status"]);
@@ -237,7 +238,7 @@ TEST(Soc, ARunThatCannotKeepUpStillReports) {
 
 // Lost capture lines count every line the aborted frame did not write.
 TEST(Soc, LostLinesCountEveryUnwrittenLine) {
-    EXPECT_EQ(3, sim("soc_lost", kPaper + "--set ddr.bytes_per_cycle=1"));
+    EXPECT_EQ(3, sim("soc_lost", kPaper + "--set ddr.model=ideal --set ddr.bytes_per_cycle=1"));
     const json js = stats("soc_lost");
     const double frames = js["drops"]["camera_frames_overflow"];
     const double lines = js["drops"]["capture_lost_lines"];

@@ -10,7 +10,22 @@
 
 namespace binofeat::model {
 
-// Filled in by the DDR controller: when a burst's data phase ends (the write data has been
+// An AXI master's burst attributes, carried with each transaction as an ignorable extension:
+// a base-protocol target may disregard it, the Zynq memory path checks it (AXI3: at most 16
+// beats, INCR bursts, no burst across a 4 KB boundary).
+struct AxiAttributes : tlm::tlm_extension<AxiAttributes> {
+    enum class Burst { Fixed, Incr, Wrap };
+    unsigned id = 0;          // AxID: the master
+    unsigned beats = 1;       // AxLEN + 1
+    unsigned beat_bytes = 8;  // 2^AxSIZE
+    Burst burst = Burst::Incr;
+    tlm_extension_base* clone() const override { return new AxiAttributes(*this); }
+    void copy_from(const tlm_extension_base& other) override {
+        *this = static_cast<const AxiAttributes&>(other);
+    }
+};
+
+// Filled in by the memory path: when a burst's data phase ends (the write data has been
 // taken, or the read data delivered), as a delay from the call like the response's.
 struct AxiTiming : tlm::tlm_extension<AxiTiming> {
     sc_core::sc_time data_end;
@@ -20,16 +35,27 @@ struct AxiTiming : tlm::tlm_extension<AxiTiming> {
     }
 };
 
+// What an AXI master may issue: its ID, data width, longest burst and bursts in flight.
+struct AxiMaster {
+    unsigned id = 0;
+    unsigned beat_bytes = 8;
+    unsigned max_beats = 16;
+    unsigned outstanding = 8;
+    unsigned max_burst_bytes() const { return beat_bytes * max_beats; }
+};
+
+constexpr std::uint64_t kAxiBoundary = 4096;  // no AXI burst crosses a 4 KB boundary
+
 // Delays from the moment a call returns: end of the data phase, and the response.
 struct Phases {
     sc_core::sc_time data_end, response;
 };
 
-// One transaction (an AXI4 burst or an AXI-Lite access). A target that does not report its
-// data phase is taken to end it with the response.
+// One transaction (an AXI burst or an AXI-Lite access). A target that does not report its data
+// phase is taken to end it with the response. A failed response is reported as an error.
 template <typename Socket>
 Phases transact_phases(Socket& socket, tlm::tlm_command cmd, std::uint64_t address,
-                       std::uint8_t* data, unsigned length) {
+                       std::uint8_t* data, unsigned length, const AxiMaster* master = nullptr) {
     tlm::tlm_generic_payload p;
     p.set_command(cmd);
     p.set_address(address);
@@ -41,9 +67,17 @@ Phases transact_phases(Socket& socket, tlm::tlm_command cmd, std::uint64_t addre
     AxiTiming timing;
     timing.data_end = sc_core::sc_max_time();
     p.set_extension(&timing);
+    AxiAttributes attributes;
+    if (master != nullptr) {
+        attributes.id = master->id;
+        attributes.beat_bytes = master->beat_bytes;
+        attributes.beats = (length + master->beat_bytes - 1) / master->beat_bytes;
+        p.set_extension(&attributes);
+    }
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
     socket->b_transport(p, delay);
     p.clear_extension(&timing);
+    if (master != nullptr) p.clear_extension(&attributes);
     if (!p.is_response_ok()) {
         SC_REPORT_ERROR(socket.name(), ("bus error: " + p.get_response_string()).c_str());
     }
@@ -56,26 +90,31 @@ sc_core::sc_time transact(Socket& socket, tlm::tlm_command cmd, std::uint64_t ad
     return transact_phases(socket, cmd, address, data, length).response;
 }
 
-// A buffer as bursts of at most `burst` bytes, issued back to back with at most `outstanding`
-// in flight: when that many are waiting for their response, the next one is issued when the
-// oldest returns (the caller's thread waits for that). Returns the delays, from the moment of
-// return, to the end of the last data phase and to the last response.
+// A buffer as AXI bursts of at most the master's burst size, split at 4 KB boundaries, issued
+// back to back with at most `outstanding` in flight: when that many are waiting for their
+// response, the next one is issued when the oldest returns (the caller's thread waits for
+// that). Returns the delays, from the moment of return, to the end of the last data phase and
+// to the last response.
 template <typename Socket>
-Phases burst_run(Socket& socket, tlm::tlm_command cmd, std::uint64_t base, std::uint8_t* data,
-                 std::size_t length, unsigned burst, unsigned outstanding) {
+Phases burst_run(Socket& socket, const AxiMaster& master, tlm::tlm_command cmd, std::uint64_t base,
+                 std::uint8_t* data, std::size_t length) {
     std::deque<sc_core::sc_time> in_flight;  // response times, oldest first
     sc_core::sc_time data_end = sc_core::sc_time_stamp(), last = sc_core::sc_time_stamp();
-    for (std::size_t off = 0; off < length; off += burst) {
-        if (in_flight.size() >= outstanding) {
+    for (std::size_t off = 0; off < length;) {
+        if (in_flight.size() >= master.outstanding) {
             const sc_core::sc_time oldest = in_flight.front();
             in_flight.pop_front();
             if (oldest > sc_core::sc_time_stamp()) sc_core::wait(oldest - sc_core::sc_time_stamp());
         }
-        const auto n = static_cast<unsigned>(std::min<std::size_t>(burst, length - off));
-        const Phases ph = transact_phases(socket, cmd, base + off, data + off, n);
+        const std::uint64_t at = base + off;
+        const std::uint64_t to_boundary = kAxiBoundary - at % kAxiBoundary;
+        const auto n = static_cast<unsigned>(
+            std::min<std::uint64_t>({master.max_burst_bytes(), length - off, to_boundary}));
+        const Phases ph = transact_phases(socket, cmd, at, data + off, n, &master);
         in_flight.push_back(sc_core::sc_time_stamp() + ph.response);
         data_end = std::max(data_end, sc_core::sc_time_stamp() + ph.data_end);
         last = std::max(last, sc_core::sc_time_stamp() + ph.response);
+        off += n;
     }
     return {data_end - sc_core::sc_time_stamp(), last - sc_core::sc_time_stamp()};
 }

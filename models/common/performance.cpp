@@ -104,7 +104,11 @@ Performance analyse(const Stats& stats, double pl_mhz, const std::vector<std::st
     const int n = static_cast<int>(done.size());
     if (n < 2) {
         p.not_steady.push_back("fewer than two frames left the SoC");
-        for (const std::string& b : blocks) p.stages.push_back({b});
+        for (const std::string& b : blocks) {
+            StageFigures f;
+            f.name = b;
+            p.stages.push_back(f);
+        }
         return p;
     }
     // The measurement window: the second half of the finished frames, frame 0 (no trace
@@ -136,11 +140,24 @@ Performance analyse(const Stats& stats, double pl_mhz, const std::vector<std::st
         StageFigures f;
         f.name = b;
         const auto a = stats.activities().find(b);
+        auto window_share = [&](const std::string& activity) {
+            const auto lo = first.busy_at_done.find(activity),
+                       hi = last.busy_at_done.find(activity);
+            if (lo == first.busy_at_done.end() || hi == last.busy_at_done.end() || window_ps <= 0)
+                return 0.0;
+            return static_cast<double>(hi->second - lo->second) / window_ps;
+        };
         if (a != stats.activities().end()) {
             f.busy_cycles = stats.cycles(a->second.total_ps());
-            const auto lo = first.busy_at_done.find(b), hi = last.busy_at_done.find(b);
-            if (lo != first.busy_at_done.end() && hi != last.busy_at_done.end() && window_ps > 0)
-                f.utilisation = static_cast<double>(hi->second - lo->second) / window_ps;
+            f.utilisation = window_share(b);
+            // A block is as busy as its busiest part (an HP port's channel, say).
+            for (const std::string& part : stats.parts(b)) {
+                const double u = window_share(part);
+                if (u > f.utilisation) {
+                    f.utilisation = u;
+                    f.busiest_part = part;
+                }
+            }
         }
         const std::vector<std::uint64_t> d = departures(b, w0, n - 1);
         if (d.size() >= 2) {
@@ -243,6 +260,7 @@ nlohmann::ordered_json stats_json(const Stats& stats, const Performance& p,
         s["busy_cycles"] = f.busy_cycles;
         s["utilisation"] = end_cycles ? static_cast<double>(f.busy_cycles) / end_cycles : 0.0;
         s["window_utilisation"] = f.utilisation;
+        if (!f.busiest_part.empty()) s["busiest_part"] = f.busiest_part;
         s["rate_fps"] = f.rate_fps >= 0 ? J(f.rate_fps) : J();
         s["capacity_fps"] = f.capacity_fps >= 0 ? J(f.capacity_fps) : J();
         J stalls = J::object();
@@ -255,8 +273,9 @@ nlohmann::ordered_json stats_json(const Stats& stats, const Performance& p,
         stages[f.name] = s;
     }
     // Activities that are not pipeline blocks (e.g. the rectifier's read engine).
+    const std::vector<std::string> ports = stats.parts("ddr");  // in the ddr section
     for (const auto& [name, a] : stats.activities()) {
-        if (stages.contains(name)) continue;
+        if (stages.contains(name) || std::count(ports.begin(), ports.end(), name)) continue;
         const std::uint64_t busy = stats.cycles(a.total_ps());
         stages[name] = {{"busy_cycles", busy},
                         {"utilisation", end_cycles ? static_cast<double>(busy) / end_cycles : 0.0}};

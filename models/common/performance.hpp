@@ -17,6 +17,7 @@ struct StageFigures {
     double rate_fps = -1;           // frames leaving the stage in the window (-1: not a stage)
     double capacity_fps = -1;       // rate / utilisation: what the stage alone could sustain
     std::uint64_t busy_cycles = 0;  // whole run
+    std::string busiest_part;       // the part whose share is the utilisation ("": the block)
 };
 
 struct Performance {

@@ -27,7 +27,11 @@ void RegisterFile::set(const std::string& name, std::uint32_t v) {
 }
 
 void RegisterFile::access(tlm::tlm_generic_payload& p) {
-    if (p.get_data_length() != 4) {
+    if (p.get_byte_enable_ptr() != nullptr) {  // 32-bit registers, written whole
+        p.set_response_status(tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE);
+        return;
+    }
+    if (p.get_data_length() != 4 || p.get_streaming_width() != 4) {
         p.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
         return;
     }

@@ -32,10 +32,13 @@ class RegisterFile {
     }
     // Serves one 32-bit AXI-Lite access; sets the response status.
     void access(tlm::tlm_generic_payload& p);
-    // The same as a TLM target callback: each access takes `access_time` of the bus.
+    // The TLM target callback: an access takes `access_time` of the bus, and its effect (the
+    // value read, the write and what it triggers) happens at the end of it, at the time the
+    // caller's annotated delay plus the access time reach: the call waits for that.
     void b_transport(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
+        sc_core::wait(delay + access_time_);
+        delay = sc_core::SC_ZERO_TIME;
         access(p);
-        delay += access_time_;
     }
     void set_access_time(const sc_core::sc_time& t) { access_time_ = t; }
     const std::vector<Register>& table() const { return regs_; }

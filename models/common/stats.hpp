@@ -49,6 +49,15 @@ class Stats {
 
     // A block's busy time; `busy` is its VCD signal (may be disabled). The reference stays valid.
     Activity& activity(const std::string& block, Probe busy = {});
+    // Marks an activity as a part of `block` (a port of the memory path, a block's read
+    // engine): a block is as busy as its busiest part when the bottleneck is sought.
+    void part_of(const std::string& activity, const std::string& block) {
+        parts_[block].push_back(activity);
+    }
+    std::vector<std::string> parts(const std::string& block) const {
+        const auto it = parts_.find(block);
+        return it == parts_.end() ? std::vector<std::string>{} : it->second;
+    }
     // Time `block` spent blocked on a full `queue` (its output could not go on).
     void stall(const std::string& block, const std::string& queue, const sc_core::sc_time& d);
     // A stage's work on a processed frame spans [start, end); several calls widen the span.
@@ -120,6 +129,7 @@ class Stats {
 
     std::uint64_t pl_ps_;
     std::map<std::string, Activity> activities_;
+    std::map<std::string, std::vector<std::string>> parts_;
     std::map<std::string, std::map<std::string, std::uint64_t>> stall_ps_;
     std::map<std::string, Buffer> buffers_;
     std::map<std::string, std::uint64_t> counters_;
