@@ -116,6 +116,12 @@ target_include_directories(binofeat_models PUBLIC models sc_main)
 target_include_directories(binofeat_models PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(binofeat_models PUBLIC binofeat_io binofeat_ddr3 PkgConfig::SYSTEMC)
 
+# Block-level TLM checks: a SystemC program of its own (sc_main runs the GoogleTest cases).
+add_executable(test_tlm tests/test_tlm.cpp)
+target_link_libraries(test_tlm PRIVATE binofeat_models GTest::gtest Threads::Threads)
+add_test(NAME test_tlm COMMAND test_tlm)
+set_tests_properties(test_tlm PROPERTIES TIMEOUT 120 LABELS fast)
+
 add_executable(binofeat-sim sc_main/binofeat_sim.cpp)
 target_link_libraries(binofeat-sim PRIVATE binofeat_models binofeat_cli)
 set_target_properties(binofeat-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -105,6 +105,26 @@ Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const C
     }
 }
 
+nlohmann::ordered_json Rectifier::map_figures() const {
+    int real = 0;
+    for (int c = 0; c < cfg_.cameras(); ++c) real += identity_[c] ? 0 : 1;
+    const int entry = lut_entry_bytes(cfg_.width, cfg_.height, cfg_.rect.frac_bits);
+    const std::uint64_t table = static_cast<std::uint64_t>(cfg_.width) * cfg_.height * entry;
+    nlohmann::ordered_json j;
+    j["map"] = real == 0 ? "identity" : cfg_.rect.map;
+    j["lut_entry_bits"] = 2 * lut_field_bits(cfg_.width, cfg_.height, cfg_.rect.frac_bits);
+    j["lut_bytes_per_camera"] = real == 0 ? 0 : table;
+    j["lut_bytes_read"] = stats_.counter("rectifier.lut_bytes_read");
+    j["lut_wait_cycles"] = stats_.counter("rectifier.lut_wait_cycles");
+    // On chip: the whole tables (lut_bram), or each lane's LUT FIFO (lut_ddr).
+    std::uint64_t bits = 0;
+    if (real > 0 && cfg_.rect.map == "lut_bram") bits = table * 8 * static_cast<std::uint64_t>(real);
+    if (lut_in_ddr_)
+        bits = lut_row_bytes_ * 8 * static_cast<std::uint64_t>(cfg_.rect.lut_fifo_rows) * lanes_.size();
+    j["on_chip_bits"] = bits;
+    return j;
+}
+
 int Rectifier::camera_of(int lane, std::uint64_t image) const {
     return lanes() == 1 ? static_cast<int>(image % static_cast<std::uint64_t>(cfg_.cameras()))
                         : lane;

@@ -19,6 +19,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <systemc>
 #include <tlm>
 
@@ -54,6 +55,8 @@ class Rectifier : public sc_core::sc_module {
     int lanes() const { return static_cast<int>(lanes_.size()); }
     // Whether the maps are read from DDR (a real calibration with rect.map = lut_ddr).
     bool lut_in_ddr() const { return lut_in_ddr_; }
+    // Where the map lives and what it costs: table size, DDR traffic, on-chip bits.
+    nlohmann::ordered_json map_figures() const;
 
   private:
     struct Job {

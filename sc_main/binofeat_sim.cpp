@@ -242,6 +242,7 @@ int sc_main(int argc, char** argv) {
         const J figures = stats_json(soc.stats, perf, end);
         for (const auto& [k, v] : figures.items()) js[k] = v;
         js["ddr"] = soc.ddr_figures(end);
+        js["rectifier_map"] = soc.rectifier->map_figures();
         js["frames_processed"] = soc.stats.frames_done();
         js["frames_in_flight"] =
             static_cast<int>(soc.stats.frames().size()) - soc.stats.frames_done();
@@ -303,8 +304,32 @@ int sc_main(int argc, char** argv) {
                         lat["p50"].get<double>(), lat["p95"].get<double>(),
                         lat["p99"].get<double>(), lat["max"].get<double>());
         }
-        std::printf("%-28s %.1f %%\n", "DDR utilisation",
-                    cycles ? 100.0 * soc.ddr_busy_cycles() / cycles : 0);
+        const J& ddr = js["ddr"];
+        std::string ddr_line = std::to_string(100.0 * ddr["utilisation"].get<double>());
+        ddr_line = ddr_line.substr(0, ddr_line.find('.') + 2) + " % (" + o.cfg.ddr.model;
+        if (ddr.contains("device")) {
+            const J& dev = ddr["device"];
+            std::string busiest;
+            double most = -1;
+            for (const auto& [port, f] : ddr["ports"].items()) {
+                for (const char* ch : {"read", "write"}) {
+                    const double u = f[std::string(ch) + "_channel_utilisation"].get<double>();
+                    if (u > most) {
+                        most = u;
+                        busiest = port + " " + ch;
+                    }
+                }
+            }
+            char buf[200];
+            std::snprintf(buf, sizeof buf,
+                          ": data bus %.1f %%, row hits %.1f %%, refresh %.1f %%; busiest port %s "
+                          "%.1f %%",
+                          100 * dev["data_bus_utilisation"].get<double>(),
+                          100 * dev["row_hit_rate"].get<double>(),
+                          100 * dev["refresh_share"].get<double>(), busiest.c_str(), 100 * most);
+            ddr_line += buf;
+        }
+        std::printf("%-28s %s)\n", "DDR busy", ddr_line.c_str());
         std::printf("%-28s %zu\n", "matches sent", matches.size());
         std::printf("%-28s %.2f s wall, %.2f frames/s, %.3g cycles/s\n", "simulator", wall,
                     soc.stats.frames_done() / wall, cycles / wall);

@@ -366,7 +366,11 @@ TEST(Soc, BadConfigurationFailsWithOneLine) {
                            "--left /nonexistent.png --right /nonexistent.png",
                            "--frames 0",
                            "--set camera.mode=sometimes",
-                           "--set dma.ring_bytes=1000"};
+                           "--set dma.ring_bytes=1000",
+                           "--set fe.count=2 --set soc.mode=monocular",
+                           "--set ddr.burst_beats=17",
+                           "--set ddr.beat_bytes=3",
+                           "--set ddr.timing=/nonexistent.cfg"};
     for (const char* c : cases) {
         EXPECT_EQ(2, sim("soc_bad", c)) << c;
         const std::string err = slurp("soc_bad.err");
@@ -409,4 +413,95 @@ TEST(Soc, VideoInputRunsMonocularAndASizeMismatchIsNamed) {
     EXPECT_GT(js["fps"].get<double>(), 0);
     EXPECT_EQ(2, sim("soc_video_bad", "--frames 3 --video " + video));
     EXPECT_NE(std::string::npos, slurp("soc_video_bad.err").find("768x576"));
+}
+
+// The Zynq memory path: per-port figures at the paper preset, and a port too narrow for the
+// cameras and the rectifier limits the rate (the ideal model, a bandwidth counter, cannot see it).
+TEST(Soc, MemoryPathReportsItsPortsAndANarrowPortLimits) {
+    const json js = run("soc_ddr3", kPaper + "--frames 10");
+    const json& ddr = js["ddr"];
+    EXPECT_EQ("ddr3", ddr["model"]);
+    const std::pair<const char*, const char*> ports[] = {{"S_AXI_HP0", "capture_L"},
+                                                         {"S_AXI_HP1", "capture_R"},
+                                                         {"S_AXI_HP2", "rectifier"},
+                                                         {"S_AXI_HP3", "dma"},
+                                                         {"cpu", "arm"}};
+    for (const auto& [port, master] : ports) {
+        const json& p = ddr["ports"][port];
+        EXPECT_EQ(master, p["master"]) << port;
+        EXPECT_GT(p["transactions"].get<int>(), 0) << port;
+        // At least the fixed 30 cycles and the 16 beats of a burst on the port.
+        EXPECT_GT(p["latency_cycles"]["p50"].get<double>(), 46) << port;
+        EXPECT_GE(p["latency_cycles"]["p99"].get<double>(),
+                  p["latency_cycles"]["p50"].get<double>());
+        EXPECT_GT(p["row_hit_rate"].get<double>(), 0.5) << port;
+        EXPECT_LE(p["row_hit_rate"].get<double>(), 1.0) << port;
+    }
+    EXPECT_EQ(0u, ddr["ports"]["S_AXI_HP0"]["bytes_read"].get<std::uint64_t>());
+    EXPECT_EQ(0u, ddr["ports"]["S_AXI_HP2"]["bytes_written"].get<std::uint64_t>());
+    // All-bank refresh: tRFC / tREFI = 86 / 4160 of the time.
+    EXPECT_NEAR(86.0 / 4160, ddr["device"]["refresh_share"].get<double>(), 0.002);
+    EXPECT_GT(ddr["device"]["efficiency"].get<double>(), 0.3);
+    EXPECT_LT(ddr["device"]["data_bus_utilisation"].get<double>(), 0.2) << "162 fps is light";
+
+    const int rc = sim("soc_narrow", kPaper + "--frames 10 --set ddr.beat_bytes=1");
+    const json narrow = stats("soc_narrow");
+    ASSERT_TRUE(narrow.is_object());
+    if (rc == 0) {
+        EXPECT_LT(narrow["fps"].get<double>(), 162.0);
+        EXPECT_GT(narrow["ddr"]["ports"]["S_AXI_HP2"]["read_channel_utilisation"].get<double>(),
+                  0.8);
+    } else {
+        EXPECT_EQ("unsustainable", narrow["status"]);
+    }
+    const json ideal = run("soc_narrow_ideal",
+                           kPaper + "--frames 10 --set ddr.beat_bytes=1 --set ddr.model=ideal");
+    EXPECT_GE(ideal["fps"].get<double>(), 162.0);
+    EXPECT_FALSE(ideal["ddr"].contains("ports"));
+}
+
+// A real map's LUT is read from DDR, a row ahead of the output (its bytes appear in the DDR
+// traffic), or held on chip (its bits appear instead); the features do not change.
+TEST(Soc, RectificationMapCostsDdrTrafficOrBram) {
+    const std::string calib =
+        "--set rect.calib=" BINOFEAT_SOURCE_DIR "/configs/opencv_stereo_calib.yml ";
+    const json lut = run("soc_lut_ddr", kPaper + "--frames 6 " + calib);
+    const json bram =
+        run("soc_lut_bram", kPaper + "--frames 6 " + calib + "--set rect.map=lut_bram");
+    const json none = run("soc_lut_none", kPaper + "--frames 6");
+    const std::uint64_t read = lut["rectifier_map"]["lut_bytes_read"];
+    const std::uint64_t table = lut["rectifier_map"]["lut_bytes_per_camera"];
+    EXPECT_EQ(640u * 480 * 4, table) << "2 x 15-bit fields, 4 bytes an entry";
+    EXPECT_GE(read, 6 * 2 * table) << "every image's table, at least";
+    EXPECT_EQ(0u, bram["rectifier_map"]["lut_bytes_read"].get<std::uint64_t>());
+    // The processed frames are the same, so the DDR reads differ by the LUT traffic alone.
+    EXPECT_EQ(lut["ddr"]["bytes_read"].get<std::uint64_t>() -
+                  bram["ddr"]["bytes_read"].get<std::uint64_t>(),
+              read);
+    EXPECT_EQ(2u * table * 8, bram["rectifier_map"]["on_chip_bits"].get<std::uint64_t>());
+    EXPECT_EQ(4u * 640 * 4 * 8, lut["rectifier_map"]["on_chip_bits"].get<std::uint64_t>());
+    EXPECT_GT(lut["ddr"]["ports"]["S_AXI_HP2"]["read_channel_utilisation"].get<double>(),
+              2 * bram["ddr"]["ports"]["S_AXI_HP2"]["read_channel_utilisation"].get<double>());
+    EXPECT_EQ(slurp("soc_lut_ddr/features.csv"), slurp("soc_lut_bram/features.csv"));
+    EXPECT_EQ("identity", none["rectifier_map"]["map"]);
+    EXPECT_EQ(0u, none["rectifier_map"]["lut_bytes_read"].get<std::uint64_t>());
+}
+
+// Two extractors, one per camera: the rate doubles when the cameras can feed them, otherwise
+// the cameras are named; the features are those of one extractor.
+TEST(Soc, TwoExtractorsDoubleTheRateWhenTheCamerasCanFeedThem) {
+    const json fast =
+        run("soc_fe2_fast", kPaper + "--frames 10 --set fe.count=2 --set camera.pclk_mhz=150");
+    EXPECT_GE(fast["fps"].get<double>(), 325.0);
+    EXPECT_LE(fast["fps"].get<double>(), 325.6);
+    EXPECT_EQ("feature_extractor", fast["bottleneck"]);
+    const json slow = run("soc_fe2", kPaper + "--frames 10 --set fe.count=2");
+    EXPECT_EQ("camera_L", slow["bottleneck"]);
+    EXPECT_LT(slow["fps"].get<double>(), 325.0);
+    EXPECT_GT(slow["fps"].get<double>(), 162.8);
+    const std::string in = "--left" + files("left", 1, 3) + " --right" + files("right", 1, 3);
+    run("soc_fe1_files", kPaper + in);
+    run("soc_fe2_files", kPaper + in + " --set fe.count=2");
+    EXPECT_EQ(slurp("soc_fe1_files/features.csv"), slurp("soc_fe2_files/features.csv"));
+    EXPECT_EQ(slurp("soc_fe1_files/matches.csv"), slurp("soc_fe2_files/matches.csv"));
 }
