@@ -165,17 +165,13 @@ void Ddr::b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& d
     r.arrival = pl_.edge_at_or_after(sc_core::sc_time_stamp() + delay);
     r.length = len;
     r.write = p.is_write();
-    if (device_) {
-        ddr3(r, p, delay);
-    } else {
-        ideal(r, p, delay);
-    }
+    const sc_core::sc_time data_start = device_ ? ddr3(r, p, delay) : ideal(r, p, delay);
     move_data(p, mem);
-    stats_.ddr_bytes(sc_core::sc_time_stamp(), len);
+    stats_.ddr_bytes(data_start, len);
     p.set_response_status(tlm::TLM_OK_RESPONSE);
 }
 
-void Ddr::ideal(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
+sc_core::sc_time Ddr::ideal(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     round_.push_back(&r);
     sc_core::wait(sc_core::SC_ZERO_TIME);
     if (!r.granted) arbitrate();
@@ -189,9 +185,10 @@ void Ddr::ideal(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay
     delay = pl_.at(done) - sc_core::sc_time_stamp();
     if (auto* timing = p.get_extension<AxiTiming>())
         timing->data_end = pl_.at(end) - sc_core::sc_time_stamp();
+    return pl_.at(start);
 }
 
-void Ddr::ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
+sc_core::sc_time Ddr::ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     Port& port = *ports_.at(static_cast<std::size_t>(r.port));
     const auto beats =
         static_cast<std::uint64_t>((r.length + cfg_.beat_bytes - 1) / cfg_.beat_bytes);
@@ -242,6 +239,7 @@ void Ddr::ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay)
     delay = pl_.at(response) - sc_core::sc_time_stamp();
     if (auto* timing = p.get_extension<AxiTiming>())
         timing->data_end = r.write ? sc_core::SC_ZERO_TIME : delay;
+    return first_data;
 }
 
 nlohmann::ordered_json Ddr::figures(const sc_core::sc_time& end) const {

@@ -36,6 +36,7 @@ Dma::Dma(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl, Tx
     pending_ = tracer.probe(basename(), "descriptors", 4);
     SC_HAS_PROCESS(Dma);
     SC_THREAD(run);
+    SC_THREAD(writer);
 }
 
 void Dma::publish() {
@@ -79,6 +80,29 @@ void Dma::burst(std::vector<std::uint8_t>& bytes) {
     bytes.clear();
 }
 
+// Hands a full (or a frame's last) burst to the write engine; waits while its buffers are full.
+void Dma::post(std::vector<std::uint8_t>& bytes) {
+    if (bytes.empty()) return;
+    const sc_core::sc_time wait_from = sc_core::sc_time_stamp();
+    while (outbox_.size() >= kBurstBuffers) sc_core::wait(written_);
+    if (sc_core::sc_time_stamp() > wait_from)
+        stats_.stall(basename(), "burst_buffers", sc_core::sc_time_stamp() - wait_from);
+    outbox_.push_back(std::move(bytes));
+    bytes.clear();
+    posted_.notify(sc_core::SC_ZERO_TIME);
+}
+
+void Dma::writer() {
+    while (true) {
+        while (outbox_.empty()) sc_core::wait(posted_);
+        writing_ = true;
+        burst(outbox_.front());
+        outbox_.pop_front();
+        writing_ = false;
+        written_.notify(sc_core::SC_ZERO_TIME);
+    }
+}
+
 void Dma::run() {
     const std::size_t burst_bytes =
         static_cast<std::size_t>(cfg_.ddr.beat_bytes * cfg_.ddr.burst_beats);
@@ -111,10 +135,11 @@ void Dma::run() {
                 bytes.push_back(static_cast<std::uint8_t>(w.word >> (8 * b)));
             ++count;
             pl_.wait_until(cycle + word_cycles);
-            if (bytes.size() >= burst_bytes) burst(bytes);
+            if (bytes.size() >= burst_bytes) post(bytes);
             continue;
         }
-        burst(bytes);
+        post(bytes);
+        while (!outbox_.empty() || writing_) sc_core::wait(written_);
         if (last_response_ > sc_core::sc_time_stamp()) {
             activity_.add(sc_core::sc_time_stamp(), last_response_);
             sc_core::wait(last_response_ - sc_core::sc_time_stamp());

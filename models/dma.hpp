@@ -38,6 +38,8 @@ class Dma : public sc_core::sc_module {
         std::uint64_t start;  // ring offset (bytes written before the frame)
     };
     void run();
+    void writer();
+    void post(std::vector<std::uint8_t>& bytes);
     void burst(std::vector<std::uint8_t>& bytes);
     void publish();
 
@@ -49,6 +51,12 @@ class Dma : public sc_core::sc_module {
     static constexpr std::size_t kDescriptors = 4;  // descriptor queue depth
     std::deque<Descriptor> done_;
     sc_core::sc_event retired_;
+    // Assembled bursts waiting for the write engine: the intake goes on popping the Tx FIFO
+    // while a burst's data crosses the port.
+    static constexpr std::size_t kBurstBuffers = 2;
+    std::deque<std::vector<std::uint8_t>> outbox_;
+    bool writing_ = false;
+    sc_core::sc_event posted_, written_;
     std::uint64_t ring_;              // bytes
     std::uint64_t offset_ = 0;        // bytes written to the ring so far (mod ring_: where)
     std::uint64_t frame_start_ = 0;   // offset_ at the current frame's first word
