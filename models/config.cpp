@@ -11,7 +11,11 @@ void register_params(ParamTable& t, SocConfig& c) {
     t.add("soc.height", &c.height, 1, 1024, "px", "image height");
     t.add("soc.pl_clock_mhz", &c.pl_clock_mhz, 1, 1000, "MHz", "programmable-logic clock");
     t.add("soc.check_mode", &c.check_mode,
-          "cycle-stepped check mode: one stream beat per transaction, one wait per cycle");
+          "check mode: the processing chain (rectifier output, feature extractor, match "
+          "executor) as its cycle-level twin, clocked signals and one method per block");
+    t.add("soc.check_inject_cycles", &c.check_inject_cycles, 0, 1000, "cycles",
+          "test only: cycles the twin's match FSM adds to each frame (a fault the comparison "
+          "of the modes must catch)");
     t.add("soc.watchdog_lost_frames", &c.watchdog_lost_frames, 1, 1000000, "frames",
           "stop as unsustainable after this many consecutive frames lost with no progress");
     t.add("soc.watchdog_cycles", &c.watchdog_cycles, 0, 1e15, "cycles",

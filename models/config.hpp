@@ -88,7 +88,8 @@ struct SocConfig {
     int width = 640;
     int height = 480;
     double pl_clock_mhz = 100;
-    bool check_mode = false;           // one transaction per beat, one wait per cycle
+    bool check_mode = false;           // the cycle-level twin of the processing chain
+    int check_inject_cycles = 0;       // test only: a fault injected into the twin
     int watchdog_lost_frames = 8;      // consecutive lost frames with no progress: stop
     std::int64_t watchdog_cycles = 0;  // no block active this long: stop (0: automatic)
     CameraConfig camera;

@@ -18,6 +18,14 @@ void TxFifo::push(const TxWord& w) {
     stats_.level(basename(), static_cast<std::uint64_t>(depth_), level_, sc_core::sc_time_stamp());
 }
 
+bool TxFifo::try_push(const TxWord& w) {
+    if (!nb_write(w)) return false;
+    ++level_;
+    probe_.set(level_);
+    stats_.level(basename(), static_cast<std::uint64_t>(depth_), level_, sc_core::sc_time_stamp());
+    return true;
+}
+
 TxWord TxFifo::pop() {
     TxWord w = read();
     --level_;
@@ -36,11 +44,7 @@ MatchExecutor::MatchExecutor(sc_core::sc_module_name name, const SocConfig& cfg,
       mb_(mb),
       tx_(tx),
       stats_(stats),
-      regfile_({{0x0, "HAMMING_THRESHOLD", Access::RW, 0, "a match passes when distance <= this"},
-                {0x4, "PARALLEL_TOLERANCE", Access::RW, 0, "stereo: |yL - yR| <= this"},
-                {0x8, "MAX_DISPARITY", Access::RW, 0, "stereo: 0 <= xL - xR <= this"},
-                {0xC, "CORES", Access::RO, static_cast<std::uint32_t>(cfg.me.cores),
-                 "match-core groups (synthesis parameter)"}}),
+      regfile_(match_registers(cfg)),
       activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
     regs.register_b_transport(&regfile_, &RegisterFile::b_transport);
     regfile_.set_access_time(pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles)));
@@ -51,39 +55,20 @@ MatchExecutor::MatchExecutor(sc_core::sc_module_name name, const SocConfig& cfg,
     SC_THREAD(run);
 }
 
-// The thresholds as the processor programmed them; read at the start of each frame.
-MatchParams MatchExecutor::registers() const {
+std::vector<Register> match_registers(const SocConfig& cfg) {
+    return {{0x0, "HAMMING_THRESHOLD", Access::RW, 0, "a match passes when distance <= this"},
+            {0x4, "PARALLEL_TOLERANCE", Access::RW, 0, "stereo: |yL - yR| <= this"},
+            {0x8, "MAX_DISPARITY", Access::RW, 0, "stereo: 0 <= xL - xR <= this"},
+            {0xC, "CORES", Access::RO, static_cast<std::uint32_t>(cfg.me.cores),
+             "match-core groups (synthesis parameter)"}};
+}
+
+MatchParams match_params(const RegisterFile& regs) {
     MatchParams p;
-    p.hamming_threshold = static_cast<int>(regfile_.read("HAMMING_THRESHOLD"));
-    p.parallel_tolerance = static_cast<int>(regfile_.read("PARALLEL_TOLERANCE"));
-    p.max_disparity = static_cast<int>(regfile_.read("MAX_DISPARITY"));
+    p.hamming_threshold = static_cast<int>(regs.read("HAMMING_THRESHOLD"));
+    p.parallel_tolerance = static_cast<int>(regs.read("PARALLEL_TOLERANCE"));
+    p.max_disparity = static_cast<int>(regs.read("MAX_DISPARITY"));
     return p;
-}
-
-void MatchExecutor::read(std::uint64_t address, void* data, unsigned length) {
-    tlm::tlm_generic_payload p;
-    p.set_command(tlm::TLM_READ_COMMAND);
-    p.set_address(address);
-    p.set_data_ptr(static_cast<unsigned char*>(data));
-    p.set_data_length(length);
-    p.set_streaming_width(length);
-    p.set_byte_enable_ptr(nullptr);
-    p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-    sc_core::sc_time d = sc_core::SC_ZERO_TIME;
-    mb2me->b_transport(p, d);
-    if (!p.is_response_ok())
-        SC_REPORT_ERROR(name(), ("multi-buffer read failed: " + p.get_response_string()).c_str());
-}
-
-// A section's records: its count from the control word, then the records.
-std::vector<Feature> MatchExecutor::fetch(int section) {
-    if (section < 0) return {};
-    const auto s = static_cast<std::uint64_t>(section);
-    std::uint32_t n = 0;
-    read(mb_.control_base() + 4 * s, &n, 4);
-    std::vector<Feature> out(n);
-    if (n > 0) read(s * mb_.section_bytes(), out.data(), n * MultiBuffer::kRecordBytes);
-    return out;
 }
 
 void MatchExecutor::run() {
@@ -95,8 +80,10 @@ void MatchExecutor::run() {
         state(Fsm::Idle);
         const MultiBuffer::FrameSections secs = mb_.wait_frame(k);
         frame_.set(static_cast<std::uint64_t>(k));
-        const MatchParams mp = registers();
-        const std::vector<Feature> rl = fetch(secs.rl), rr = fetch(secs.rr), rp = fetch(secs.rp);
+        const MatchParams mp = match_params(regfile_);
+        const std::vector<Feature> rl = read_section(mb2me, mb_, secs.rl),
+                                   rr = read_section(mb2me, mb_, secs.rr),
+                                   rp = read_section(mb2me, mb_, secs.rp);
         const bool do_stereo = cfg_.binocular();
         const bool do_trace = secs.rp >= 0;
         std::uint64_t cycle = pl_.now_edge();

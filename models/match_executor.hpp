@@ -36,8 +36,9 @@ inline std::ostream& operator<<(std::ostream& os, const TxWord& w) {
 class TxFifo : public sc_core::sc_fifo<TxWord> {
   public:
     TxFifo(const char* name, int depth, Stats& stats, Tracer& tracer);
-    void push(const TxWord& w);  // blocking
-    TxWord pop();                // blocking
+    void push(const TxWord& w);      // blocking
+    bool try_push(const TxWord& w);  // false if full (the cycle-level twin)
+    TxWord pop();                    // blocking
 
   private:
     Stats& stats_;
@@ -45,6 +46,11 @@ class TxFifo : public sc_core::sc_fifo<TxWord> {
     std::uint64_t level_ = 0;
     Probe probe_;
 };
+
+// The register file (AXI-Lite), and the thresholds as the processor programmed them (read at
+// the start of each frame).
+std::vector<Register> match_registers(const SocConfig& cfg);
+MatchParams match_params(const RegisterFile& regs);
 
 class MatchExecutor : public sc_core::sc_module {
   public:
@@ -57,10 +63,7 @@ class MatchExecutor : public sc_core::sc_module {
 
   private:
     void run();
-    std::vector<Feature> fetch(int section);
-    void read(std::uint64_t address, void* data, unsigned length);
     void state(Fsm s) { fsm_.set(static_cast<std::uint64_t>(s)); }
-    MatchParams registers() const;
 
     const SocConfig& cfg_;
     const Clock& pl_;

@@ -22,21 +22,27 @@ void MultiBuffer::set_state(int s, State st) {
     changed_.notify(sc_core::SC_ZERO_TIME);
 }
 
+int MultiBuffer::try_acquire(int frame, int camera) {
+    for (int i = 0; i < kSections; ++i) {
+        const int s = (next_ + i) % kSections;
+        if (sections_[s].state != State::Free) continue;
+        next_ = (s + 1) % kSections;
+        Section& sec = sections_[s];
+        sec.frame = frame;
+        sec.camera = camera;
+        sec.records.clear();
+        sec.dropped = 0;
+        count_[s].set(0);
+        set_state(s, State::Writing);
+        return s;
+    }
+    return -1;
+}
+
 int MultiBuffer::acquire(int frame, int camera) {
     while (true) {
-        for (int i = 0; i < kSections; ++i) {
-            const int s = (next_ + i) % kSections;
-            if (sections_[s].state != State::Free) continue;
-            next_ = (s + 1) % kSections;
-            Section& sec = sections_[s];
-            sec.frame = frame;
-            sec.camera = camera;
-            sec.records.clear();
-            sec.dropped = 0;
-            count_[s].set(0);
-            set_state(s, State::Writing);
-            return s;
-        }
+        const int s = try_acquire(frame, camera);
+        if (s >= 0) return s;
         sc_core::wait(changed_);
     }
 }
@@ -140,17 +146,19 @@ int MultiBuffer::find(int frame, int camera, State s) const {
     return -1;
 }
 
-MultiBuffer::FrameSections MultiBuffer::wait_frame(int k) {
-    FrameSections f;
-    while (true) {
-        f.rl = find(k, 0, State::Full);
-        f.rr = cfg_.binocular() ? find(k, 1, State::Full) : -1;
-        if (f.rl >= 0 && (f.rr >= 0 || !cfg_.binocular())) break;
-        sc_core::wait(changed_);
-    }
+bool MultiBuffer::try_frame(int k, FrameSections& f) {
+    f.rl = find(k, 0, State::Full);
+    f.rr = cfg_.binocular() ? find(k, 1, State::Full) : -1;
+    if (f.rl < 0 || (f.rr < 0 && cfg_.binocular())) return false;
     set_state(f.rl, State::Reading);
     if (f.rr >= 0) set_state(f.rr, State::Reading);
     f.rp = k > 0 ? find(k - 1, 0, State::Reading) : -1;
+    return true;
+}
+
+MultiBuffer::FrameSections MultiBuffer::wait_frame(int k) {
+    FrameSections f;
+    while (!try_frame(k, f)) sc_core::wait(changed_);
     return f;
 }
 

@@ -45,6 +45,12 @@ class MultiBuffer : public sc_core::sc_module {
     };
     // Blocks until frame k's images are complete; RP is frame k-1's left section (-1 for k = 0).
     FrameSections wait_frame(int k);
+    // The same without blocking: false if frame k's images are not complete yet.
+    bool try_frame(int k, FrameSections& out);
+    // Without blocking: a free section for the image, or -1.
+    int try_acquire(int frame, int camera);
+    // Notified whenever a section changes state.
+    const sc_core::sc_event& changed_event() const { return changed_; }
     void release(int section);
     std::uint64_t section_bytes() const {
         return static_cast<std::uint64_t>(cfg_.algo.max_records) * kRecordBytes;
@@ -71,5 +77,33 @@ class MultiBuffer : public sc_core::sc_module {
     sc_core::sc_event changed_;
     Probe state_[kSections], count_[kSections];
 };
+
+// The match executor's side of the read port: a section's count from its control word, then
+// its records (an error response is reported through SC_REPORT_ERROR).
+template <typename Socket>
+std::vector<Feature> read_section(Socket& socket, const MultiBuffer& mb, int section) {
+    auto read = [&](std::uint64_t address, void* data, unsigned length) {
+        tlm::tlm_generic_payload p;
+        p.set_command(tlm::TLM_READ_COMMAND);
+        p.set_address(address);
+        p.set_data_ptr(static_cast<unsigned char*>(data));
+        p.set_data_length(length);
+        p.set_streaming_width(length);
+        p.set_byte_enable_ptr(nullptr);
+        p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+        sc_core::sc_time d = sc_core::SC_ZERO_TIME;
+        socket->b_transport(p, d);
+        if (!p.is_response_ok())
+            SC_REPORT_ERROR(socket.name(),
+                            ("multi-buffer read failed: " + p.get_response_string()).c_str());
+    };
+    if (section < 0) return {};
+    const auto s = static_cast<std::uint64_t>(section);
+    std::uint32_t n = 0;
+    read(mb.control_base() + 4 * s, &n, 4);
+    std::vector<Feature> out(n);
+    if (n > 0) read(s * mb.section_bytes(), out.data(), n * MultiBuffer::kRecordBytes);
+    return out;
+}
 
 }  // namespace binofeat::model

@@ -118,9 +118,11 @@ nlohmann::ordered_json Rectifier::map_figures() const {
     j["lut_wait_cycles"] = stats_.counter("rectifier.lut_wait_cycles");
     // On chip: the whole tables (lut_bram), or each lane's LUT FIFO (lut_ddr).
     std::uint64_t bits = 0;
-    if (real > 0 && cfg_.rect.map == "lut_bram") bits = table * 8 * static_cast<std::uint64_t>(real);
+    if (real > 0 && cfg_.rect.map == "lut_bram")
+        bits = table * 8 * static_cast<std::uint64_t>(real);
     if (lut_in_ddr_)
-        bits = lut_row_bytes_ * 8 * static_cast<std::uint64_t>(cfg_.rect.lut_fifo_rows) * lanes_.size();
+        bits = lut_row_bytes_ * 8 * static_cast<std::uint64_t>(cfg_.rect.lut_fifo_rows) *
+               lanes_.size();
     j["on_chip_bits"] = bits;
     return j;
 }

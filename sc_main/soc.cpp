@@ -83,8 +83,14 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     feature_extractor = std::make_unique<FeatureExtractor>("feature_extractor", cfg_, pl_,
                                                            *multi_buffer, stats, tracer);
     tx_fifo = std::make_unique<TxFifo>("tx_fifo", cfg.me.tx_fifo_depth, stats, tracer);
-    match_executor = std::make_unique<MatchExecutor>("match_executor", cfg_, pl_, *multi_buffer,
-                                                     *tx_fifo, stats, tracer);
+    if (cfg.check_mode) {
+        pl_clock = std::make_unique<sc_core::sc_clock>("pl_clock", pl_.period());
+        match_executor_cycle = std::make_unique<MatchExecutorCycle>(
+            "match_executor", cfg_, pl_, *pl_clock, *multi_buffer, *tx_fifo, stats, tracer);
+    } else {
+        match_executor = std::make_unique<MatchExecutor>("match_executor", cfg_, pl_, *multi_buffer,
+                                                         *tx_fifo, stats, tracer);
+    }
     dma = std::make_unique<Dma>("dma", cfg_, pl_, *tx_fifo, stats, tracer);
     arm = std::make_unique<Arm>("arm", cfg_, pl_, stats, tracer);
     ethernet = std::make_unique<EthernetMac>("ethernet", cfg_, stats, tracer);
@@ -93,13 +99,17 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     for (int l = 0; l < rectifier->lanes(); ++l)
         rectifier->rect2fe(l).bind(feature_extractor->rect2fe(l));
     feature_extractor->fe2mb.bind(multi_buffer->fe2mb);
-    match_executor->mb2me.bind(multi_buffer->mb2me);
+    if (match_executor) {
+        match_executor->mb2me.bind(multi_buffer->mb2me);
+    } else {
+        match_executor_cycle->mb2me.bind(multi_buffer->mb2me);
+    }
     ddr->add_port("S_AXI_HP3", "dma");
     dma->dma2ddr.bind(ddr->axi);
     ddr->add_port("cpu", "arm");
     arm->arm2ddr.bind(ddr->axi);
     arm->arm2dma.bind(dma->regs);
-    arm->arm2me.bind(match_executor->regs);
+    arm->arm2me.bind(match_executor ? match_executor->regs : match_executor_cycle->regs);
     arm->arm2cap_l.bind(capture[0]->regs);
     if (cams > 1) {
         arm->arm2cap_r.bind(capture[1]->regs);

@@ -18,6 +18,7 @@
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
+#include "cycle/match_executor_cycle.hpp"
 #include "ddr.hpp"
 #include "dma.hpp"
 #include "ethernet.hpp"
@@ -92,7 +93,9 @@ class Soc : public sc_core::sc_module {
     std::unique_ptr<MultiBuffer> multi_buffer;
     std::unique_ptr<FeatureExtractor> feature_extractor;
     std::unique_ptr<TxFifo> tx_fifo;
-    std::unique_ptr<MatchExecutor> match_executor;
+    std::unique_ptr<MatchExecutor> match_executor;  // or, in check mode, its cycle-level twin
+    std::unique_ptr<sc_core::sc_clock> pl_clock;    // check mode: the PL clock as a signal
+    std::unique_ptr<MatchExecutorCycle> match_executor_cycle;
     std::unique_ptr<Dma> dma;
     std::unique_ptr<Arm> arm;
     std::unique_ptr<EthernetMac> ethernet;

@@ -71,6 +71,28 @@ TEST(CheckMode, StarvedDdrWithRectification) {
         "--set rect.calib=" BINOFEAT_SOURCE_DIR "/configs/opencv_stereo_calib.yml");
 }
 
+TEST(CheckMode, Ddr3PortBound) {
+    // The Zynq memory path with 8-bit HP ports: the rectifier's port sets the pace.
+    expect_same("cm_ddr3", "--frames 4 --config " BINOFEAT_SOURCE_DIR
+                           "/configs/paper.cfg --set ddr.beat_bytes=1");
+}
+
+// The comparison can fail: one cycle added to the twin's match FSM per frame is seen in the
+// match executor's stage of the very first frame, and in nothing that is not timing.
+TEST(CheckMode, AOneCycleFaultInTheTwinIsCaught) {
+    const std::string args = kSmall + "--set me.cores=1 --set algo.threshold=20";
+    run("cm_fault_line", args);
+    run("cm_fault_beat", args + " --set soc.check_mode=true --set soc.check_inject_cycles=1");
+    EXPECT_NE(frames_of("cm_fault_line"), frames_of("cm_fault_beat"));
+    const nlohmann::json a = nlohmann::json::parse(slurp("cm_fault_line/stats.json")),
+                         b = nlohmann::json::parse(slurp("cm_fault_beat/stats.json"));
+    const auto end = [](const nlohmann::json& js) {
+        return js["frames"][0]["stages"]["match_executor"]["end"].get<long>();
+    };
+    EXPECT_EQ(end(a) + 1, end(b));
+    EXPECT_EQ(slurp("cm_fault_line/matches.csv"), slurp("cm_fault_beat/matches.csv"));
+}
+
 TEST(CheckMode, MonocularCameraBound) {
     expect_same("cm_mono", kSmall + "--set soc.mode=monocular --set camera.fps=500");
 }
