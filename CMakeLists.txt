@@ -111,7 +111,8 @@ add_library(binofeat_models STATIC
   models/common/registers.cpp models/config.cpp models/ddr.cpp models/frame_buffers.cpp
   models/camera.cpp models/capture.cpp models/rectifier.cpp
   models/multi_buffer.cpp models/feature_extractor.cpp models/match_executor.cpp models/dma.cpp
-  models/arm.cpp models/ethernet.cpp models/cycle/match_executor_cycle.cpp sc_main/soc.cpp)
+  models/arm.cpp models/ethernet.cpp models/cycle/match_executor_cycle.cpp
+  models/cycle/feature_extractor_cycle.cpp models/cycle/rectifier_emit.cpp sc_main/soc.cpp)
 target_include_directories(binofeat_models PUBLIC models sc_main)
 target_include_directories(binofeat_models PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(binofeat_models PUBLIC binofeat_io binofeat_ddr3 PkgConfig::SYSTEMC)

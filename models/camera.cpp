@@ -15,7 +15,6 @@ Camera::Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, Fr
       index_(index),
       width_(cfg.width),
       height_(cfg.height),
-      check_mode_(cfg.check_mode),
       pclk_(cfg.camera.pclk_mhz),
       source_(source),
       trigger_mode_(cfg.camera.triggered()),
@@ -93,24 +92,11 @@ void Camera::run() {
             le.camera = index_;
             le.line = y;
             le.beat_period = beat_period_;
-            if (!check_mode_) {
-                le.eol = true;
-                le.eof = y == height_ - 1;
-                le.data = row;
-                le.beats = static_cast<unsigned>(width_);
-                send(le);
-                continue;
-            }
-            for (int x = 0; x < width_; ++x) {
-                const sc_core::sc_time at = pclk_.at(ls) + beat_period_ * static_cast<double>(x);
-                if (at > sc_core::sc_time_stamp()) sc_core::wait(at - sc_core::sc_time_stamp());
-                le.first_beat = x;
-                le.eol = x == width_ - 1;
-                le.eof = le.eol && y == height_ - 1;
-                le.data = row ? row + x : nullptr;
-                le.beats = 1;
-                send(le);
-            }
+            le.eol = true;
+            le.eof = y == height_ - 1;
+            le.data = row;
+            le.beats = static_cast<unsigned>(width_);
+            send(le);
         }
     }
 }

@@ -1,6 +1,6 @@
 // A DVP camera: sensor timing with pixel clock, HREF per line and VSYNC per frame, 8-bit data.
-// It pulses VSYNC (a Vsync transfer of the stream protocol), then sends each line (or, in check
-// mode, each beat) to its capture block. It cannot be stalled: DVP has no back-pressure. Free
+// It pulses VSYNC (a Vsync transfer of the stream protocol), then sends each line to its
+// capture block. It cannot be stalled: DVP has no back-pressure. Free
 // running, a frame starts every frame period; in trigger (snapshot) mode, a frame starts
 // `exposure_us` after each trigger, but never sooner than a frame period after the previous one.
 // Frame n shows input frame n; at the end of a finite input (files, a video) the camera stops.
@@ -43,7 +43,6 @@ class Camera : public sc_core::sc_module {
 
     int index_;
     int width_, height_;
-    bool check_mode_;
     Clock pclk_;
     std::uint64_t active_pclk_, line_period_, frame_period_;  // pclk cycles
     sc_core::sc_time beat_period_;                            // one pixel

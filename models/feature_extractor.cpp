@@ -79,45 +79,21 @@ void FeatureExtractor::stream(int l, StreamTransfer& t, sc_core::sc_time& delay)
     if (!lane.out.empty()) lane.posted.notify(sc_core::SC_ZERO_TIME);
 }
 
-void FeatureExtractor::write(std::uint64_t address, const void* data, unsigned length) {
-    tlm::tlm_generic_payload p;
-    p.set_command(tlm::TLM_WRITE_COMMAND);
-    p.set_address(address);
-    p.set_data_ptr(const_cast<unsigned char*>(static_cast<const unsigned char*>(data)));
-    p.set_data_length(length);
-    p.set_streaming_width(length);
-    p.set_byte_enable_ptr(nullptr);
-    p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-    sc_core::sc_time d = sc_core::SC_ZERO_TIME;
-    fe2mb->b_transport(p, d);
-    if (!p.is_response_ok())
-        SC_REPORT_ERROR(name(), ("multi-buffer write failed: " + p.get_response_string()).c_str());
-}
-
 // The record write port: each key point goes to the next slot of its section at its cycle;
 // the section is closed with the count of records offered (the slots stop at the capacity).
 void FeatureExtractor::output(int l) {
     Lane& lane = *lanes_[static_cast<std::size_t>(l)];
-    const auto capacity = static_cast<std::uint32_t>(cfg_.algo.max_records);
     std::uint32_t offered = 0;
     while (true) {
         while (lane.out.empty()) sc_core::wait(lane.posted);
         Out o = lane.out.front();
         lane.out.pop_front();
         pl_.wait_until(o.cycle);
-        const auto section = static_cast<std::uint64_t>(o.section);
         if (o.close) {
-            write(mb_.control_base() + 4 * section, &offered, 4);
-            offered = 0;
-            continue;
-        }
-        if (offered < capacity) {
-            write(
-                section * mb_.section_bytes() + offered * std::uint64_t{MultiBuffer::kRecordBytes},
-                &o.f, MultiBuffer::kRecordBytes);
+            close_section(fe2mb, mb_, o.section, offered);
+        } else if (write_record(fe2mb, mb_, o.section, offered, o.f, cfg_.algo.max_records)) {
             lane.keypoints.set(++lane.keypoint_count);
         }
-        ++offered;
     }
 }
 

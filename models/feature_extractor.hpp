@@ -62,7 +62,6 @@ class FeatureExtractor : public sc_core::sc_module {
     void output(int lane);
     void output_0() { output(0); }
     void output_1() { output(1); }
-    void write(std::uint64_t address, const void* data, unsigned length);
 
     const SocConfig& cfg_;
     const Clock& pl_;

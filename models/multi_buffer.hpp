@@ -78,6 +78,48 @@ class MultiBuffer : public sc_core::sc_module {
     Probe state_[kSections], count_[kSections];
 };
 
+// The extractor's side of the write port: one record (or a section's control word).
+template <typename Socket>
+void write_multi_buffer(Socket& socket, std::uint64_t address, const void* data, unsigned length) {
+    tlm::tlm_generic_payload p;
+    p.set_command(tlm::TLM_WRITE_COMMAND);
+    p.set_address(address);
+    p.set_data_ptr(const_cast<unsigned char*>(static_cast<const unsigned char*>(data)));
+    p.set_data_length(length);
+    p.set_streaming_width(length);
+    p.set_byte_enable_ptr(nullptr);
+    p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+    sc_core::sc_time d = sc_core::SC_ZERO_TIME;
+    socket->b_transport(p, d);
+    if (!p.is_response_ok())
+        SC_REPORT_ERROR(socket.name(),
+                        ("multi-buffer write failed: " + p.get_response_string()).c_str());
+}
+
+// A key point into the next slot of its section, unless the section is full; `offered` counts
+// every record offered to the section. Returns whether it was stored.
+template <typename Socket>
+bool write_record(Socket& socket, const MultiBuffer& mb, int section, std::uint32_t& offered,
+                  const Feature& f, int capacity) {
+    const bool room = offered < static_cast<std::uint32_t>(capacity);
+    if (room) {
+        write_multi_buffer(socket,
+                           static_cast<std::uint64_t>(section) * mb.section_bytes() +
+                               offered * std::uint64_t{MultiBuffer::kRecordBytes},
+                           &f, MultiBuffer::kRecordBytes);
+    }
+    ++offered;
+    return room;
+}
+
+// Closes a section with the number of records offered to it.
+template <typename Socket>
+void close_section(Socket& socket, const MultiBuffer& mb, int section, std::uint32_t& offered) {
+    write_multi_buffer(socket, mb.control_base() + 4 * static_cast<std::uint64_t>(section),
+                       &offered, 4);
+    offered = 0;
+}
+
 // The match executor's side of the read port: a section's count from its control word, then
 // its records (an error response is reported through SC_REPORT_ERROR).
 template <typename Socket>

@@ -36,7 +36,7 @@ std::vector<std::uint8_t> pack_lut(const RectifyMap& map) {
 
 Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
                      const AddressMap& map, FrameBuffers& buffers, const RectifyMap* maps[2],
-                     Stats& stats, Tracer& tracer)
+                     Stats& stats, Tracer& tracer, const sc_core::sc_clock* clock)
     : sc_module(name),
       rect2ddr("rect2ddr"),
       cfg_(cfg),
@@ -83,11 +83,19 @@ Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const C
         static_cast<std::size_t>(cfg.width) *
         static_cast<std::size_t>(lut_entry_bytes(cfg.width, cfg.height, cfg.rect.frac_bits));
     lut_scratch_.resize(lut_row_bytes_);
+    clock_ = clock;
     const int lanes = cfg.fe.count;
     for (int l = 0; l < lanes; ++l) {
         auto lane = std::make_unique<Lane>();
         const std::string suffix = lanes == 1 ? "" : (l ? "_R" : "_L");
-        lane->out = std::make_unique<StreamInitiatorSocket>(("rect2fe" + suffix).c_str());
+        if (clock) {
+            lane->wires = std::make_unique<StreamWires>();
+            lane->row.resize(static_cast<std::size_t>(cfg.width));
+            lane->valid = tracer.probe(basename(), "tvalid" + suffix, 1);
+            lane->ready = tracer.probe(basename(), "tready" + suffix, 1);
+        } else {
+            lane->out = std::make_unique<StreamInitiatorSocket>(("rect2fe" + suffix).c_str());
+        }
         lane->buffer_name = std::string(basename()) + ".line_buffer" + suffix;
         lane->used_probe = tracer.probe(basename(), "line_buffer_rows" + suffix, 11);
         lane->line = tracer.probe(basename(), "line" + suffix, 11);
@@ -96,12 +104,24 @@ Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const C
     }
     SC_HAS_PROCESS(Rectifier);
     SC_THREAD(reader_0);
-    SC_THREAD(writer_0);
     if (lut_in_ddr_) SC_THREAD(lut_reader_0);
+    if (clock) {
+        SC_METHOD(emit_0);
+        sensitive << clock->posedge_event();
+        dont_initialize();
+    } else {
+        SC_THREAD(writer_0);
+    }
     if (lanes > 1) {
         SC_THREAD(reader_1);
-        SC_THREAD(writer_1);
         if (lut_in_ddr_) SC_THREAD(lut_reader_1);
+        if (clock) {
+            SC_METHOD(emit_1);
+            sensitive << clock->posedge_event();
+            dont_initialize();
+        } else {
+            SC_THREAD(writer_1);
+        }
     }
 }
 
@@ -262,7 +282,7 @@ void Rectifier::writer(int l) {
             } else {
                 remap_row(job->source, *maps_[c], y, row.data());
             }
-            const int beats_per_txn = cfg_.check_mode ? 1 : w;
+            const int beats_per_txn = w;
             for (int x = 0; x < w; x += beats_per_txn) {
                 StreamTransfer t;
                 t.data = row.data() + x;

@@ -28,6 +28,7 @@
 #include "common/stream.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
+#include "cycle/stream_wires.hpp"
 #include "ddr.hpp"
 #include "frame_buffers.hpp"
 #include "rectify.hpp"
@@ -49,9 +50,12 @@ class Rectifier : public sc_core::sc_module {
         return *lanes_[static_cast<std::size_t>(lane)]->out;
     }
 
+    // With `clock` (check mode), the output engines are cycle-level twins driving signals
+    // (stream_wires(lane)) instead of transactions.
     Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
               const AddressMap& map, FrameBuffers& buffers, const RectifyMap* maps[2], Stats& stats,
-              Tracer& tracer);
+              Tracer& tracer, const sc_core::sc_clock* clock = nullptr);
+    StreamWires& stream_wires(int lane) { return *lanes_[static_cast<std::size_t>(lane)]->wires; }
     int lanes() const { return static_cast<int>(lanes_.size()); }
     // Whether the maps are read from DDR (a real calibration with rect.map = lut_ddr).
     bool lut_in_ddr() const { return lut_in_ddr_; }
@@ -75,6 +79,15 @@ class Rectifier : public sc_core::sc_module {
         sc_core::sc_event changed;
         std::string buffer_name;
         Probe used_probe, line, frame;
+        // The cycle-level output engine (check mode).
+        std::unique_ptr<StreamWires> wires;
+        std::shared_ptr<Job> job;
+        int y = 0, x = 0;
+        bool emitting = false;
+        bool lut_waiting = false;  // the row's source rows are there, its LUT entries not yet
+        std::uint64_t offered = 0, image_start = 0, lut_from = 0;
+        std::vector<std::uint8_t> row;
+        Probe valid, ready;
     };
     void reader(int lane);
     void writer(int lane);
@@ -85,6 +98,11 @@ class Rectifier : public sc_core::sc_module {
     void writer_1() { writer(1); }
     void lut_reader_0() { lut_reader(0); }
     void lut_reader_1() { lut_reader(1); }
+    void emit(int lane);  // models/cycle/rectifier_emit.cpp
+    void emit_0() { emit(0); }
+    void emit_1() { emit(1); }
+    bool row_ready(const Lane& lane) const;
+    void start_row(Lane& lane, std::uint64_t cycle);
     FrameBuffers::Pair pair(int lane, int k);
     int camera_of(int lane, std::uint64_t image) const;
     void evict(Lane& lane, Job& job, int below);
@@ -107,6 +125,7 @@ class Rectifier : public sc_core::sc_module {
     std::map<int, FrameBuffers::Pair> pairs_;  // lane 0 took them; lane 1 has not yet
     sc_core::sc_event pair_taken_;
     std::vector<std::uint8_t> lut_scratch_;
+    const sc_core::sc_clock* clock_ = nullptr;
     Activity& activity_;       // emitting pixels
     Activity& read_activity_;  // fetching rows and LUT entries
 };

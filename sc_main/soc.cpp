@@ -77,14 +77,21 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
         input_end_.notify(sc_core::SC_ZERO_TIME);
     };
     const RectifyMap* maps[2] = {&maps_[0], &maps_[1]};
+    if (cfg.check_mode) pl_clock = std::make_unique<sc_core::sc_clock>("pl_clock", pl_.period());
     rectifier = std::make_unique<Rectifier>("rectifier", cfg_, pl_, address_map_, *frame_buffers,
-                                            maps, stats, tracer);
+                                            maps, stats, tracer, pl_clock.get());
     multi_buffer = std::make_unique<MultiBuffer>("multi_buffer", cfg_, stats, tracer, features);
-    feature_extractor = std::make_unique<FeatureExtractor>("feature_extractor", cfg_, pl_,
-                                                           *multi_buffer, stats, tracer);
+    if (cfg.check_mode) {
+        std::vector<StreamWires*> wires;
+        for (int l = 0; l < rectifier->lanes(); ++l) wires.push_back(&rectifier->stream_wires(l));
+        feature_extractor_cycle = std::make_unique<FeatureExtractorCycle>(
+            "feature_extractor", cfg_, pl_, *pl_clock, wires, *multi_buffer, stats, tracer);
+    } else {
+        feature_extractor = std::make_unique<FeatureExtractor>("feature_extractor", cfg_, pl_,
+                                                               *multi_buffer, stats, tracer);
+    }
     tx_fifo = std::make_unique<TxFifo>("tx_fifo", cfg.me.tx_fifo_depth, stats, tracer);
     if (cfg.check_mode) {
-        pl_clock = std::make_unique<sc_core::sc_clock>("pl_clock", pl_.period());
         match_executor_cycle = std::make_unique<MatchExecutorCycle>(
             "match_executor", cfg_, pl_, *pl_clock, *multi_buffer, *tx_fifo, stats, tracer);
     } else {
@@ -96,9 +103,13 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     ethernet = std::make_unique<EthernetMac>("ethernet", cfg_, stats, tracer);
     ddr->add_port("S_AXI_HP2", "rectifier");
     rectifier->rect2ddr.bind(ddr->axi);
-    for (int l = 0; l < rectifier->lanes(); ++l)
-        rectifier->rect2fe(l).bind(feature_extractor->rect2fe(l));
-    feature_extractor->fe2mb.bind(multi_buffer->fe2mb);
+    if (feature_extractor) {
+        for (int l = 0; l < rectifier->lanes(); ++l)
+            rectifier->rect2fe(l).bind(feature_extractor->rect2fe(l));
+        feature_extractor->fe2mb.bind(multi_buffer->fe2mb);
+    } else {
+        feature_extractor_cycle->fe2mb.bind(multi_buffer->fe2mb);
+    }
     if (match_executor) {
         match_executor->mb2me.bind(multi_buffer->mb2me);
     } else {

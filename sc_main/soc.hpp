@@ -18,6 +18,7 @@
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
+#include "cycle/feature_extractor_cycle.hpp"
 #include "cycle/match_executor_cycle.hpp"
 #include "ddr.hpp"
 #include "dma.hpp"
@@ -85,16 +86,17 @@ class Soc : public sc_core::sc_module {
     }
 
   public:
+    std::unique_ptr<sc_core::sc_clock> pl_clock;  // check mode: the PL clock as a signal
     std::unique_ptr<Ddr> ddr;
     std::unique_ptr<FrameBuffers> frame_buffers;
     std::unique_ptr<Camera> camera[2];
     std::unique_ptr<Capture> capture[2];
     std::unique_ptr<Rectifier> rectifier;
     std::unique_ptr<MultiBuffer> multi_buffer;
-    std::unique_ptr<FeatureExtractor> feature_extractor;
+    std::unique_ptr<FeatureExtractor> feature_extractor;  // or, in check mode, its twin
+    std::unique_ptr<FeatureExtractorCycle> feature_extractor_cycle;
     std::unique_ptr<TxFifo> tx_fifo;
     std::unique_ptr<MatchExecutor> match_executor;  // or, in check mode, its cycle-level twin
-    std::unique_ptr<sc_core::sc_clock> pl_clock;    // check mode: the PL clock as a signal
     std::unique_ptr<MatchExecutorCycle> match_executor_cycle;
     std::unique_ptr<Dma> dma;
     std::unique_ptr<Arm> arm;
