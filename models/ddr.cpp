@@ -57,6 +57,10 @@ void Ddr::add_port(const std::string& port, const std::string& master) {
     auto p = std::make_unique<Port>();
     p->name = port;
     p->master = master;
+    if (!cfg_.ddr3()) {  // the ideal model has no ports
+        ports_.push_back(std::move(p));
+        return;
+    }
     const std::string base = std::string(basename()) + "." + port;
     p->read_busy = &stats_.activity(base + ".read", tracer_.probe(basename(), port + "_read", 1));
     p->write_busy =
@@ -84,8 +88,8 @@ std::uint8_t* Ddr::locate(std::uint64_t a, unsigned len) {
 }
 
 // What the target takes: INCR bursts (streaming width = length) within one region; byte
-// enables are honoured on writes. With the DDR3 path, a master's AXI attributes must obey AXI3
-// (at most 16 beats of at most the port's width, no crossing of a 4 KB boundary).
+// enables are honoured (only the enabled bytes move). With the DDR3 path, a master's AXI attributes
+// must obey AXI3 (at most 16 beats of at most the port's width, no crossing of a 4 KB boundary).
 bool Ddr::check(int port, tlm::tlm_generic_payload& p) {
     (void)port;
     const unsigned len = p.get_data_length();
@@ -114,20 +118,17 @@ bool Ddr::check(int port, tlm::tlm_generic_payload& p) {
 
 void Ddr::move_data(tlm::tlm_generic_payload& p, std::uint8_t* mem) {
     const unsigned len = p.get_data_length();
-    if (p.is_read()) {
-        std::memcpy(p.get_data_ptr(), mem, len);
-        bytes_read_ += len;
-        return;
-    }
     const unsigned char* be = p.get_byte_enable_ptr();
+    std::uint8_t* from = p.is_read() ? mem : p.get_data_ptr();
+    std::uint8_t* to = p.is_read() ? p.get_data_ptr() : mem;
     if (be == nullptr) {
-        std::memcpy(mem, p.get_data_ptr(), len);
-    } else {
+        std::memcpy(to, from, len);
+    } else {  // only the enabled bytes move (the pattern repeats over the data)
         const unsigned n = p.get_byte_enable_length();
         for (unsigned i = 0; i < len; ++i)
-            if (be[i % n] == TLM_BYTE_ENABLED) mem[i] = p.get_data_ptr()[i];
+            if (be[i % n] == TLM_BYTE_ENABLED) to[i] = from[i];
     }
-    bytes_written_ += len;
+    (p.is_read() ? bytes_read_ : bytes_written_) += len;
 }
 
 // Requests made in the same delta cycle form one arbitration round: the first requester to

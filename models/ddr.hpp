@@ -43,9 +43,9 @@ namespace axi_id {
 constexpr unsigned capture_L = 0, capture_R = 1, rectifier = 2, dma = 3, arm = 4;
 }
 
-inline AxiMaster axi_master(const AxiDdrConfig& d, unsigned id) {
+inline AxiMaster axi_master(const AxiDdrConfig& d, unsigned id, AxiInFlight* shared = nullptr) {
     return {id, static_cast<unsigned>(d.beat_bytes), static_cast<unsigned>(d.burst_beats),
-            static_cast<unsigned>(d.outstanding)};
+            static_cast<unsigned>(d.outstanding), shared};
 }
 
 // Address map: the frame banks (`banks` per camera) from 0, the result ring at kResultBase,

@@ -97,7 +97,7 @@ Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const C
             lane->out = std::make_unique<StreamInitiatorSocket>(("rect2fe" + suffix).c_str());
         }
         lane->buffer_name = std::string(basename()) + ".line_buffer" + suffix;
-        lane->used_probe = tracer.probe(basename(), "line_buffer_rows" + suffix, 11);
+        lane->used_probe = tracer.probe(basename(), "line_buffer" + suffix + "_rows", 11);
         lane->line = tracer.probe(basename(), "line" + suffix, 11);
         lane->frame = tracer.probe(basename(), "frame" + suffix, 16);
         lanes_.push_back(std::move(lane));
@@ -182,7 +182,7 @@ void Rectifier::level(Lane& lane) {
 // A row's bursts are outstanding together; the row is in the buffer when the last one returns.
 void Rectifier::read_rows(std::uint64_t address, std::uint8_t* data, std::size_t bytes) {
     const sc_core::sc_time begin = sc_core::sc_time_stamp();
-    sc_core::wait(burst_run(rect2ddr, axi_master(cfg_.ddr, axi_id::rectifier),
+    sc_core::wait(burst_run(rect2ddr, axi_master(cfg_.ddr, axi_id::rectifier, &in_flight_),
                             tlm::TLM_READ_COMMAND, address, data, bytes)
                       .response);
     read_activity_.add(begin, sc_core::sc_time_stamp());

@@ -23,6 +23,7 @@
 #include <systemc>
 #include <tlm>
 
+#include "common/axi.hpp"
 #include "common/clock.hpp"
 #include "common/stats.hpp"
 #include "common/stream.hpp"
@@ -126,6 +127,7 @@ class Rectifier : public sc_core::sc_module {
     sc_core::sc_event pair_taken_;
     std::vector<std::uint8_t> lut_scratch_;
     const sc_core::sc_clock* clock_ = nullptr;
+    AxiInFlight in_flight_;    // the bursts of all the read engines (one AXI master)
     Activity& activity_;       // emitting pixels
     Activity& read_activity_;  // fetching rows and LUT entries
 };

@@ -64,7 +64,8 @@ void ParamTable::add(const std::string& name, bool* field, std::string help) {
 
 void ParamTable::add(const std::string& name, std::string* field, std::vector<std::string> choices,
                      std::string help) {
-    push({name, field, 0, 0, std::move(choices), "choice", std::move(help), {}});
+    const std::string unit = choices.empty() ? "text" : "choice";
+    push({name, field, 0, 0, std::move(choices), unit, std::move(help), {}});
 }
 
 const ParamTable::Entry* ParamTable::find(const std::string& key) const {

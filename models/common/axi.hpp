@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <deque>
 #include <systemc>
 #include <tlm>
+#include <vector>
 
 namespace binofeat::model {
 
@@ -35,12 +35,19 @@ struct AxiTiming : tlm::tlm_extension<AxiTiming> {
     }
 };
 
+// The response times of the bursts a master has in flight, shared by all its engines (the
+// rectifier's row reader and LUT engine are one master).
+struct AxiInFlight {
+    std::vector<sc_core::sc_time> responses;
+};
+
 // What an AXI master may issue: its ID, data width, longest burst and bursts in flight.
 struct AxiMaster {
     unsigned id = 0;
     unsigned beat_bytes = 8;
     unsigned max_beats = 16;
     unsigned outstanding = 8;
+    AxiInFlight* in_flight = nullptr;  // shared by the master's engines; null: this run's own
     unsigned max_burst_bytes() const { return beat_bytes * max_beats; }
 };
 
@@ -91,20 +98,25 @@ sc_core::sc_time transact(Socket& socket, tlm::tlm_command cmd, std::uint64_t ad
 }
 
 // A buffer as AXI bursts of at most the master's burst size, split at 4 KB boundaries, issued
-// back to back with at most `outstanding` in flight: when that many are waiting for their
-// response, the next one is issued when the oldest returns (the caller's thread waits for
+// back to back while fewer than `outstanding` of the master's bursts wait for their response;
+// otherwise the next one is issued when the earliest returns (the caller's thread waits for
 // that). Returns the delays, from the moment of return, to the end of the last data phase and
 // to the last response.
 template <typename Socket>
 Phases burst_run(Socket& socket, const AxiMaster& master, tlm::tlm_command cmd, std::uint64_t base,
                  std::uint8_t* data, std::size_t length) {
-    std::deque<sc_core::sc_time> in_flight;  // response times, oldest first
+    AxiInFlight own;
+    std::vector<sc_core::sc_time>& in_flight =
+        master.in_flight ? master.in_flight->responses : own.responses;
     sc_core::sc_time data_end = sc_core::sc_time_stamp(), last = sc_core::sc_time_stamp();
     for (std::size_t off = 0; off < length;) {
-        if (in_flight.size() >= master.outstanding) {
-            const sc_core::sc_time oldest = in_flight.front();
-            in_flight.pop_front();
-            if (oldest > sc_core::sc_time_stamp()) sc_core::wait(oldest - sc_core::sc_time_stamp());
+        while (true) {
+            const sc_core::sc_time now = sc_core::sc_time_stamp();
+            in_flight.erase(std::remove_if(in_flight.begin(), in_flight.end(),
+                                           [&](const sc_core::sc_time& t) { return t <= now; }),
+                            in_flight.end());
+            if (in_flight.size() < master.outstanding) break;
+            sc_core::wait(*std::min_element(in_flight.begin(), in_flight.end()) - now);
         }
         const std::uint64_t at = base + off;
         const std::uint64_t to_boundary = kAxiBoundary - at % kAxiBoundary;

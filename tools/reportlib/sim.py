@@ -276,7 +276,17 @@ def plot_ddr(run, out):
     clk = run.mhz * 1e6
     gbs = b / (widths / clk) / 1e9
     cfg = run.s.get("config", {})
-    bpc = cfg.get("ddr.bytes_per_cycle")
+    ddr = run.s.get("ddr", {})
+    # The memory's peak: the DDR3 device's (two transfers per clock), or the ideal model's rate.
+    if "device" in ddr:
+        peak = ddr["device"]["peak_MBps"] / 1e3
+        peak_label = f"device peak {peak:.2f} GB/s ({ddr['device'].get('part', 'DDR3')})"
+    elif cfg.get("ddr.bytes_per_cycle"):
+        bpc = float(cfg["ddr.bytes_per_cycle"])
+        peak = bpc * clk / 1e9
+        peak_label = f"configured peak {peak:.2f} GB/s ({bpc:g} B/cycle x {run.mhz:g} MHz)"
+    else:
+        peak = None
     fig, ax = plt.subplots(figsize=(14, 4.5))
     t = run.ms(np.append(starts, starts[-1] + widths[-1]))
     ax.stairs(gbs, t, fill=True, alpha=0.35, color="#1f5fbf")
@@ -285,16 +295,13 @@ def plot_ddr(run, out):
     mean = b.sum() / (widths.sum() / clk) / 1e9
     ax.axhline(mean, color="#1f5fbf", linestyle="--", linewidth=1, label=f"mean {mean:.3f} GB/s")
     top = float(np.max(gbs))
-    if bpc:
-        peak = float(bpc) * clk / 1e9
-        ax.axhline(peak, color="red", linewidth=1.5,
-                   label=f"configured peak {peak:.2f} GB/s ({bpc:g} B/cycle x {run.mhz:g} MHz)")
+    if peak:
+        ax.axhline(peak, color="red", linewidth=1.5, label=peak_label)
         top = max(top, peak)
     ax.set_ylim(0, top * 1.15)
     ax.set_xlim(0, float(t[-1]))
     ax.set_xlabel("simulated time [ms]")
     ax.set_ylabel("DDR bandwidth [GB/s]")
-    ddr = run.s.get("ddr", {})
     ax.set_title(f"DDR bandwidth (read + write) - {ddr.get('bytes_read', 0) / 1e6:.2f} MB read, "
                  f"{ddr.get('bytes_written', 0) / 1e6:.2f} MB written, "
                  f"utilisation {100 * ddr.get('utilisation', 0):.1f} %")
@@ -546,7 +553,7 @@ def cmd_run(d):
     if "ddr_timeline" in stats:
         attempt(page, "ddr_bandwidth.png", lambda: (plot_ddr(run, p), page.picture(
             p, "DDR bytes per bin (reads and writes of all AXI ports) as GB/s; red line: the "
-               "configured peak ddr.bytes_per_cycle x PL clock.")))
+               "peak of the memory (the DDR3 device's, or ddr.bytes_per_cycle x PL clock with the ideal model).")))
     else:
         page.note("stats.json has no ddr_timeline: DDR bandwidth picture skipped")
     page.h2("Latency")
