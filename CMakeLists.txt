@@ -15,6 +15,9 @@ option(BINOFEAT_WERROR "Treat warnings as errors" OFF)
 option(BINOFEAT_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra)
+# Floating point as written: no fused multiply-add contraction, so that every build (native,
+# generic, sanitized) computes the generated scene and the float datapath bit for bit alike.
+add_compile_options(-ffp-contract=off)
 if(BINOFEAT_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -47,13 +50,17 @@ add_library(binofeat_io STATIC
 target_link_libraries(binofeat_io PUBLIC binofeat_core ${OpenCV_LIBS})
 target_include_directories(binofeat_io PUBLIC ${OpenCV_INCLUDE_DIRS})
 
-add_library(binofeat_cli STATIC tools/cli.cpp)
+add_library(binofeat_cli STATIC tools/cli.cpp tools/baseline.cpp)
 target_link_libraries(binofeat_cli PUBLIC binofeat_core)
 target_include_directories(binofeat_cli PUBLIC tools)
 
 add_executable(binofeat-ref tools/binofeat_ref.cpp)
 target_link_libraries(binofeat-ref PRIVATE binofeat_io binofeat_cli)
 set_target_properties(binofeat-ref PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+add_executable(binofeat-compare tools/binofeat_compare.cpp)
+target_link_libraries(binofeat-compare PRIVATE binofeat_cli)
+set_target_properties(binofeat-compare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_executable(calibrate-stereo tools/calibrate_stereo.cpp)
 target_link_libraries(calibrate-stereo PRIVATE binofeat_io)
@@ -135,6 +142,22 @@ include(cmake/eval.cmake)
 if(BINOFEAT_BENCH)
   add_executable(bench_sim bench/bench_sim.cpp)
 endif()
+
+# Regression baselines: every preset's figures against tests/baselines/ (docs/baselines.md).
+foreach(preset paper paper_mono dvp60 small)
+  add_test(NAME baseline_${preset} COMMAND binofeat-sim --quiet
+    --config ${CMAKE_SOURCE_DIR}/configs/${preset}.cfg
+    --baseline ${CMAKE_SOURCE_DIR}/tests/baselines/${preset}.json --out baseline_${preset})
+  set_tests_properties(baseline_${preset} PROPERTIES LABELS system TIMEOUT 600)
+endforeach()
+add_dependencies(test_soc binofeat-compare)
+
+# The Wireshark dissector (tools/wireshark/binofeat.lua) on a simulator run; skipped without a
+# tshark that has Lua.
+add_test(NAME test_wireshark COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_wireshark.sh
+  $<TARGET_FILE:binofeat-sim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_wireshark PROPERTIES TIMEOUT 120 LABELS system
+  SKIP_REGULAR_EXPRESSION "SKIPPED:")
 
 # The pictures and HTML pages (tools/report.py) on a real simulator run and a fake evaluation.
 add_test(NAME test_report COMMAND bash -c

@@ -46,8 +46,8 @@ void register_params(ParamTable& t, SocConfig& c) {
     t.add("ddr.model", &c.ddr.model, {"ddr3", "ideal"},
           "ddr3: Zynq HP ports, DDR controller and a DDR3 device with banks, JEDEC timing and "
           "refresh; ideal: one bandwidth counter (ddr.bytes_per_cycle)");
-    t.add("ddr.timing", &c.ddr.timing, {},
-          "ddr3: DDR3 timing file (configs/ddr3/*.cfg); empty: the ZC706's DDR3-1066 x32");
+    t.add_path("ddr.timing", &c.ddr.timing,
+               "ddr3: DDR3 timing file (configs/ddr3/*.cfg); empty: the ZC706's DDR3-1066 x32");
     t.add("ddr.beat_bytes", &c.ddr.beat_bytes, 1, 128, "bytes",
           "AXI data width (ddr3: of each HP port, a power of two)");
     t.add("ddr.burst_beats", &c.ddr.burst_beats, 1, 256, "beats",
@@ -61,8 +61,8 @@ void register_params(ParamTable& t, SocConfig& c) {
           "bursts one AXI master may have waiting for their response");
     t.add("rect.line_buffer_lines", &c.rect.line_buffer_lines, 1, 1024, "lines",
           "source rows the rectifier's line buffer holds");
-    t.add("rect.calib", &c.rect.calib, {},
-          "stereo calibration file (OpenCV YAML/XML); empty: identity");
+    t.add_path("rect.calib", &c.rect.calib,
+               "stereo calibration file (OpenCV YAML/XML); empty: identity");
     t.add("rect.frac_bits", &c.rect.frac_bits, 0, 8, "bits",
           "fraction bits of the rectification LUT");
     t.add("rect.map", &c.rect.map, {"lut_ddr", "lut_bram"},

@@ -7,12 +7,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <systemc>
 
+#include "baseline.hpp"
 #include "cli.hpp"
 #include "io.hpp"
 #include "params.hpp"
@@ -30,16 +32,20 @@ const char* kUsage =
     "                    [--left L... --right R... | --image I... | --video A [B]]\n"
     "                    [--vcd] [--vcd-start CYCLE] [--vcd-end CYCLE] [--vcd-frames A[:B]]\n"
     "                    [--vcd-blocks a,b,...]\n"
-    "                    [--quiet]\n"
-    "       binofeat-sim --list-params\n"
+    "                    [--baseline FILE] [--write-baseline FILE] [--quiet]\n"
+    "       binofeat-sim [--config FILE] [--set key=value]... --list-params\n"
     "Without an input option the built-in generated stereo sequence is used. Image files and\n"
     "videos are processed once each, in order; --frames defaults to 10 for the generated\n"
     "sequence and to the whole input otherwise. --frames auto runs until the figures converge\n"
     "(at most --max-frames, default 1000).\n"
+    "--out DIR/config.cfg repeats a run's parameters (--config DIR/config.cfg). --baseline FILE\n"
+    "compares the run's figures with a stored baseline and prints what moved; --write-baseline\n"
+    "FILE stores them (docs/baselines.md).\n"
     "Exit status: 0 done, 2 bad input or configuration, 3 stopped by the watchdog (stats.json\n"
-    "says why).\n";
+    "says why), 4 a figure moved outside its baseline's tolerance.\n";
 
 constexpr int kExitWatchdog = 3;
+constexpr int kExitBaseline = 4;
 
 struct Options {
     SocConfig cfg;
@@ -48,6 +54,8 @@ struct Options {
     bool frames_auto = false;
     int max_frames = 1000;
     std::string out = "out";
+    std::string baseline, write_baseline;
+    bool list_params = false;
     std::vector<std::string> left, right, images, videos;
     bool vcd = false, quiet = false;
     std::uint64_t vcd_start = 0, vcd_end = ~std::uint64_t{0};
@@ -152,13 +160,30 @@ int sc_main(int argc, char** argv) {
             } else if (opt == "--quiet") {
                 o.quiet = true;
             } else if (opt == "--list-params") {
-                std::cout << table.describe();
-                return 0;
+                o.list_params = true;
+            } else if (opt == "--baseline") {
+                o.baseline = args.value(opt);
+            } else if (opt == "--write-baseline") {
+                o.write_baseline = args.value(opt);
             } else if (opt == "--help" || opt == "-h") {
                 std::cout << kUsage;
                 return 0;
             } else {
                 throw ParamError("unknown option '" + opt + "' (see --help)");
+            }
+        }
+        if (o.list_params) {  // the values after every --config and --set
+            std::cout << table.describe();
+            return 0;
+        }
+        baseline::Json stored;
+        if (!o.baseline.empty()) {
+            std::ifstream in(o.baseline);
+            if (!in) throw ParamError("cannot read baseline '" + o.baseline + "'");
+            try {
+                stored = baseline::Json::parse(in);
+            } catch (const std::exception&) {
+                throw ParamError("baseline '" + o.baseline + "' is not JSON");
             }
         }
         o.scene.seed = static_cast<std::uint32_t>(seed);
@@ -260,6 +285,12 @@ int sc_main(int argc, char** argv) {
             {"frames_per_wall_second", wall > 0 ? soc.stats.frames_done() / wall : 0.0}};
         js["config"] = J::parse(table.to_json(0));
         out.write("stats.json", js.dump(2) + "\n");
+        std::string command = "binofeat-sim";
+        for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+        out.write("config.cfg", "# The effective parameters of: " + command +
+                                    "\n# Repeat the run with --config this file (and the same "
+                                    "inputs and --frames).\n" +
+                                    table.to_config());
         out.write("features.csv", features_csv(feats));
         out.write("matches.csv", matches_csv(matches));
         out.write("ethernet.pcap", pcap_file(soc.packets()));
@@ -334,6 +365,24 @@ int sc_main(int argc, char** argv) {
         std::printf("%-28s %.2f s wall, %.2f frames/s, %.3g cycles/s\n", "simulator", wall,
                     soc.stats.frames_done() / wall, cycles / wall);
         std::printf("%-28s %s\n", "output", o.out.c_str());
+        if (!o.write_baseline.empty()) {
+            std::ofstream bf(o.write_baseline);
+            bf << baseline::make(baseline::Json::parse(js.dump()), command).dump(2) << "\n";
+            if (!bf) throw InputError("cannot write baseline '" + o.write_baseline + "'");
+            std::printf("%-28s %s\n", "baseline written", o.write_baseline.c_str());
+        }
+        if (!o.baseline.empty()) {
+            const auto rows = baseline::compare(stored, baseline::Json::parse(js.dump()));
+            if (!baseline::passed(rows)) {
+                std::printf("baseline %s: figures moved\n%s", o.baseline.c_str(),
+                            baseline::table(rows).c_str());
+                std::fprintf(stderr, "%s: figures moved outside the tolerance of baseline %s\n",
+                             prog, o.baseline.c_str());
+                return kExitBaseline;
+            }
+            std::printf("%-28s %s: every figure within its tolerance\n", "baseline",
+                        o.baseline.c_str());
+        }
         if (!ok) {
             std::fprintf(stderr, "%s: %s: %s (figures so far in %s/stats.json)\n", prog,
                          soc.status.c_str(), soc.reason.c_str(), o.out.c_str());

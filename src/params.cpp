@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 namespace binofeat {
@@ -17,10 +18,16 @@ std::string trim(const std::string& s) {
     return s.substr(b, e - b + 1);
 }
 
+// The shortest of 10 to 17 significant digits that reads back as the same number.
 std::string format_number(double v) {
-    std::ostringstream os;
-    os << std::setprecision(10) << v;
-    return os.str();
+    std::string text;
+    for (int digits = 10; digits <= 17; ++digits) {
+        std::ostringstream os;
+        os << std::setprecision(digits) << v;
+        text = os.str();
+        if (std::strtod(text.c_str(), nullptr) == v) break;
+    }
+    return text;
 }
 
 double parse_number(const std::string& key, const std::string& text) {
@@ -66,6 +73,12 @@ void ParamTable::add(const std::string& name, std::string* field, std::vector<st
                      std::string help) {
     const std::string unit = choices.empty() ? "text" : "choice";
     push({name, field, 0, 0, std::move(choices), unit, std::move(help), {}});
+}
+
+void ParamTable::add_path(const std::string& name, std::string* field, std::string help) {
+    Entry e{name, field, 0, 0, {}, "file", std::move(help), {}};
+    e.path = true;
+    push(std::move(e));
 }
 
 const ParamTable::Entry* ParamTable::find(const std::string& key) const {
@@ -133,11 +146,19 @@ void ParamTable::set_assignment(const std::string& assignment) {
     set(trim(assignment.substr(0, eq)), assignment.substr(eq + 1));
 }
 
+namespace {
+std::string folder_of(const std::string& file) {
+    const auto slash = file.rfind('/');
+    return slash == std::string::npos ? "" : file.substr(0, slash + 1);
+}
+}  // namespace
+
 void ParamTable::load_file(const std::string& path) {
     std::ifstream in(path);
     if (!in) throw ParamError("cannot read config file '" + path + "'");
     std::string line;
     int number = 0;
+    std::map<std::string, int> seen;  // key -> line
     while (std::getline(in, line)) {
         ++number;
         const auto hash = line.find('#');
@@ -145,7 +166,19 @@ void ParamTable::load_file(const std::string& path) {
         line = trim(line);
         if (line.empty()) continue;
         try {
-            set_assignment(line);
+            const auto eq = line.find('=');
+            const Entry* e = eq == std::string::npos ? nullptr : find(trim(line.substr(0, eq)));
+            if (e != nullptr && !seen.emplace(e->name, number).second)
+                throw ParamError("'" + e->name + "' is set twice (first on line " +
+                                 std::to_string(seen[e->name]) + ")");
+            std::string value = eq == std::string::npos ? "" : trim(line.substr(eq + 1));
+            if (e != nullptr && e->path && !value.empty() && value[0] != '/')
+                value = folder_of(path) + value;
+            if (e != nullptr) {
+                set(e->name, value);
+            } else {
+                set_assignment(line);
+            }
         } catch (const ParamError& err) {
             throw ParamError(path + ":" + std::to_string(number) + ": " + err.what());
         }
@@ -178,8 +211,9 @@ std::string ParamTable::describe() const {
     std::size_t width = 0;
     for (const auto& e : entries_) width = std::max(width, e.name.size());
     for (const auto& e : entries_) {
+        const std::string value = value_text(e);
         os << std::left << std::setw(static_cast<int>(width) + 2) << e.name << std::setw(12)
-           << e.default_text << std::setw(10) << e.unit << e.help;
+           << (value.empty() ? "\"\"" : value) << std::setw(10) << e.unit << e.help;
         if (!e.choices.empty()) {
             std::string list;
             for (const auto& c : e.choices) list += (list.empty() ? "" : "|") + c;
@@ -187,7 +221,27 @@ std::string ParamTable::describe() const {
         } else if (is_numeric(e) && e.unit != "bool") {
             os << " [" << format_number(e.min) << ", " << format_number(e.max) << "]";
         }
+        if (value != e.default_text)
+            os << " {default " << (e.default_text.empty() ? "\"\"" : e.default_text) << "}";
         os << '\n';
+    }
+    return os.str();
+}
+
+std::string ParamTable::to_config() const {
+    std::ostringstream os;
+    std::size_t width = 0;
+    for (const auto& e : entries_) width = std::max(width, e.name.size());
+    for (const auto& e : entries_) {
+        std::string value = value_text(e);
+        if (e.path && !value.empty() && value[0] != '/') {
+            char* abs = realpath(value.c_str(), nullptr);
+            if (abs != nullptr) {
+                value = abs;
+                std::free(abs);
+            }
+        }
+        os << std::left << std::setw(static_cast<int>(width)) << e.name << " = " << value << '\n';
     }
     return os.str();
 }

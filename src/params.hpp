@@ -30,6 +30,7 @@ class ParamTable {
         std::string unit;
         std::string help;
         std::string default_text;  // value when the table was built
+        bool path = false;         // a file name: relative to the config file that sets it
     };
 
     void add(const std::string& name, int* field, double min, double max, std::string unit,
@@ -41,12 +42,16 @@ class ParamTable {
     void add(const std::string& name, bool* field, std::string help);
     void add(const std::string& name, std::string* field, std::vector<std::string> choices,
              std::string help);
+    // A file name. Set from a config file, a relative name is taken relative to that file's
+    // folder; to_config() writes it absolute.
+    void add_path(const std::string& name, std::string* field, std::string help);
 
     // Sets one parameter from text; throws ParamError naming the key on any problem.
     void set(const std::string& key, const std::string& value);
     // "key=value"
     void set_assignment(const std::string& assignment);
-    // A file of "key = value" lines; '#' starts a comment. Throws ParamError with file:line.
+    // A file of "key = value" lines; '#' starts a comment; a key may appear once. Throws
+    // ParamError with file:line.
     void load_file(const std::string& path);
 
     bool has(const std::string& key) const { return find(key) != nullptr; }
@@ -55,8 +60,11 @@ class ParamTable {
     static bool is_numeric(const Entry& e);
     const std::vector<Entry>& entries() const { return entries_; }
 
-    // One line per parameter: name, default, unit, meaning.
+    // One line per parameter: name, current value, unit, meaning (and the default where the
+    // value differs from it).
     std::string describe() const;
+    // Every parameter as a "key = value" line: a config file that sets exactly these values.
+    std::string to_config() const;
     // {"name": value, ...} with the current values.
     std::string to_json(int indent) const;
 

@@ -505,3 +505,30 @@ TEST(Soc, TwoExtractorsDoubleTheRateWhenTheCamerasCanFeedThem) {
     EXPECT_EQ(slurp("soc_fe1_files/features.csv"), slurp("soc_fe2_files/features.csv"));
     EXPECT_EQ(slurp("soc_fe1_files/matches.csv"), slurp("soc_fe2_files/matches.csv"));
 }
+
+// A stored baseline guards the figures: a run of the same configuration passes it, a run at
+// 99 MHz fails it with exit 4 and a table naming what moved; binofeat-compare shows the same;
+// the run's config.cfg repeats it exactly.
+TEST(Soc, BaselinesCatchMovedFiguresAndConfigCfgRepeatsARun) {
+    const std::string base = BINOFEAT_SOURCE_DIR "/tests/baselines/paper.json";
+    EXPECT_EQ(0, sim("soc_base_ok", kPaper + "--baseline " + base)) << slurp("soc_base_ok.err");
+    std::system(("rm -rf soc_base_99; " + kSim + " --quiet --out soc_base_99 " + kPaper +
+                 "--set soc.pl_clock_mhz=99 --baseline " + base + " >soc_base_99.txt 2>&1")
+                    .c_str());
+    const std::string table = slurp("soc_base_99.txt");
+    EXPECT_NE(std::string::npos, table.find("figures moved")) << table;
+    for (const char* moved : {"fps ", "simulated_cycles", "busy_cycles", "MOVED"})
+        EXPECT_NE(std::string::npos, table.find(moved)) << moved << "\n" << table;
+    EXPECT_EQ(4, sim("soc_base_99b", kPaper + "--set soc.pl_clock_mhz=99 --baseline " + base));
+    // The same table for two runs.
+    const std::string compare = BINOFEAT_BINARY_DIR "/binofeat-compare";
+    EXPECT_EQ(1, WEXITSTATUS(std::system(
+                     (compare + " soc_base_ok soc_base_99b > compare.txt 2>&1").c_str())));
+    EXPECT_NE(std::string::npos, slurp("compare.txt").find("fps "));
+    // config.cfg repeats the run.
+    run("soc_cfg_a", kPaper + "--set me.cores=3 --set ddr.beat_bytes=4 --frames 6");
+    EXPECT_NE(std::string::npos, slurp("soc_cfg_a/config.cfg").find("me.cores"));
+    run("soc_cfg_b", "--config soc_cfg_a/config.cfg --frames 6");
+    EXPECT_EQ(0, WEXITSTATUS(std::system((compare + " soc_cfg_a soc_cfg_b >/dev/null").c_str())));
+    EXPECT_EQ(slurp("soc_cfg_a/features.csv"), slurp("soc_cfg_b/features.csv"));
+}

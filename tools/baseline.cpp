@@ -1,0 +1,176 @@
+#include "baseline.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <sstream>
+
+namespace binofeat::baseline {
+
+namespace {
+
+void put(Json& out, const std::string& name, const Json& v) {
+    if (v.is_number() || v.is_string() || v.is_boolean()) out[name] = v;
+}
+
+// Every number under `j` (objects only; arrays are left out), named by its path.
+void numbers(Json& out, const std::string& prefix, const Json& j) {
+    if (j.is_object()) {
+        for (const auto& [k, v] : j.items()) numbers(out, prefix + "." + k, v);
+    } else if (j.is_number()) {
+        out[prefix] = j;
+    }
+}
+
+std::string text(const Json& v) {
+    if (v.is_null()) return "(none)";
+    if (v.is_string()) return v.get<std::string>();
+    if (v.is_number_float()) {
+        std::ostringstream os;
+        os << std::setprecision(10) << v.get<double>();
+        return os.str();
+    }
+    return v.dump();
+}
+
+bool within(const Json& expected, const Json& actual, double tolerance) {
+    if (expected.is_number() && actual.is_number()) {
+        const double e = expected.get<double>(), a = actual.get<double>();
+        if (tolerance <= 0) return e == a;
+        return std::fabs(a - e) <= tolerance * std::max(std::fabs(e), 1e-300);
+    }
+    return expected == actual;
+}
+
+}  // namespace
+
+Json figures(const Json& s) {
+    Json f;
+    put(f, "status", s.value("status", Json()));
+    for (const char* k : {"fps", "frame_period_cycles", "exit_fps", "bottleneck", "steady_state",
+                          "frames_processed", "frames_in_flight", "matches", "simulated_cycles"})
+        if (s.contains(k)) put(f, k, s[k]);
+    if (s.contains("latency_cycles"))
+        for (const char* k : {"p50", "p95", "p99", "max"})
+            if (s["latency_cycles"].contains(k))
+                put(f, std::string("latency_cycles.") + k, s["latency_cycles"][k]);
+    if (s.contains("stages")) {
+        for (const auto& [block, st] : s["stages"].items()) {
+            for (const char* k : {"busy_cycles", "window_utilisation"})
+                if (st.contains(k)) put(f, "stages." + block + "." + k, st[k]);
+        }
+    }
+    if (s.contains("buffers"))
+        for (const auto& [name, b] : s["buffers"].items())
+            put(f, "buffers." + name + ".max", b["max"]);
+    if (s.contains("drops")) numbers(f, "drops", s["drops"]);
+    if (s.contains("ddr")) {
+        const Json& d = s["ddr"];
+        for (const char* k : {"bytes_read", "bytes_written", "busy_cycles", "utilisation"})
+            if (d.contains(k)) put(f, std::string("ddr.") + k, d[k]);
+        if (d.contains("device")) numbers(f, "ddr.device", d["device"]);
+        if (d.contains("ports")) {
+            for (const auto& [port, p] : d["ports"].items()) {
+                for (const char* k : {"bytes_read", "bytes_written", "MBps"})
+                    put(f, "ddr.ports." + port + "." + k, p[k]);
+                for (const char* k : {"p50", "p99"})
+                    if (p["latency_cycles"].contains(k))
+                        put(f, "ddr.ports." + port + ".latency_cycles." + k,
+                            p["latency_cycles"][k]);
+            }
+        }
+    }
+    if (s.contains("resources")) numbers(f, "resources", s["resources"]);
+    // Feature counts over the run.
+    if (s.contains("frames")) {
+        std::uint64_t left = 0, right = 0, dropped = 0;
+        for (const Json& fr : s["frames"]) {
+            left += fr.value("features_L", std::uint64_t{0});
+            right += fr.value("features_R", std::uint64_t{0});
+            dropped +=
+                fr.value("dropped_L", std::uint64_t{0}) + fr.value("dropped_R", std::uint64_t{0});
+        }
+        f["features.L"] = left;
+        f["features.R"] = right;
+        f["features.dropped"] = dropped;
+    }
+    return f;
+}
+
+Json make(const Json& stats, const std::string& command) {
+    Json b;
+    b["comment"] =
+        "binofeat-sim regression baseline: every figure with a relative tolerance (0: exact). "
+        "Re-make it on purpose with --write-baseline when a change is meant to move a figure.";
+    b["command"] = command;
+    Json figs;
+    const Json all = figures(stats);  // items() must not outlive it
+    for (const auto& [name, v] : all.items()) figs[name] = {{"value", v}, {"tolerance", 0}};
+    b["figures"] = figs;
+    return b;
+}
+
+std::vector<Row> compare(const Json& baseline, const Json& stats) {
+    std::vector<Row> rows;
+    const Json actual = figures(stats);
+    if (!baseline.contains("figures") || !baseline["figures"].is_object()) {
+        rows.push_back({"figures", "(a baseline)", "(not a baseline file)", 0, false});
+        return rows;
+    }
+    for (const auto& [name, entry] : baseline["figures"].items()) {
+        const Json expected = entry.value("value", Json());
+        const double tol = entry.value("tolerance", 0.0);
+        const Json a = actual.contains(name) ? actual[name] : Json();
+        rows.push_back(
+            {name, text(expected), text(a), tol, !a.is_null() && within(expected, a, tol)});
+    }
+    for (const auto& [name, v] : actual.items())
+        if (!baseline["figures"].contains(name))
+            rows.push_back({name, "(none)", text(v), 0, false});
+    return rows;
+}
+
+std::vector<Row> compare_runs(const Json& a, const Json& b) {
+    return compare(make(a, ""), b);
+}
+
+std::string table(const std::vector<Row>& rows, bool all) {
+    std::size_t w = 6, we = 8, wa = 6;
+    for (const Row& r : rows) {
+        if (!all && r.ok) continue;
+        w = std::max(w, r.name.size());
+        we = std::max(we, r.expected.size());
+        wa = std::max(wa, r.actual.size());
+    }
+    std::ostringstream os;
+    bool any = false;
+    for (const Row& r : rows) {
+        if (!all && r.ok) continue;
+        if (!any) {
+            os << std::left << std::setw(static_cast<int>(w) + 2) << "figure"
+               << std::setw(static_cast<int>(we) + 2) << "baseline"
+               << std::setw(static_cast<int>(wa) + 2) << "actual"
+               << "tolerance  verdict\n";
+            any = true;
+        }
+        std::ostringstream tol;
+        if (r.tolerance > 0) {
+            tol << std::setprecision(3) << 100 * r.tolerance << " %";
+        } else {
+            tol << "exact";
+        }
+        os << std::left << std::setw(static_cast<int>(w) + 2) << r.name
+           << std::setw(static_cast<int>(we) + 2) << r.expected
+           << std::setw(static_cast<int>(wa) + 2) << r.actual << std::setw(11) << tol.str()
+           << (r.ok ? "ok" : "MOVED") << '\n';
+    }
+    return os.str();
+}
+
+bool passed(const std::vector<Row>& rows) {
+    for (const Row& r : rows)
+        if (!r.ok) return false;
+    return true;
+}
+
+}  // namespace binofeat::baseline

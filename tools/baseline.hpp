@@ -1,0 +1,40 @@
+// Regression baselines: the figures of a run (from its stats.json) as a flat table of named
+// numbers, stored with a tolerance each, and the comparison of a run with a baseline (or of
+// two runs) as a table of what moved. binofeat-sim --baseline / --write-baseline and
+// binofeat-compare use it; docs/baselines.md describes the file.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace binofeat::baseline {
+
+using Json = nlohmann::ordered_json;
+
+// The figures a baseline guards, by name ("fps", "stages.rectifier.busy_cycles", ...): numbers,
+// and the status as a string.
+Json figures(const Json& stats);
+
+// A baseline of `stats`: every figure with its relative tolerance, 0 (exact: the model is
+// deterministic; loosen a figure by editing its tolerance in the file), and the command that
+// made it.
+Json make(const Json& stats, const std::string& command);
+
+struct Row {
+    std::string name;
+    std::string expected, actual;  // as printed
+    double tolerance = 0;          // relative; 0: exact
+    bool ok = true;
+};
+
+// Every figure of `baseline` against `stats`' (a figure missing on either side is a failure).
+std::vector<Row> compare(const Json& baseline, const Json& stats);
+// Two runs' stats.json, figure by figure, exact.
+std::vector<Row> compare_runs(const Json& a, const Json& b);
+
+// The rows that moved (all rows with `all`) as an aligned table; "" if none.
+std::string table(const std::vector<Row>& rows, bool all = false);
+bool passed(const std::vector<Row>& rows);
+
+}  // namespace binofeat::baseline
