@@ -62,6 +62,11 @@ add_executable(binofeat-compare tools/binofeat_compare.cpp)
 target_link_libraries(binofeat-compare PRIVATE binofeat_cli)
 set_target_properties(binofeat-compare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+add_executable(binofeat-explore tools/binofeat_explore.cpp)
+target_link_libraries(binofeat-explore PRIVATE binofeat_cli Threads::Threads)
+target_compile_definitions(binofeat-explore PRIVATE BINOFEAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(binofeat-explore PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 add_executable(calibrate-stereo tools/calibrate_stereo.cpp)
 target_link_libraries(calibrate-stereo PRIVATE binofeat_io)
 

@@ -43,7 +43,7 @@ void Arm::run() {
     if (cfg_.binocular()) reg(arm2cap_r, 0x0, true, 1);
     const std::size_t per_packet =
         static_cast<std::size_t>(cfg_.eth.max_payload - static_cast<int>(kPayloadHeader)) / 8;
-    const AxiMaster master = axi_master(cfg_.ddr, axi_id::arm);
+    const AxiMaster master = axi_master(cfg_.ddr, axi_id::arm, &in_flight_);
     std::vector<std::uint8_t> bytes;
     std::vector<std::uint64_t> words;
     while (true) {
@@ -80,9 +80,13 @@ void Arm::run() {
         int seq = 0;
         do {
             const std::size_t n = std::min(per_packet, words.size() - sent);
-            cpu_.wait_until(cpu_.now_edge() +
-                            static_cast<std::uint64_t>(cfg_.arm.per_packet_cycles) +
-                            static_cast<std::uint64_t>(cfg_.arm.per_result_cycles) * n);
+            const std::uint64_t software =
+                cpu_.now_edge() + static_cast<std::uint64_t>(cfg_.arm.per_packet_cycles) +
+                static_cast<std::uint64_t>(cfg_.arm.per_result_cycles) * n;
+            // Busy while the software builds the packet (recorded now: a long packet is work
+            // in progress, not an idle SoC, for the watchdog).
+            activity_.add(working_since, cpu_.at(software));
+            cpu_.wait_until(software);
             std::vector<std::uint8_t> payload = make_payload(
                 static_cast<int>(frame), seq++, sent + n == words.size(), words.data() + sent, n);
             // The MAC's queue may be full: the call returns when the packet is taken.

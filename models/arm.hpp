@@ -9,6 +9,7 @@
 #include <systemc>
 #include <tlm>
 
+#include "common/axi.hpp"
 #include "common/clock.hpp"
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
@@ -36,6 +37,7 @@ class Arm : public sc_core::sc_module {
     const Clock& pl_;
     Clock cpu_;
     Stats& stats_;
+    AxiInFlight in_flight_;  // the master's bursts waiting for their response
     Activity& activity_;
     Probe frame_;
 };

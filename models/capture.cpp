@@ -116,7 +116,7 @@ void Capture::lost_line() {
 }
 
 void Capture::writer() {
-    const AxiMaster master = axi_master(cfg_.ddr, static_cast<unsigned>(camera_));
+    const AxiMaster master = axi_master(cfg_.ddr, static_cast<unsigned>(camera_), &in_flight_);
     sc_core::sc_time first_write;
     while (true) {
         while (fifo_.empty()) sc_core::wait(pushed_);

@@ -13,6 +13,7 @@
 #include <tlm>
 #include <vector>
 
+#include "common/axi.hpp"
 #include "common/clock.hpp"
 #include "common/registers.hpp"
 #include "common/stats.hpp"
@@ -70,6 +71,7 @@ class Capture : public sc_core::sc_module {
     sc_core::sc_time last_response_;  // of the writes issued so far
     int aborted_frame_ = -1;          // camera frame that lost a line
     int lines_ = 0;                   // line jobs in the FIFO (markers take no space)
+    AxiInFlight in_flight_;           // the master's bursts waiting for their response
     Activity& activity_;
     Probe fifo_level_, bank_probe_;
 };

@@ -79,7 +79,8 @@ void Ddr::preload(std::uint64_t address, const std::vector<std::uint8_t>& bytes)
 
 std::uint8_t* Ddr::locate(std::uint64_t a, unsigned len) {
     auto in = [&](std::uint64_t base, std::vector<std::uint8_t>& region) -> std::uint8_t* {
-        if (a >= base && a + len <= base + region.size()) return region.data() + (a - base);
+        if (a >= base && len <= region.size() && a - base <= region.size() - len)
+            return region.data() + (a - base);
         return nullptr;
     };
     if (std::uint8_t* m = in(0, frames_)) return m;
@@ -101,6 +102,10 @@ bool Ddr::check(int port, tlm::tlm_generic_payload& p) {
         p.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
         return false;
     }
+    if (p.get_byte_enable_ptr() != nullptr && p.get_byte_enable_length() == 0) {
+        p.set_response_status(tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE);
+        return false;
+    }
     if (cfg_.ddr3()) {
         const auto* a = p.get_extension<AxiAttributes>();
         const std::uint64_t at = p.get_address();
@@ -108,7 +113,8 @@ bool Ddr::check(int port, tlm::tlm_generic_payload& p) {
         if (a != nullptr &&
             (a->beats > 16 || a->beat_bytes > static_cast<unsigned>(cfg_.beat_bytes) ||
              a->burst != AxiAttributes::Burst::Incr ||
-             static_cast<std::uint64_t>(a->beats) * a->beat_bytes < len || crosses)) {
+             static_cast<std::uint64_t>(a->beats) * a->beat_bytes < at % a->beat_bytes + len ||
+             crosses)) {
             p.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
             return false;
         }
@@ -191,8 +197,8 @@ sc_core::sc_time Ddr::ideal(Request& r, tlm::tlm_generic_payload& p, sc_core::sc
 
 sc_core::sc_time Ddr::ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     Port& port = *ports_.at(static_cast<std::size_t>(r.port));
-    const auto beats =
-        static_cast<std::uint64_t>((r.length + cfg_.beat_bytes - 1) / cfg_.beat_bytes);
+    const auto w = static_cast<std::uint64_t>(cfg_.beat_bytes);
+    const std::uint64_t beats = (r.address % w + r.length + w - 1) / w;  // a partial first beat too
     // A write's data crosses the port's write channel first, one beat per cycle; the call
     // returns when the port has taken the last beat, and the controller takes the burst then.
     r.start = r.arrival;

@@ -64,9 +64,8 @@ void Dma::burst(std::vector<std::uint8_t>& bytes) {
         stats_.stall(basename(), "result_ring", sc_core::sc_time_stamp() - wait_from);
     const std::uint64_t at = offset_ % ring_;
     const std::size_t head = std::min<std::size_t>(bytes.size(), ring_ - at);
-    // At most a burst, so at most two transactions (at a 4 KB boundary), never waited for.
-    AxiMaster master = axi_master(cfg_.ddr, axi_id::dma);
-    master.outstanding = 2;
+    // At most a burst: one transaction, or two at a 4 KB boundary or the ring's end.
+    const AxiMaster master = axi_master(cfg_.ddr, axi_id::dma, &in_flight_);
     sc_core::sc_time d = burst_run(dma2ddr, master, tlm::TLM_WRITE_COMMAND,
                                    AddressMap::kResultBase + at, bytes.data(), head)
                              .response;

@@ -14,6 +14,7 @@
 #include <systemc>
 #include <tlm>
 
+#include "common/axi.hpp"
 #include "common/clock.hpp"
 #include "common/registers.hpp"
 #include "common/stats.hpp"
@@ -61,6 +62,7 @@ class Dma : public sc_core::sc_module {
     std::uint64_t offset_ = 0;        // bytes written to the ring so far (mod ring_: where)
     std::uint64_t frame_start_ = 0;   // offset_ at the current frame's first word
     sc_core::sc_time last_response_;  // of the bursts posted so far
+    AxiInFlight in_flight_;           // the master's bursts waiting for their response
     Activity& activity_;
     Probe irq_probe_, pending_;
 };

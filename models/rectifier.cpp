@@ -36,7 +36,7 @@ std::vector<std::uint8_t> pack_lut(const RectifyMap& map) {
 
 Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
                      const AddressMap& map, FrameBuffers& buffers, const RectifyMap* maps[2],
-                     Stats& stats, Tracer& tracer, const sc_core::sc_clock* clock)
+                     Stats& stats, Tracer& tracer, const ClockTick* clock)
     : sc_module(name),
       rect2ddr("rect2ddr"),
       cfg_(cfg),

@@ -29,6 +29,7 @@
 #include "common/stream.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
+#include "cycle/clock_tick.hpp"
 #include "cycle/stream_wires.hpp"
 #include "ddr.hpp"
 #include "frame_buffers.hpp"
@@ -55,7 +56,7 @@ class Rectifier : public sc_core::sc_module {
     // (stream_wires(lane)) instead of transactions.
     Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
               const AddressMap& map, FrameBuffers& buffers, const RectifyMap* maps[2], Stats& stats,
-              Tracer& tracer, const sc_core::sc_clock* clock = nullptr);
+              Tracer& tracer, const ClockTick* clock = nullptr);
     StreamWires& stream_wires(int lane) { return *lanes_[static_cast<std::size_t>(lane)]->wires; }
     int lanes() const { return static_cast<int>(lanes_.size()); }
     // Whether the maps are read from DDR (a real calibration with rect.map = lut_ddr).
@@ -126,7 +127,7 @@ class Rectifier : public sc_core::sc_module {
     std::map<int, FrameBuffers::Pair> pairs_;  // lane 0 took them; lane 1 has not yet
     sc_core::sc_event pair_taken_;
     std::vector<std::uint8_t> lut_scratch_;
-    const sc_core::sc_clock* clock_ = nullptr;
+    const ClockTick* clock_ = nullptr;
     AxiInFlight in_flight_;    // the bursts of all the read engines (one AXI master)
     Activity& activity_;       // emitting pixels
     Activity& read_activity_;  // fetching rows and LUT entries

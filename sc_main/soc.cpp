@@ -77,7 +77,7 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
         input_end_.notify(sc_core::SC_ZERO_TIME);
     };
     const RectifyMap* maps[2] = {&maps_[0], &maps_[1]};
-    if (cfg.check_mode) pl_clock = std::make_unique<sc_core::sc_clock>("pl_clock", pl_.period());
+    if (cfg.check_mode) pl_clock = std::make_unique<ClockTick>("pl_clock", pl_.period());
     rectifier = std::make_unique<Rectifier>("rectifier", cfg_, pl_, address_map_, *frame_buffers,
                                             maps, stats, tracer, pl_clock.get());
     multi_buffer = std::make_unique<MultiBuffer>("multi_buffer", cfg_, stats, tracer, features);

@@ -86,7 +86,7 @@ class Soc : public sc_core::sc_module {
     }
 
   public:
-    std::unique_ptr<sc_core::sc_clock> pl_clock;  // check mode: the PL clock as a signal
+    std::unique_ptr<ClockTick> pl_clock;  // check mode: the PL clock of the twin
     std::unique_ptr<Ddr> ddr;
     std::unique_ptr<FrameBuffers> frame_buffers;
     std::unique_ptr<Camera> camera[2];

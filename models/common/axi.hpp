@@ -78,7 +78,9 @@ Phases transact_phases(Socket& socket, tlm::tlm_command cmd, std::uint64_t addre
     if (master != nullptr) {
         attributes.id = master->id;
         attributes.beat_bytes = master->beat_bytes;
-        attributes.beats = (length + master->beat_bytes - 1) / master->beat_bytes;
+        // An unaligned start takes a partial first beat.
+        attributes.beats = static_cast<unsigned>(
+            (address % master->beat_bytes + length + master->beat_bytes - 1) / master->beat_bytes);
         p.set_extension(&attributes);
     }
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
@@ -97,7 +99,8 @@ sc_core::sc_time transact(Socket& socket, tlm::tlm_command cmd, std::uint64_t ad
     return transact_phases(socket, cmd, address, data, length).response;
 }
 
-// A buffer as AXI bursts of at most the master's burst size, split at 4 KB boundaries, issued
+// A buffer as AXI bursts of at most the master's burst length (an unaligned start counts its
+// partial first beat), split at 4 KB boundaries, issued
 // back to back while fewer than `outstanding` of the master's bursts wait for their response;
 // otherwise the next one is issued when the earliest returns (the caller's thread waits for
 // that). Returns the delays, from the moment of return, to the end of the last data phase and

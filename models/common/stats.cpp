@@ -5,9 +5,24 @@
 namespace binofeat::model {
 
 void Activity::add(std::uint64_t s, std::uint64_t e) {
-    if (open_) s = std::max(s, start_);
     if (e <= s) return;
     if (last_activity_ps_ != nullptr) *last_activity_ps_ = std::max(*last_activity_ps_, e);
+    if (open_ && s < start_) {
+        // An interval that began before the open one (engines or lanes that record when their
+        // work has ended): only what the closed intervals do not cover yet counts.
+        s = std::max(s, closed_end_);
+        if (e <= s) return;
+        if (e >= start_) {
+            start_ = s;
+            end_ = std::max(end_, e);
+            return;
+        }
+        closed_ps_ += e - s;  // on its own, between the closed ones and the open one
+        probe_.set(1, sc_core::sc_time(static_cast<double>(s), sc_core::SC_PS));
+        probe_.set(0, sc_core::sc_time(static_cast<double>(e), sc_core::SC_PS));
+        closed_end_ = e;
+        return;
+    }
     if (open_ && s <= end_) {
         end_ = std::max(end_, e);
         return;
@@ -21,6 +36,7 @@ void Activity::add(std::uint64_t s, std::uint64_t e) {
 void Activity::flush() {
     if (!open_) return;
     closed_ps_ += end_ - start_;
+    closed_end_ = end_;
     probe_.set(1, sc_core::sc_time(static_cast<double>(start_), sc_core::SC_PS));
     probe_.set(0, sc_core::sc_time(static_cast<double>(end_), sc_core::SC_PS));
     open_ = false;

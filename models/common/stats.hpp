@@ -16,8 +16,10 @@ namespace binofeat::model {
 // The cycles a block was doing work, as a union of [start, end) intervals: overlapping or
 // touching intervals (two images in the extractor's pipeline, back-to-back bursts) count once.
 // The block's VCD `busy` signal is driven from the same union, so the trace and the counter
-// agree by construction. Intervals must arrive with non-decreasing starts (an earlier start is
-// clamped to the open interval's start).
+// agree by construction. Intervals may arrive out of order: one that starts before the open
+// interval extends it, or stands on its own, as far as it is not before the end of the last
+// closed interval (what precedes that is clamped: intervals arrive at most one open interval
+// late).
 class Activity {
   public:
     Activity() = default;
@@ -36,7 +38,7 @@ class Activity {
   private:
     Probe probe_;
     std::uint64_t* last_activity_ps_ = nullptr;
-    std::uint64_t closed_ps_ = 0, start_ = 0, end_ = 0;
+    std::uint64_t closed_ps_ = 0, closed_end_ = 0, start_ = 0, end_ = 0;
     bool open_ = false;
 };
 

@@ -5,7 +5,7 @@
 namespace binofeat::model {
 
 FeatureExtractorCycle::FeatureExtractorCycle(sc_core::sc_module_name name, const SocConfig& cfg,
-                                             const Clock& pl, const sc_core::sc_clock& clock,
+                                             const Clock& pl, const ClockTick& clock,
                                              std::vector<StreamWires*> inputs, MultiBuffer& mb,
                                              Stats& stats, Tracer& tracer)
     : sc_module(name),
@@ -92,7 +92,10 @@ void FeatureExtractorCycle::step(int l) {
         }
     }
     // TREADY for this cycle: inside an image always; at its first beat once a section is free.
-    bool ready = lane.in_image;
+    // Woken between edges (a section freed by the processor's clock domain), the extractor takes
+    // the section at once but is ready only from the next edge.
+    const bool at_edge = sc_core::sc_time_stamp() == pl_.at(c);
+    bool ready = lane.in_image && (at_edge || in.ready.read());
     if (!lane.in_image && in.valid.read() && in.sof.read()) {
         if (!lane.waiting) {
             lane.waiting = true;
@@ -104,11 +107,11 @@ void FeatureExtractorCycle::step(int l) {
             lane.section = s;
             lane.in_image = true;
             lane.waiting = false;
-            lane.stall.set(0, pl_.at(c));
-            if (c > lane.wait_from)
-                stats_.stall(basename(), "multi_buffer", pl_.at(c) - pl_.at(lane.wait_from));
-            lane.frame.set(static_cast<std::uint64_t>(in.frame.read()), pl_.at(c));
-            ready = true;
+            lane.stall.set(0, sc_core::sc_time_stamp());
+            stats_.stall(basename(), "multi_buffer",
+                         sc_core::sc_time_stamp() - pl_.at(lane.wait_from));
+            lane.frame.set(static_cast<std::uint64_t>(in.frame.read()), sc_core::sc_time_stamp());
+            ready = at_edge;
         }
     }
     in.ready.write(ready);

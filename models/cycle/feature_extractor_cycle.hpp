@@ -18,6 +18,7 @@
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
+#include "cycle/clock_tick.hpp"
 #include "cycle/stream_wires.hpp"
 #include "extractor.hpp"
 #include "multi_buffer.hpp"
@@ -30,8 +31,8 @@ class FeatureExtractorCycle : public sc_core::sc_module {
 
     // `inputs[lane]`: the rectifier's stream wires of each lane (fe.count of them).
     FeatureExtractorCycle(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
-                          const sc_core::sc_clock& clock, std::vector<StreamWires*> inputs,
-                          MultiBuffer& mb, Stats& stats, Tracer& tracer);
+                          const ClockTick& clock, std::vector<StreamWires*> inputs, MultiBuffer& mb,
+                          Stats& stats, Tracer& tracer);
 
   private:
     struct Out {
@@ -60,7 +61,7 @@ class FeatureExtractorCycle : public sc_core::sc_module {
 
     const SocConfig& cfg_;
     const Clock& pl_;
-    const sc_core::sc_clock& clock_;
+    const ClockTick& clock_;
     MultiBuffer& mb_;
     Stats& stats_;
     std::vector<std::unique_ptr<Lane>> lanes_;

@@ -7,8 +7,8 @@
 namespace binofeat::model {
 
 MatchExecutorCycle::MatchExecutorCycle(sc_core::sc_module_name name, const SocConfig& cfg,
-                                       const Clock& pl, const sc_core::sc_clock& clock,
-                                       MultiBuffer& mb, TxFifo& tx, Stats& stats, Tracer& tracer)
+                                       const Clock& pl, const ClockTick& clock, MultiBuffer& mb,
+                                       TxFifo& tx, Stats& stats, Tracer& tracer)
     : sc_module(name),
       mb2me("mb2me"),
       regs("regs"),

@@ -23,6 +23,7 @@
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
+#include "cycle/clock_tick.hpp"
 #include "match.hpp"
 #include "match_executor.hpp"
 #include "multi_buffer.hpp"
@@ -35,7 +36,7 @@ class MatchExecutorCycle : public sc_core::sc_module {
     tlm_utils::simple_target_socket<RegisterFile> regs;
 
     MatchExecutorCycle(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
-                       const sc_core::sc_clock& clock, MultiBuffer& mb, TxFifo& tx, Stats& stats,
+                       const ClockTick& clock, MultiBuffer& mb, TxFifo& tx, Stats& stats,
                        Tracer& tracer);
 
   private:
@@ -47,7 +48,7 @@ class MatchExecutorCycle : public sc_core::sc_module {
 
     const SocConfig& cfg_;
     const Clock& pl_;
-    const sc_core::sc_clock& clock_;
+    const ClockTick& clock_;
     MultiBuffer& mb_;
     TxFifo& tx_;
     Stats& stats_;

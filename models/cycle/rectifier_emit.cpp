@@ -74,6 +74,11 @@ void Rectifier::emit(int l) {
             lane.y = 0;
             lane.frame.set(static_cast<std::uint64_t>(lane.job->frame), pl_.at(c));
         }
+        // Woken between edges, a row can only start at the next one.
+        if (sc_core::sc_time_stamp() != pl_.at(c)) {
+            next_trigger();
+            return;
+        }
         if (!row_ready(lane)) {
             const Job& job = *lane.job;
             if (!lane.lut_waiting &&
