@@ -157,6 +157,12 @@ foreach(preset paper paper_mono dvp60 small)
 endforeach()
 add_dependencies(test_soc binofeat-compare)
 
+# Sweeps through the local engine, GNU parallel on an ssh login to this machine and a single-node
+# Slurm (services started and stopped by the script; skipped only where they cannot start).
+add_test(NAME test_explore COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_explore.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(test_explore PROPERTIES TIMEOUT 900 LABELS system RUN_SERIAL TRUE)
+add_dependencies(test_soc binofeat-explore)
+
 # The Wireshark dissector (tools/wireshark/binofeat.lua) on a simulator run; skipped without a
 # tshark that has Lua.
 add_test(NAME test_wireshark COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_wireshark.sh

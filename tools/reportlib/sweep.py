@@ -112,8 +112,12 @@ def cmd_sweep(d):
                "not finish ok.")))
     page.h2("Pareto fronts")
     out = os.path.join(d, "pareto.png")
-    attempt(page, "pareto.png", lambda: (plot_pareto(rows, out), page.picture(
-        out, "fps against each resource; the line joins the points no other point beats in both.")))
+    if any(not math.isnan(_num(r.get(k))) for r in rows for k, _ in COSTS):
+        attempt(page, "pareto.png", lambda: (plot_pareto(rows, out), page.picture(
+            out, "fps against each resource; the line joins the points no other point beats in "
+                 "both.")))
+    else:
+        page.note("No point reports FPGA resources (stats.json 'resources'): no Pareto fronts.")
     page.text("Every point's own folder (points/<name>/) holds its stats.json, CSVs and pcap; "
               "tools/report.py run points/<name> draws its report.")
     page.write(os.path.join(d, "index.html"))
