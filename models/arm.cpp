@@ -39,6 +39,8 @@ void Arm::run() {
     reg(arm2me, 0x0, true, static_cast<std::uint32_t>(mp.hamming_threshold));
     reg(arm2me, 0x4, true, static_cast<std::uint32_t>(mp.parallel_tolerance));
     reg(arm2me, 0x8, true, static_cast<std::uint32_t>(mp.max_disparity));
+    reg(arm2me, 0x10, true, static_cast<std::uint32_t>(mp.ratio_percent));
+    reg(arm2me, 0x14, true, mp.left_right ? 1u : 0u);
     reg(arm2cap_l, 0x0, true, 1);
     if (cfg_.binocular()) reg(arm2cap_r, 0x0, true, 1);
     const std::size_t per_packet =

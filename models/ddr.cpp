@@ -143,7 +143,8 @@ void Ddr::move_data(tlm::tlm_generic_payload& p, std::uint8_t* mem) {
 // happens to run the initiators' processes never decides who goes first.
 void Ddr::arbitrate() {
     std::stable_sort(round_.begin(), round_.end(), [](const Request* a, const Request* b) {
-        return a->arrival != b->arrival ? a->arrival < b->arrival : a->port < b->port;
+        if (a->arrival != b->arrival) return a->arrival < b->arrival;
+        return a->port != b->port ? a->port < b->port : a->id < b->id;
     });
     for (Request* r : round_) {
         if (device_) {
@@ -158,6 +159,25 @@ void Ddr::arbitrate() {
     round_.clear();
 }
 
+// A round closes once a delta cycle has passed in which no request joined it: requests that
+// other requests' completions cause within the same time step (a row read that frees a line,
+// a slot that frees an engine) still join, so the port priority, not the order in which the
+// kernel runs the processes, decides among them.
+void Ddr::join_round(Request& r) {
+    round_.push_back(&r);
+    last_join_delta_ = sc_core::sc_delta_count();
+    while (!r.granted) {
+        sc_core::wait(sc_core::SC_ZERO_TIME);
+        if (!r.granted && sc_core::sc_delta_count() > last_join_delta_ + 1) {
+            arbitrate();
+            granted_delta_ = sc_core::sc_delta_count();
+        }
+    }
+    // Every request of a round returns in the same delta, the one after the grant, whichever
+    // process granted it: what the masters do next cannot depend on who ran first.
+    if (granted_delta_ == sc_core::sc_delta_count()) sc_core::wait(sc_core::SC_ZERO_TIME);
+}
+
 void Ddr::b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     if (!check(port, p)) return;
     const unsigned len = p.get_data_length();
@@ -168,6 +188,7 @@ void Ddr::b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& d
     }
     Request r;
     r.port = port;
+    if (const auto* a = p.get_extension<AxiAttributes>()) r.id = a->id;
     r.address = p.get_address();
     r.arrival = pl_.edge_at_or_after(sc_core::sc_time_stamp() + delay);
     r.length = len;
@@ -179,9 +200,7 @@ void Ddr::b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& d
 }
 
 sc_core::sc_time Ddr::ideal(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
-    round_.push_back(&r);
-    sc_core::wait(sc_core::SC_ZERO_TIME);
-    if (!r.granted) arbitrate();
+    join_round(r);
     const std::uint64_t start = r.start, end = r.start + r.occupancy;
     const std::uint64_t done = end + static_cast<std::uint64_t>(cfg_.latency_cycles);
     Probe& probe = r.write ? writing_ : reading_;
@@ -209,9 +228,7 @@ sc_core::sc_time Ddr::ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_
     }
     pl_.wait_until(r.start);
     r.arrival = r.start;  // the controller's order: when it has the request
-    round_.push_back(&r);
-    sc_core::wait(sc_core::SC_ZERO_TIME);
-    if (!r.granted) arbitrate();
+    join_round(r);
     const Ddr3Access& a = r.access;
     port.hits += static_cast<std::uint64_t>(a.row_hits);
     port.misses += static_cast<std::uint64_t>(a.row_misses);

@@ -97,6 +97,7 @@ class Ddr : public sc_core::sc_module {
   private:
     struct Request {
         int port = 0;
+        unsigned id = 0;  // the AXI ID: orders one port's same-cycle requests
         std::uint64_t address = 0;
         std::uint64_t arrival = 0, start = 0, occupancy = 0;
         unsigned length = 0;
@@ -107,6 +108,7 @@ class Ddr : public sc_core::sc_module {
     struct Port;
     void b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
     void arbitrate();
+    void join_round(Request& r);
     std::uint8_t* locate(std::uint64_t address, unsigned length);
     bool check(int port, tlm::tlm_generic_payload& p);
     void move_data(tlm::tlm_generic_payload& p, std::uint8_t* mem);
@@ -124,6 +126,7 @@ class Ddr : public sc_core::sc_module {
     std::vector<std::unique_ptr<Port>> ports_;
     std::uint64_t next_free_ = 0;  // ideal: first cycle the controller is free
     std::vector<Request*> round_;  // requests of the current arbitration round
+    std::uint64_t last_join_delta_ = 0, granted_delta_ = ~std::uint64_t{0};
     std::uint64_t bytes_read_ = 0, bytes_written_ = 0, busy_cycles_ = 0;
     Activity& activity_;
     Probe reading_, writing_;

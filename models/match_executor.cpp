@@ -60,7 +60,11 @@ std::vector<Register> match_registers(const SocConfig& cfg) {
             {0x4, "PARALLEL_TOLERANCE", Access::RW, 0, "stereo: |yL - yR| <= this"},
             {0x8, "MAX_DISPARITY", Access::RW, 0, "stereo: 0 <= xL - xR <= this"},
             {0xC, "CORES", Access::RO, static_cast<std::uint32_t>(cfg.me.cores),
-             "match-core groups (synthesis parameter)"}};
+             "match-core groups (synthesis parameter)"},
+            {0x10, "RATIO_PERCENT", Access::RW, 0,
+             "ratio test: best x 100 < this x second best (0: off)"},
+            {0x14, "LEFT_RIGHT", Access::RW, 0,
+             "bit 0: stereo left-right consistency check (a reverse pass first)"}};
 }
 
 MatchParams match_params(const RegisterFile& regs) {
@@ -68,6 +72,8 @@ MatchParams match_params(const RegisterFile& regs) {
     p.hamming_threshold = static_cast<int>(regs.read("HAMMING_THRESHOLD"));
     p.parallel_tolerance = static_cast<int>(regs.read("PARALLEL_TOLERANCE"));
     p.max_disparity = static_cast<int>(regs.read("MAX_DISPARITY"));
+    p.ratio_percent = static_cast<int>(regs.read("RATIO_PERCENT"));
+    p.left_right = (regs.read("LEFT_RIGHT") & 1) != 0;
     return p;
 }
 
@@ -93,6 +99,36 @@ void MatchExecutor::run() {
         const std::size_t candidates =
             std::max(do_stereo ? rr.size() : 0, do_trace ? rp.size() : 0);
         int iteration = 0;
+        // The left-right check's reverse pass: every right point against the left ones, on the
+        // stereo cores, the trace cores idle; TRANSPORT writes each core's best left index into
+        // a table (one cycle per core), which the stereo results are then checked against.
+        std::vector<int> reverse;
+        const bool lr = do_stereo && mp.left_right;
+        if (lr) reverse.assign(rr.size(), -1);
+        for (std::size_t r0 = 0; lr && r0 < rr.size(); r0 += static_cast<std::size_t>(groups)) {
+            const int g = static_cast<int>(std::min<std::size_t>(groups, rr.size() - r0));
+            iteration_.set(static_cast<std::uint64_t>(iteration++));
+            state(Fsm::Load);
+            for (int j = 0; j < g; ++j) stereo[j].load(rr[r0 + j]);
+            cycle += static_cast<std::uint64_t>(g);
+            pl_.wait_until(cycle);
+            state(Fsm::Running);
+            for (int j = 0; j < g; ++j)
+                for (const Feature& c : rl) stereo[j].offer(c);
+            cycle += rl.size() + static_cast<std::uint64_t>(cfg_.me.core_latency);
+            pl_.wait_until(cycle);
+            state(Fsm::Transport);
+            for (int j = 0; j < g; ++j) reverse[r0 + j] = stereo[j].best_index();
+            cycle += static_cast<std::uint64_t>(g);
+            pl_.wait_until(cycle);
+            state(Fsm::Clear);
+            cycle += static_cast<std::uint64_t>(cfg_.me.clear_cycles);
+            pl_.wait_until(cycle);
+        }
+        if (lr) {
+            activity_.add(working_since, sc_core::sc_time_stamp());
+            working_since = sc_core::sc_time_stamp();
+        }
         const std::size_t queries = do_trace || do_stereo ? rl.size() : 0;
         for (std::size_t q0 = 0; q0 < queries; q0 += static_cast<std::size_t>(groups)) {
             const int g = static_cast<int>(std::min<std::size_t>(groups, queries - q0));
@@ -115,11 +151,7 @@ void MatchExecutor::run() {
                     for (const Feature& c : rr) stereo[j].offer(c);
                 }
             }
-            if (cfg_.check_mode) {
-                for (std::size_t c = 0; c < candidates; ++c) pl_.wait_until(++cycle);
-            } else {
-                cycle += candidates;
-            }
+            cycle += candidates;
             cycle += static_cast<std::uint64_t>(cfg_.me.core_latency);
             pl_.wait_until(cycle);
             state(Fsm::Transport);
@@ -130,8 +162,9 @@ void MatchExecutor::run() {
                     if (!enabled) continue;
                     Match m;
                     const bool pass =
-                        kind == 0 ? core_result(trace[j], MatchKind::Trace, k, query, mp, m)
-                                  : core_result(stereo[j], MatchKind::Stereo, k, query, mp, m);
+                        kind == 0
+                            ? core_result(trace[j], MatchKind::Trace, k, query, mp, m)
+                            : core_result(stereo[j], MatchKind::Stereo, k, query, mp, m, &reverse);
                     if (pass) {
                         const sc_core::sc_time before = sc_core::sc_time_stamp();
                         tx_.push({pack_result(m), k, false});  // may stall on a full FIFO

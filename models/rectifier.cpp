@@ -180,11 +180,13 @@ void Rectifier::level(Lane& lane) {
 }
 
 // A row's bursts are outstanding together; the row is in the buffer when the last one returns.
-void Rectifier::read_rows(std::uint64_t address, std::uint8_t* data, std::size_t bytes) {
+void Rectifier::read_rows(std::uint64_t address, std::uint8_t* data, std::size_t bytes,
+                          unsigned engine) {
     const sc_core::sc_time begin = sc_core::sc_time_stamp();
-    sc_core::wait(burst_run(rect2ddr, axi_master(cfg_.ddr, axi_id::rectifier, &in_flight_),
-                            tlm::TLM_READ_COMMAND, address, data, bytes)
-                      .response);
+    AxiMaster master = axi_master(cfg_.ddr, axi_id::rectifier, &in_flight_);
+    master.engine = engine;
+    sc_core::wait(
+        burst_run(rect2ddr, master, tlm::TLM_READ_COMMAND, address, data, bytes).response);
     read_activity_.add(begin, sc_core::sc_time_stamp());
 }
 
@@ -210,7 +212,8 @@ void Rectifier::reader(int l) {
                 while (lane.used >= cfg_.rect.line_buffer_lines) sc_core::wait(lane.changed);
                 stats_.stall(name, "line_buffer", sc_core::sc_time_stamp() - wait_from);
                 read_rows(map_.bank(c, job->bank) + static_cast<std::uint64_t>(r) * cfg_.width,
-                          job->source.row(r), static_cast<std::size_t>(cfg_.width));
+                          job->source.row(r), static_cast<std::size_t>(cfg_.width),
+                          2 * static_cast<unsigned>(l));
                 job->loaded = r + 1;
                 ++lane.used;
                 level(lane);
@@ -232,7 +235,7 @@ void Rectifier::lut_reader(int l) {
         while (lane.lut_loaded - lane.lut_used >= depth) sc_core::wait(lane.changed);
         if (!identity_[c]) {
             read_rows(map_.lut(c) + static_cast<std::uint64_t>(y) * lut_row_bytes_,
-                      lut_scratch_.data(), lut_row_bytes_);
+                      lut_scratch_.data(), lut_row_bytes_, 2 * static_cast<unsigned>(l) + 1);
             stats_.count("rectifier.lut_bytes_read", lut_row_bytes_);
         }
         ++lane.lut_loaded;

@@ -109,7 +109,9 @@ class Rectifier : public sc_core::sc_module {
     int camera_of(int lane, std::uint64_t image) const;
     void evict(Lane& lane, Job& job, int below);
     void level(Lane& lane);
-    void read_rows(std::uint64_t address, std::uint8_t* data, std::size_t bytes);
+    // A row (or LUT row) read by engine `engine` (2 x lane: rows, + 1: LUT), the row's bursts
+    // outstanding together; returns when the last one is back.
+    void read_rows(std::uint64_t address, std::uint8_t* data, std::size_t bytes, unsigned engine);
 
     const SocConfig& cfg_;
     const Clock& pl_;

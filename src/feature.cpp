@@ -25,6 +25,12 @@ void register_params(ParamTable& t, AlgoParams& p, std::string& datapath_text) {
           "stereo parallel check: |yL - yR| <= this");
     t.add("algo.max_disparity", &p.match.max_disparity, 0, 1023, "px",
           "stereo parallel check: 0 <= xL - xR <= this");
+    t.add("algo.ratio_percent", &p.match.ratio_percent, 0, 100, "%",
+          "ratio test: a match passes only when its distance x 100 < this x the second-best "
+          "distance (0: off, the paper's first minimum alone)");
+    t.add("algo.left_right", &p.match.left_right,
+          "stereo left-right consistency check: a match passes only when the right point's own "
+          "best left point is the query (the match executor runs a reverse pass first)");
     t.add("algo.max_records", &p.max_records, 1, 1 << 20, "records",
           "key-point records a multi-buffer section holds per image; later ones are dropped");
 }

@@ -51,6 +51,8 @@ struct MatchParams {
     int hamming_threshold = 24;  // distance <= threshold passes
     int parallel_tolerance = 2;  // stereo: |yL - yR| <= tolerance
     int max_disparity = 128;     // stereo: 0 <= xL - xR <= max_disparity
+    int ratio_percent = 0;       // ratio test: best * 100 < ratio * second best (0: off)
+    bool left_right = false;     // stereo: the right point's best left point must be the query
 };
 
 struct AlgoParams {

@@ -16,28 +16,34 @@ const char* to_string(MatchKind k);
 
 // One Match Core (Figure 7): A holds the query; candidates B arrive in stream order, and the
 // Hamming distance register is replaced only by a strictly smaller distance, so among equal
-// distances the earliest candidate wins.
+// distances the earliest candidate wins. A second register keeps the second-smallest distance
+// (the ratio test's; it costs one more distance register and comparator per core).
 class MatchCore {
   public:
     void load(const Feature& query) {
         query_ = query;
         best_ = -1;
         best_distance_ = kNoDistance;
+        second_distance_ = kNoDistance;
         seen_ = 0;
     }
     void offer(const Feature& candidate) {
         const int d = hamming(query_.descriptor, candidate.descriptor);
         if (d < best_distance_) {
+            second_distance_ = best_distance_;
             best_distance_ = d;
             best_ = seen_;
             best_x_ = candidate.x;
             best_y_ = candidate.y;
+        } else if (d < second_distance_) {
+            second_distance_ = d;
         }
         ++seen_;
     }
     bool has_best() const { return best_ >= 0; }
     int best_index() const { return best_; }
     int best_distance() const { return best_distance_; }
+    int second_distance() const { return second_distance_; }  // kNoDistance: one candidate
     int best_x() const { return best_x_; }
     int best_y() const { return best_y_; }
     const Feature& query() const { return query_; }
@@ -48,6 +54,7 @@ class MatchCore {
     Feature query_;
     int best_ = -1;
     int best_distance_ = kNoDistance;
+    int second_distance_ = kNoDistance;
     int best_x_ = 0, best_y_ = 0;
     int seen_ = 0;
 };
@@ -67,11 +74,19 @@ struct Match {
 // The checks applied to a match core's output.
 bool passes_threshold(int distance, const MatchParams& p);
 bool passes_parallel(int xl, int yl, int xr, int yr, const MatchParams& p);
-// Both checks for a finished core; fills `out` when the result passes.
-bool core_result(const MatchCore& core, MatchKind kind, int frame, int query, const MatchParams& p,
-                 Match& out);
+// The ratio test (when on): best * 100 < ratio_percent * second best; a lone candidate passes.
+bool passes_ratio(int best, int second, const MatchParams& p);
+// The left-right check's reverse pass: for every right point (candidate of the stereo pass),
+// the index of its own best left point by the same first minimum (-1: no left point).
+std::vector<int> reverse_best(const std::vector<Feature>& right, const std::vector<Feature>& left);
 
-// Every query against every candidate, in query order.
+// The checks for a finished core; fills `out` when the result passes. `reverse`: the reverse
+// pass's table, for a stereo result with the left-right check on.
+bool core_result(const MatchCore& core, MatchKind kind, int frame, int query, const MatchParams& p,
+                 Match& out, const std::vector<int>* reverse = nullptr);
+
+// Every query against every candidate, in query order (with the left-right check's reverse
+// pass first when it is on and the kind is stereo).
 std::vector<Match> match_all(const std::vector<Feature>& queries,
                              const std::vector<Feature>& candidates, MatchKind kind, int frame,
                              const MatchParams& p);

@@ -39,6 +39,7 @@ struct AxiTiming : tlm::tlm_extension<AxiTiming> {
 // rectifier's row reader and LUT engine are one master).
 struct AxiInFlight {
     std::vector<sc_core::sc_time> responses;
+    std::vector<unsigned> waiting;  // engines waiting for a free slot
 };
 
 // What an AXI master may issue: its ID, data width, longest burst and bursts in flight.
@@ -48,6 +49,8 @@ struct AxiMaster {
     unsigned max_beats = 16;
     unsigned outstanding = 8;
     AxiInFlight* in_flight = nullptr;  // shared by the master's engines; null: this run's own
+    unsigned engine = 0;  // which of the master's engines (AxID = id * 16 + engine); the lower
+                          // engine goes first when several want a slot or the memory at once
     unsigned max_burst_bytes() const { return beat_bytes * max_beats; }
 };
 
@@ -76,7 +79,7 @@ Phases transact_phases(Socket& socket, tlm::tlm_command cmd, std::uint64_t addre
     p.set_extension(&timing);
     AxiAttributes attributes;
     if (master != nullptr) {
-        attributes.id = master->id;
+        attributes.id = master->id * 16 + master->engine;
         attributes.beat_bytes = master->beat_bytes;
         // An unaligned start takes a partial first beat.
         attributes.beats = static_cast<unsigned>(
@@ -113,13 +116,33 @@ Phases burst_run(Socket& socket, const AxiMaster& master, tlm::tlm_command cmd, 
         master.in_flight ? master.in_flight->responses : own.responses;
     sc_core::sc_time data_end = sc_core::sc_time_stamp(), last = sc_core::sc_time_stamp();
     for (std::size_t off = 0; off < length;) {
+        // A slot: the oldest response frees one. Engines that want a slot at the same time
+        // take them in engine order (a higher one yields for a delta while a lower one waits).
+        bool registered = false;
         while (true) {
             const sc_core::sc_time now = sc_core::sc_time_stamp();
             in_flight.erase(std::remove_if(in_flight.begin(), in_flight.end(),
                                            [&](const sc_core::sc_time& t) { return t <= now; }),
                             in_flight.end());
-            if (in_flight.size() < master.outstanding) break;
-            sc_core::wait(*std::min_element(in_flight.begin(), in_flight.end()) - now);
+            std::vector<unsigned>* waiting =
+                master.in_flight ? &master.in_flight->waiting : nullptr;
+            const bool lower_waits =
+                waiting != nullptr && std::any_of(waiting->begin(), waiting->end(),
+                                                  [&](unsigned e) { return e < master.engine; });
+            if (in_flight.size() < master.outstanding && !lower_waits) break;
+            if (waiting != nullptr && !registered) {
+                waiting->push_back(master.engine);
+                registered = true;
+            }
+            if (in_flight.size() < master.outstanding) {
+                sc_core::wait(sc_core::SC_ZERO_TIME);
+            } else {
+                sc_core::wait(*std::min_element(in_flight.begin(), in_flight.end()) - now);
+            }
+        }
+        if (registered) {
+            auto& w = master.in_flight->waiting;
+            w.erase(std::find(w.begin(), w.end(), master.engine));
         }
         const std::uint64_t at = base + off;
         const std::uint64_t to_boundary = kAxiBoundary - at % kAxiBoundary;

@@ -53,19 +53,36 @@ bool MatchExecutorCycle::begin_frame(std::uint64_t c) {
     rp_ = read_section(mb2me, mb_, secs_.rp);
     do_stereo_ = cfg_.binocular();
     do_trace_ = secs_.rp >= 0;
-    candidates_ = std::max(do_stereo_ ? rr_.size() : 0, do_trace_ ? rp_.size() : 0);
-    queries_ = do_trace_ || do_stereo_ ? rl_.size() : 0;
-    q0_ = 0;
+    forward_candidates_ = std::max(do_stereo_ ? rr_.size() : 0, do_trace_ ? rp_.size() : 0);
+    forward_queries_ = do_trace_ || do_stereo_ ? rl_.size() : 0;
     iterations_ = 0;
     start_ = c;
     cursor_ = c;
     working_since_ = pl_.at(c);
+    // The left-right check: first the reverse pass, the right points against the left ones.
+    reverse_ = do_stereo_ && params_.left_right && !rr_.empty();
+    if (do_stereo_ && params_.left_right) reverse_table_.assign(rr_.size(), -1);
+    if (reverse_) {
+        queries_ = rr_.size();
+        candidates_ = rl_.size();
+        q0_ = 0;
+        begin_iteration();
+    } else {
+        begin_forward();
+    }
+    return true;
+}
+
+void MatchExecutorCycle::begin_forward() {
+    reverse_ = false;
+    queries_ = forward_queries_;
+    candidates_ = forward_candidates_;
+    q0_ = 0;
     if (queries_ == 0) {
-        set_state(State::Eof, c);
+        set_state(State::Eof, cursor_);
     } else {
         begin_iteration();
     }
-    return true;
 }
 
 void MatchExecutorCycle::begin_iteration() {
@@ -94,15 +111,21 @@ void MatchExecutorCycle::step() {
                 break;
             case State::Load: {  // record q0 + count into core group `count`
                 const auto j = static_cast<std::size_t>(count_);
-                trace_[j].load(rl_[q0_ + j]);
-                stereo_[j].load(rl_[q0_ + j]);
+                if (reverse_) {
+                    stereo_[j].load(rr_[q0_ + j]);
+                } else {
+                    trace_[j].load(rl_[q0_ + j]);
+                    stereo_[j].load(rl_[q0_ + j]);
+                }
                 ++cursor_;
                 if (++count_ == static_cast<std::uint64_t>(g_)) set_state(State::Running, cursor_);
                 break;
             }
             case State::Running: {  // candidate `count` to every core, then the core latency
                 const std::size_t i = count_;
-                if (i < candidates_) {
+                if (reverse_ && i < candidates_) {
+                    for (int j = 0; j < g_; ++j) stereo_[static_cast<std::size_t>(j)].offer(rl_[i]);
+                } else if (i < candidates_) {
                     for (int j = 0; j < g_; ++j) {
                         if (do_trace_ && i < rp_.size())
                             trace_[static_cast<std::size_t>(j)].offer(rp_[i]);
@@ -118,6 +141,17 @@ void MatchExecutorCycle::step() {
                 break;
             }
             case State::Transport: {  // slot `count`: core group count / 2, trace then stereo
+                if (reverse_) {       // one cycle per core: its best left point into the table
+                    if (static_cast<int>(count_) >= g_) {
+                        set_state(State::Clear, cursor_);
+                        break;
+                    }
+                    const auto j = static_cast<std::size_t>(count_);
+                    reverse_table_[q0_ + j] = stereo_[j].best_index();
+                    ++cursor_;
+                    ++count_;
+                    break;
+                }
                 const int slots = 2 * g_;
                 if (static_cast<int>(count_) >= slots) {
                     set_state(State::Clear, cursor_);
@@ -136,7 +170,7 @@ void MatchExecutorCycle::step() {
                     kind == 0 ? core_result(trace_[static_cast<std::size_t>(j)], MatchKind::Trace,
                                             frame_index_, query, params_, m)
                               : core_result(stereo_[static_cast<std::size_t>(j)], MatchKind::Stereo,
-                                            frame_index_, query, params_, m);
+                                            frame_index_, query, params_, m, &reverse_table_);
                 if (pass) {
                     if (!tx_.try_push({pack_result(m), frame_index_, false})) {
                         if (!stalled_) {
@@ -159,7 +193,7 @@ void MatchExecutorCycle::step() {
             }
             case State::Clear: {
                 const std::uint64_t last =
-                    queries_ - q0_ <= static_cast<std::size_t>(cfg_.me.cores)
+                    !reverse_ && queries_ - q0_ <= static_cast<std::size_t>(cfg_.me.cores)
                         ? static_cast<std::uint64_t>(cfg_.check_inject_cycles)
                         : 0;
                 if (count_ < static_cast<std::uint64_t>(cfg_.me.clear_cycles) + last) {
@@ -172,6 +206,8 @@ void MatchExecutorCycle::step() {
                 q0_ += static_cast<std::size_t>(g_);
                 if (q0_ < queries_) {
                     begin_iteration();
+                } else if (reverse_) {
+                    begin_forward();
                 } else {
                     set_state(State::Eof, cursor_);
                 }

@@ -44,6 +44,7 @@ class MatchExecutorCycle : public sc_core::sc_module {
     void step();
     bool begin_frame(std::uint64_t c);
     void begin_iteration();
+    void begin_forward();
     void set_state(State s, std::uint64_t cycle);
 
     const SocConfig& cfg_;
@@ -63,6 +64,9 @@ class MatchExecutorCycle : public sc_core::sc_module {
     std::vector<Feature> rl_, rr_, rp_;
     std::vector<MatchCore> trace_, stereo_;
     bool do_trace_ = false, do_stereo_ = false;
+    bool reverse_ = false;            // in the left-right check's reverse pass
+    std::vector<int> reverse_table_;  // right point -> its best left point
+    std::size_t forward_queries_ = 0, forward_candidates_ = 0;
     std::size_t queries_ = 0, candidates_ = 0, q0_ = 0;
     int g_ = 0;                 // queries of this iteration
     std::uint64_t cursor_ = 0;  // the cycle of the FSM's next action
