@@ -102,8 +102,8 @@ if(BINOFEAT_BENCH)
   target_compile_definitions(bench_algorithm PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}")
 endif()
 
-# The DDR3 device timing (plain C++, no SystemC) and its built-in part: the ZC706's timing
-# file, compiled in so the simulator runs from anywhere.
+# The DDR3 device's built-in part: the ZC706's timing file, compiled in so the simulator runs
+# from anywhere.
 set(BINOFEAT_DDR3_DEFAULT ${CMAKE_SOURCE_DIR}/configs/ddr3/zc706_ddr3_1066_x32.cfg)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BINOFEAT_DDR3_DEFAULT})
 file(READ ${BINOFEAT_DDR3_DEFAULT} BINOFEAT_DDR3_TEXT)
@@ -112,10 +112,12 @@ file(WRITE ${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp.tmp
   "inline constexpr const char* kDefaultDdr3Timing = R\"cfg(${BINOFEAT_DDR3_TEXT})cfg\";\n")
 configure_file(${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp.tmp
   ${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp COPYONLY)
-add_library(binofeat_ddr3 STATIC models/ddr3_device.cpp)
-target_include_directories(binofeat_ddr3 PUBLIC models src)
-target_link_libraries(binofeat_ddr3 PUBLIC binofeat_core)
-binofeat_test(test_ddr3 LIBS binofeat_ddr3 LABELS fast)
+# Hardware models without SystemC: the DDR3 device timing and the FPGA resource model.
+add_library(binofeat_hw STATIC models/ddr3_device.cpp models/resources.cpp)
+target_include_directories(binofeat_hw PUBLIC models src)
+target_link_libraries(binofeat_hw PUBLIC binofeat_core)
+binofeat_test(test_ddr3 LIBS binofeat_hw LABELS fast)
+binofeat_test(test_resources LIBS binofeat_hw LABELS fast)
 
 # The SoC model: one SystemC module per block (models/), the top level (sc_main/).
 add_library(binofeat_models STATIC
@@ -127,7 +129,7 @@ add_library(binofeat_models STATIC
   models/cycle/feature_extractor_cycle.cpp models/cycle/rectifier_emit.cpp sc_main/soc.cpp)
 target_include_directories(binofeat_models PUBLIC models sc_main)
 target_include_directories(binofeat_models PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(binofeat_models PUBLIC binofeat_io binofeat_ddr3 PkgConfig::SYSTEMC)
+target_link_libraries(binofeat_models PUBLIC binofeat_io binofeat_hw PkgConfig::SYSTEMC)
 
 # Block-level TLM checks: a SystemC program of its own (sc_main runs the GoogleTest cases).
 add_executable(test_tlm tests/test_tlm.cpp)

@@ -1,7 +1,6 @@
 #include "resources.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <limits>
 #include <map>
 #include <set>
@@ -13,29 +12,30 @@ namespace binofeat::model {
 
 namespace {
 
-// Per-primitive costs (docs/resources.md, "Calibration constants"). Structural ones follow from
-// the 7-series fabric; the three marked "calibrated" were chosen against Table 1.
-constexpr double kLutPerAddBit = 1.0;    // carry-chain adder/subtractor: one LUT per bit
-constexpr double kLutPerCmpBit = 0.5;    // calibrated: magnitude compare, LUT6_2 per 2 bit pairs
-constexpr int kSrlMinRun = 2;            // calibrated: shortest untapped run packed into an SRL
-constexpr int kSrlDepth = 32;            // SRLC32E
-constexpr int kFifoCtrlFlagBits = 2;     // calibrated: a line FIFO's empty/full (LUT and FF)
-constexpr int kDspA = 25;                // DSP48E1 A port (signed)
-constexpr int kDspB = 18;                // B port (signed)
-constexpr int kDspChunk = 17;            // cascade shift: lower chunks are 17-bit unsigned
-constexpr int kDspP = 48;                // accumulator width
-constexpr int kDspLatency = 3;           // AREG/BREG, MREG, PREG; +1 per cascaded tile
-constexpr int kAxiAddrBits = 32;         // AXI address
-constexpr int kAxiChannelLut = 12;       // AW/W/B (or AR/R) handshake FSM
+// Per-primitive costs (docs/resources.md, "Calibration constants"). The two marked
+// "calibrated" were chosen against Table 1 among the values the fabric allows; the others
+// follow from the 7-series primitives.
+constexpr double kLutPerAddBit = 1.0;  // carry-chain adder/subtractor: one LUT per bit
+constexpr double kLutPerCmpBit = 0.5;  // calibrated (0.5..1): LUT6_2 + CARRY4, two bit pairs
+constexpr int kSrlMinRun = 2;          // calibrated (2..3): untapped stages packed into an SRL
+constexpr int kSrlDepth = 32;          // SRLC32E
+constexpr int kFifoCtrlFlagBits = 2;   // a FIFO's empty/full flags (a LUT and a FF each)
+constexpr int kDspA = 25;              // DSP48E1 A port (signed)
+constexpr int kDspB = 18;              // B port (signed)
+constexpr int kDspChunk = 17;          // cascade shift: lower chunks are 17-bit unsigned
+constexpr int kDspP = 48;              // accumulator width
+constexpr int kDspLatency = 3;         // AREG/BREG, MREG, PREG; +1 per cascaded tile
+constexpr int kAxiAddrBits = 32;       // AXI address
+constexpr int kAxiChannelLut = 12;     // AW/W/B (or AR/R) handshake FSM
 constexpr int kAxiChannelFf = 8;
-constexpr int kHandshakeLut = 10;        // an AXI-Stream valid/ready stage with stall
+constexpr int kHandshakeLut = 10;  // an AXI-Stream valid/ready stage with stall
 constexpr int kHandshakeFf = 4;
-constexpr int kRecordCoordBits = 10;     // the record's x and y fields (docs/formats.md)
+constexpr int kRecordCoordBits = 10;  // the record's x and y fields (docs/formats.md)
 constexpr int kRecordBits = kBriefPairs + 2 * kRecordCoordBits;  // 148
-constexpr int kDistanceBits = 8;         // Hamming distance 0..128
+constexpr int kDistanceBits = 8;                                 // Hamming distance 0..128
 constexpr int kResultFieldBits = 1 + 4 * kRecordCoordBits + kDistanceBits;  // kind, 2 points, d
 constexpr int kTxWordBits = 64;
-constexpr int kSections = 5;             // multi-buffer ring (models/multi_buffer.hpp)
+constexpr int kMbSections = 5;  // multi-buffer ring (models/multi_buffer.hpp)
 
 // Bits of an unsigned value 0..v (at least 1).
 int ubits(std::uint64_t v) {
@@ -130,8 +130,8 @@ Resources bram_fifo(std::uint64_t depth, int width) {
 Resources async_fifo_control(std::uint64_t depth, int sync_stages) {
     const int aw = abits(depth);
     Resources r = counter(aw) + counter(aw);
-    r += lut(2 * aw + kFifoCtrlFlagBits);                             // binary to Gray, flags
-    r += ff(2 * aw + 2 * sync_stages * aw + kFifoCtrlFlagBits);       // Gray regs, syncs
+    r += lut(2 * aw + kFifoCtrlFlagBits);                        // binary to Gray, flags
+    r += ff(2 * aw + 2 * sync_stages * aw + kFifoCtrlFlagBits);  // Gray regs, syncs
     return r;
 }
 // DSP48E1 slices of a signed a x b multiply: the operand on B is cut into a signed top chunk of
@@ -258,7 +258,8 @@ BlockCost capture(const SocConfig& cfg, const std::string& side) {
     r += ff(2 * (8 + 2));  // DVP data, HREF, VSYNC, double-registered at the pins
     r += counter(ubits(static_cast<std::uint64_t>(cfg.width - 1)));
     r += counter(ubits(static_cast<std::uint64_t>(cfg.height - 1)));
-    r += ff(8.0 * cfg.ddr.beat_bytes) + counter(ubits(static_cast<std::uint64_t>(cfg.ddr.beat_bytes)));
+    r += ff(8.0 * cfg.ddr.beat_bytes) +
+         counter(ubits(static_cast<std::uint64_t>(cfg.ddr.beat_bytes)));
     r += axi_master(cfg.ddr);
     r += handshake();
     return {"capture_" + side, r,
@@ -270,8 +271,8 @@ BlockCost rectifier(const SocConfig& cfg) {
     const int lanes = cfg.fe.count;
     const bool calibrated = !cfg.rect.calib.empty();
     const int fb = [&] {  // models/rectifier.cpp lut_field_bits, re-derived
-        const std::uint64_t largest = static_cast<std::uint64_t>(std::max(cfg.width, cfg.height) - 1)
-                                      << cfg.rect.frac_bits;
+        const std::uint64_t largest =
+            static_cast<std::uint64_t>(std::max(cfg.width, cfg.height) - 1) << cfg.rect.frac_bits;
         return ubits(largest) + 1;  // and a sign bit for the outside marker
     }();
     const int entry_bits = 2 * fb;
@@ -279,16 +280,16 @@ BlockCost rectifier(const SocConfig& cfg) {
     Resources lane;
     // Line buffer in four banks (row parity x column parity): a 2x2 neighbourhood reads one
     // pixel from each bank per clock.
-    const std::uint64_t bank = static_cast<std::uint64_t>((cfg.rect.line_buffer_lines + 1) / 2) *
-                               ((cfg.width + 1) / 2);
+    const std::uint64_t bank =
+        static_cast<std::uint64_t>((cfg.rect.line_buffer_lines + 1) / 2) * ((cfg.width + 1) / 2);
     const int baw = abits(bank);
     lane.bram += 4 * bram36_for(bank, 8);
-    lane += adder(baw) * 4 + counter(baw);                // four read addresses, the write one
-    lane += ff(2.0 * fb) + compares(2, fb);               // LUT entry, outside test
+    lane += adder(baw) * 4 + counter(baw);   // four read addresses, the write one
+    lane += ff(2.0 * fb) + compares(2, fb);  // LUT entry, outside test
     lane += compares(1, ubits(static_cast<std::uint64_t>(cfg.height))) + counter(ubits(cfg.height));
     const int f = cfg.rect.frac_bits;
     lane.dsp += 4 * dsp_tiles(9, f + 2) + 2 * dsp_tiles(8 + f + 1, f + 2);  // bilinear, 6 products
-    lane += ff(4 * 8 + 2 * f + 8);                        // neighbours, fractions, output pixel
+    lane += ff(4 * 8 + 2 * f + 8);  // neighbours, fractions, output pixel
     lane += handshake();
     lane += ff(8.0 * cfg.ddr.beat_bytes) + mux(cfg.ddr.beat_bytes / 2, 16);  // beat to pixel pairs
     std::string lut_basis = "identity map: no table";
@@ -296,12 +297,12 @@ BlockCost rectifier(const SocConfig& cfg) {
         const std::uint64_t depth = static_cast<std::uint64_t>(cfg.rect.lut_fifo_rows) * cfg.width;
         lane += bram_fifo(depth, entry_bits);
         lane += ff(2.0 * 8 * cfg.ddr.beat_bytes) + mux(2 * cfg.ddr.beat_bytes * 8 / entry_bits + 1,
-                                                        entry_bits);  // beat-to-entry gearbox
+                                                       entry_bits);  // beat-to-entry gearbox
         lut_basis = "LUT FIFO " + std::to_string(cfg.rect.lut_fifo_rows) + " rows x " +
                     std::to_string(entry_bytes) + " B per lane";
     }
     Resources r = lane * lanes;
-    r += axi_master(cfg.ddr);  // frame read engine
+    r += axi_master(cfg.ddr);                                               // frame read engine
     if (calibrated && cfg.rect.map == "lut_ddr") r += axi_master(cfg.ddr);  // LUT engine
     if (calibrated && cfg.rect.map == "lut_bram") {
         const std::uint64_t entries = static_cast<std::uint64_t>(cfg.width) * cfg.height;
@@ -312,7 +313,7 @@ BlockCost rectifier(const SocConfig& cfg) {
     }
     return {"rectifier", r,
             std::to_string(lanes) + " lane(s): " + std::to_string(cfg.rect.line_buffer_lines) +
-                "-line buffer in 4 banks, bilinear (6 DSP), " + lut_basis};
+                "-line buffer in 4 banks, bilinear (6 products), " + lut_basis};
 }
 
 BlockCost detector(const SocConfig& cfg) {
@@ -328,14 +329,14 @@ BlockCost detector(const SocConfig& cfg) {
         core += adder(h.rxy) * 3;        // Dxy = a + b - c - d
         const int t3 = dsp_tiles(h.integral + 1, 3);
         const int tw = dsp_tiles(h.xy, h.omega);
-        core.dsp += 2 * t3;                                         // all - 3 mid (Dxx, Dyy)
+        core.dsp += 2 * t3;  // all - 3 mid (Dxx, Dyy)
         core.dsp += 2 * dsp_tiles(h.rxx, h.inv) + dsp_tiles(h.rxy, h.inv);  // normalisation
-        core.dsp += tw;                                             // omega * xy
-        core.dsp += dsp_tiles(h.xx, h.xx) + dsp_tiles(h.wxy, h.wxy);  // det in one P cascade
-        core += delay_line(dsp_latency(t3) - 2, h.rxy);             // Dxy waits for the x3 DSPs
-        core += delay_line(dsp_latency(tw), h.xx) * 2;              // xx, yy wait for omega
+        core.dsp += tw;                                                     // omega * xy
+        core.dsp += dsp_tiles(h.xx, h.xx) + dsp_tiles(h.wxy, h.wxy);        // det in one P cascade
+        core += delay_line(dsp_latency(t3) - 2, h.rxy);  // Dxy waits for the x3 DSPs
+        core += delay_line(dsp_latency(tw), h.xx) * 2;   // xx, yy wait for omega
         const int newest = (hessian_geometry(s).side - 1) / 2 + 1;
-        core += delay_line(largest_newest - newest, store);         // align det to scale 7
+        core += delay_line(largest_newest - newest, store);  // align det to scale 7
         r += core;
     }
     // Non-maximum suppression: per scale two det line FIFOs and a 3x3 register window; per
@@ -358,7 +359,8 @@ BlockCost detector(const SocConfig& cfg) {
     return {"feature_extractor.detector", r,
             std::to_string(cfg.fe.count) + " x (8 Hessian cores with their column taps at " +
                 std::to_string(h0.integral) + " b, 3x3x3 NMS on " + std::to_string(det_store) +
-                "-bit det(H) with 16 line FIFOs, flag FIFO " + std::to_string(flag_depth) + " x 1)"};
+                "-bit det(H) with 16 line FIFOs, flag FIFO " + std::to_string(flag_depth) +
+                " x 1)"};
 }
 
 BlockCost descriptor(const SocConfig& cfg) {
@@ -409,19 +411,20 @@ BlockCost multi_buffer(const SocConfig& cfg) {
     const int readers = cfg.binocular() ? 3 : 2;  // RP, RL (, RR)
     const int writers = cfg.fe.count;
     Resources r;
-    r.bram += kSections * bram36_for(records, kRecordBits);
+    r.bram += kMbSections * bram36_for(records, kRecordBits);
     r += counter(aw) * writers;
-    if (writers > 1) r += mux(writers, kRecordBits) * kSections;
+    if (writers > 1) r += mux(writers, kRecordBits) * kMbSections;
     r += counter(aw) * readers;
-    r += mux(readers, aw) * kSections;                   // each section's read address
-    r += mux(kSections, kRecordBits) * readers + ff(static_cast<double>(kRecordBits) * readers);
+    r += mux(readers, aw) * kMbSections;  // each section's read address
+    r += mux(kMbSections, kRecordBits) * readers + ff(static_cast<double>(kRecordBits) * readers);
     // Record counts of the 5 sections: one quad-port distributed RAM (RAM32M: 32 x 2 bits, a
     // write port and three read ports) per 2 bits.
     r.lutram += 4.0 * ((cw + 1) / 2);
-    r += ff(3.0 * ubits(kSections - 1)) + lut(2.0 * kSections) + ff(2.0 * kSections);  // roles
+    r +=
+        ff(3.0 * ubits(kMbSections - 1)) + lut(2.0 * kMbSections) + ff(2.0 * kMbSections);  // roles
     r += handshake() * (writers + 1);
     return {"multi_buffer", r,
-            std::to_string(kSections) + " sections x " + std::to_string(records) + " x " +
+            std::to_string(kMbSections) + " sections x " + std::to_string(records) + " x " +
                 std::to_string(kRecordBits) + " b, " + std::to_string(readers) +
                 " read ports (5:1 muxes), " + std::to_string(writers) + " write port(s)"};
 }
@@ -443,15 +446,15 @@ BlockCost match_executor(const SocConfig& cfg) {
         ++w;
     }
     core += ff(kDistanceBits);
-    core += compares(1, kDistanceBits);                       // new < best
-    core += ff(kDistanceBits + 2 * kRecordCoordBits + 1);     // best distance, its point, valid
-    core += compares(1, kDistanceBits);                       // threshold check
+    core += compares(1, kDistanceBits);                    // new < best
+    core += ff(kDistanceBits + 2 * kRecordCoordBits + 1);  // best distance, its point, valid
+    core += compares(1, kDistanceBits);                    // threshold check
     Resources stereo_checks = adder(kRecordCoordBits + 1, false) * 2 +
                               compares(2, kRecordCoordBits + 1) + ff(2);  // |dy|, 0..max disp
-    Resources group = ff(kRecordBits) + core * kinds;         // A register: current left i
+    Resources group = ff(kRecordBits) + core * kinds;  // A register: current left i
     if (cfg.binocular()) group += stereo_checks;
     Resources r = group * n;
-    r += ff(2.0 * kRecordCoordBits * kinds);                  // candidate point, aligned to d
+    r += ff(2.0 * kRecordCoordBits * kinds);  // candidate point, aligned to d
     // Transport: one result per cycle from the 2N cores into the Tx word.
     r += mux(n * kinds, kResultFieldBits) + ff(kTxWordBits) + counter(ubits(n * kinds));
     // FSM (LOAD, RUNNING, TRANSPORT, CLEAR, idle), query and candidate counters, RUNNING DONE,
@@ -477,7 +480,7 @@ BlockCost dma(const SocConfig& cfg) {
     Resources r = axi_master(cfg.ddr);
     r += counter(rb) + compares(1, rb) + ff(kAxiAddrBits + rb);  // ring pointer, wrap; base, size
     r += counter(ubits(static_cast<std::uint64_t>(cfg.ddr.burst_beats))) + handshake();
-    r += ff(kAxiAddrBits) + lut(10);                             // status / frame-done registers
+    r += ff(kAxiAddrBits) + lut(10);  // status / frame-done registers
     return {"dma", r, "AXI4 write master, " + std::to_string(cfg.dma.ring_bytes) + "-byte ring"};
 }
 
@@ -528,9 +531,9 @@ double bram36_for(std::uint64_t depth, int width) {
         double cost;  // in RAMB36
     };
     static const Aspect aspects[] = {
-        {32768, 1, 1},   {16384, 2, 1},   {8192, 4, 1},   {4096, 9, 1},    {2048, 18, 1},
-        {1024, 36, 1},   {512, 72, 1},    {16384, 1, .5}, {8192, 2, .5},   {4096, 4, .5},
-        {2048, 9, .5},   {1024, 18, .5},  {512, 36, .5},
+        {32768, 1, 1}, {16384, 2, 1},  {8192, 4, 1},   {4096, 9, 1},  {2048, 18, 1},
+        {1024, 36, 1}, {512, 72, 1},   {16384, 1, .5}, {8192, 2, .5}, {4096, 4, .5},
+        {2048, 9, .5}, {1024, 18, .5}, {512, 36, .5},
     };
     std::vector<double> best(static_cast<std::size_t>(width) + 1,
                              std::numeric_limits<double>::infinity());

@@ -18,6 +18,7 @@
 #include "cli.hpp"
 #include "io.hpp"
 #include "params.hpp"
+#include "resources.hpp"
 #include "results.hpp"
 #include "scene.hpp"
 #include "soc.hpp"
@@ -268,6 +269,36 @@ int sc_main(int argc, char** argv) {
         for (const auto& [k, v] : figures.items()) js[k] = v;
         js["ddr"] = soc.ddr_figures(end);
         js["rectifier_map"] = soc.rectifier->map_figures();
+        // What the design point costs in FPGA resources (docs/resources.md).
+        const std::vector<BlockCost> cost = estimate_resources(o.cfg);
+        const Resources used = total(cost);
+        const Device device = xc7z045();
+        auto res_json = [](const Resources& r) {
+            return J{{"lut", r.lut},
+                     {"lutram", r.lutram},
+                     {"ff", r.ff},
+                     {"bram", r.bram},
+                     {"dsp", r.dsp}};
+        };
+        J blocks = J::object();
+        for (const BlockCost& b : cost) {
+            blocks[b.block] = res_json(b.r);
+            blocks[b.block]["basis"] = b.basis;
+        }
+        const std::vector<std::string> over = exceeded(used, device);
+        js["resources"] = {
+            {"blocks", blocks},
+            {"matcher", res_json(matcher(cost))},
+            {"total", res_json(used)},
+            {"device", {{"part", device.part}, {"capacity", res_json(device.capacity)}}},
+            {"utilisation",
+             {{"lut", (used.lut + used.lutram) / device.capacity.lut},
+              {"lutram", used.lutram / device.capacity.lutram},
+              {"ff", used.ff / device.capacity.ff},
+              {"bram", used.bram / device.capacity.bram},
+              {"dsp", used.dsp / device.capacity.dsp}}},
+            {"fits", over.empty()},
+            {"exceeds", over}};
         js["frames_processed"] = soc.stats.frames_done();
         js["frames_in_flight"] =
             static_cast<int>(soc.stats.frames().size()) - soc.stats.frames_done();
@@ -361,6 +392,13 @@ int sc_main(int argc, char** argv) {
             ddr_line += buf;
         }
         std::printf("%-28s %s)\n", "DDR busy", ddr_line.c_str());
+        std::printf(
+            "%-28s %.0f LUT + %.0f LUTRAM (%.1f %%), %.0f FF, %.1f BRAM36 (%.1f %%), "
+            "%.0f DSP of the %s%s\n",
+            "FPGA resources", used.lut, used.lutram,
+            100 * (used.lut + used.lutram) / device.capacity.lut, used.ff, used.bram,
+            100 * used.bram / device.capacity.bram, used.dsp, device.part.c_str(),
+            over.empty() ? "" : "  DOES NOT FIT");
         std::printf("%-28s %zu\n", "matches sent", matches.size());
         std::printf("%-28s %.2f s wall, %.2f frames/s, %.3g cycles/s\n", "simulator", wall,
                     soc.stats.frames_done() / wall, cycles / wall);
