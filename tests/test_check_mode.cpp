@@ -93,6 +93,15 @@ TEST(CheckMode, AOneCycleFaultInTheTwinIsCaught) {
     EXPECT_EQ(slurp("cm_fault_line/matches.csv"), slurp("cm_fault_beat/matches.csv"));
 }
 
+TEST(CheckMode, LeftRightCheckAndTwoExtractorsOnANarrowPort) {
+    // The left-right check's reverse pass, one core; and two extractors sharing an 8-bit HP
+    // port (engines competing for slots and for the memory in the same cycles).
+    expect_same("cm_lr",
+                kSmall + "--set algo.left_right=true --set me.cores=1 --set algo.ratio_percent=90");
+    expect_same("cm_fe2", "--frames 4 --config " BINOFEAT_SOURCE_DIR
+                          "/configs/paper.cfg --set fe.count=2 --set ddr.beat_bytes=1");
+}
+
 TEST(CheckMode, MonocularCameraBound) {
     expect_same("cm_mono", kSmall + "--set soc.mode=monocular --set camera.fps=500");
 }

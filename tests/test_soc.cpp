@@ -532,3 +532,38 @@ TEST(Soc, BaselinesCatchMovedFiguresAndConfigCfgRepeatsARun) {
     EXPECT_EQ(0, WEXITSTATUS(std::system((compare + " soc_cfg_a soc_cfg_b >/dev/null").c_str())));
     EXPECT_EQ(slurp("soc_cfg_a/features.csv"), slurp("soc_cfg_b/features.csv"));
 }
+
+// The matcher variants: the ratio test and the stereo left-right check keep the model
+// byte-identical to the reference, and each passes fewer stereo matches than the paper's first
+// minimum alone; the left-right check's reverse pass costs the match executor cycles.
+TEST(Soc, MatcherVariantsEqualTheReferenceAndCostWhatTheyDo) {
+    const std::string in = "--left" + files("left", 1, 3) + " --right" + files("right", 1, 3);
+    const auto stereo = [](const std::string& csv) {
+        std::stringstream ss(csv);
+        int n = 0;
+        for (std::string line; std::getline(ss, line);)
+            n += line.find(",stereo,") != std::string::npos;
+        return n;
+    };
+    const json base = run("soc_var_base", kPaper + in);
+    for (const std::string v : {"--set algo.ratio_percent=80", "--set algo.left_right=true"}) {
+        const std::string dir =
+            v.find("ratio") != std::string::npos ? "soc_var_ratio" : "soc_var_lr";
+        const json js = run(dir, kPaper + in + " " + v);
+        ASSERT_EQ(
+            0,
+            std::system((kRef + " " + in + " " + v + " --out " + dir + "_ref >/dev/null").c_str()));
+        EXPECT_EQ(slurp(dir + "_ref/matches.csv"), slurp(dir + "/matches.csv")) << v;
+        EXPECT_LT(stereo(slurp(dir + "/matches.csv")), stereo(slurp("soc_var_base/matches.csv")))
+            << v;
+        if (v.find("left_right") != std::string::npos) {
+            // The reverse pass: more iterations and a longer match executor stage.
+            EXPECT_GT(js["frames"][1]["match_iterations"].get<int>(),
+                      base["frames"][1]["match_iterations"].get<int>());
+            EXPECT_GT(js["frames"][1]["stages"]["match_executor"]["end"].get<double>() -
+                          js["frames"][1]["stages"]["match_executor"]["start"].get<double>(),
+                      base["frames"][1]["stages"]["match_executor"]["end"].get<double>() -
+                          base["frames"][1]["stages"]["match_executor"]["start"].get<double>());
+        }
+    }
+}
