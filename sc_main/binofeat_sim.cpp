@@ -10,12 +10,14 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <systemc>
 
 #include "baseline.hpp"
 #include "cli.hpp"
+#include "eval.hpp"
 #include "io.hpp"
 #include "params.hpp"
 #include "resources.hpp"
@@ -33,7 +35,7 @@ const char* kUsage =
     "                    [--left L... --right R... | --image I... | --video A [B]]\n"
     "                    [--vcd] [--vcd-start CYCLE] [--vcd-end CYCLE] [--vcd-frames A[:B]]\n"
     "                    [--vcd-blocks a,b,...]\n"
-    "                    [--baseline FILE] [--write-baseline FILE] [--quiet]\n"
+    "                    [--baseline FILE] [--write-baseline FILE] [--accuracy] [--quiet]\n"
     "       binofeat-sim [--config FILE] [--set key=value]... --list-params\n"
     "Without an input option the built-in generated stereo sequence is used. Image files and\n"
     "videos are processed once each, in order; --frames defaults to 10 for the generated\n"
@@ -41,7 +43,8 @@ const char* kUsage =
     "(at most --max-frames, default 1000).\n"
     "--out DIR/config.cfg repeats a run's parameters (--config DIR/config.cfg). --baseline FILE\n"
     "compares the run's figures with a stored baseline and prints what moved; --write-baseline\n"
-    "FILE stores them (docs/baselines.md).\n"
+    "FILE stores them (docs/baselines.md). --accuracy (generated sequence only) scores the\n"
+    "stereo and trace matches against the sequence's ground truth.\n"
     "Exit status: 0 done, 2 bad input or configuration, 3 stopped by the watchdog (stats.json\n"
     "says why), 4 a figure moved outside its baseline's tolerance.\n";
 
@@ -56,7 +59,7 @@ struct Options {
     int max_frames = 1000;
     std::string out = "out";
     std::string baseline, write_baseline;
-    bool list_params = false;
+    bool list_params = false, accuracy = false;
     std::vector<std::string> left, right, images, videos;
     bool vcd = false, quiet = false;
     std::uint64_t vcd_start = 0, vcd_end = ~std::uint64_t{0};
@@ -94,6 +97,57 @@ std::uint64_t whole_number(const std::string& option, const std::string& v, doub
                          std::to_string(static_cast<long long>(max)) + "], got '" + v + "'");
     }
     return static_cast<std::uint64_t>(n);
+}
+
+// The run's stereo and trace matches against the generated sequence's ground truth (a
+// tolerance of 1.5 px, as binofeat-eval's): precision, and recall over the correspondences the
+// key points offered. A trace match needs its previous frame to be the camera frame before.
+nlohmann::ordered_json accuracy_json(const SceneParams& scene_params, const Soc& soc,
+                                     const std::vector<ImageFeatures>& feats,
+                                     const std::vector<Match>& matches) {
+    const SceneGenerator scene(scene_params);
+    using eval::MatchAccuracy;
+    using eval::Point;
+    const eval::StereoTolerance tol;
+    MatchAccuracy stereo, trace;
+    std::map<std::pair<int, char>, std::vector<Point>> points;
+    for (const ImageFeatures& f : feats)
+        for (const Feature& k : f.features)
+            points[{f.frame, f.camera}].push_back(
+                {static_cast<double>(k.x), static_cast<double>(k.y)});
+    const auto& frames = soc.stats.frames();
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+        if (!frames[k].done || frames[k].camera_frame < 0) continue;
+        const int n = frames[k].camera_frame;
+        const SceneFrame gt = scene.render(n, true);
+        const int fk = static_cast<int>(k);
+        const bool has_prev = k > 0 && frames[k - 1].camera_frame == n - 1;
+        stereo.correspondences +=
+            eval::stereo_correspondences(points[{fk, 'L'}], points[{fk, 'R'}], gt.disparity, tol);
+        if (has_prev)
+            trace.correspondences += eval::trace_correspondences(
+                points[{fk, 'L'}], points[{fk - 1, 'L'}], gt.prev_x, gt.prev_y, tol.row);
+        for (const Match& m : matches) {
+            if (m.frame != fk) continue;
+            const Point a{static_cast<double>(m.x0), static_cast<double>(m.y0)},
+                b{static_cast<double>(m.x1), static_cast<double>(m.y1)};
+            if (m.kind == MatchKind::Stereo) {
+                ++stereo.matches;
+                stereo.correct += eval::stereo_correct(a, b, gt.disparity, tol);
+            } else if (has_prev) {
+                ++trace.matches;
+                trace.correct += eval::trace_correct(a, b, gt.prev_x, gt.prev_y, tol.row);
+            }
+        }
+    }
+    auto j = [](const MatchAccuracy& a) {
+        return nlohmann::ordered_json{{"matches", a.matches},
+                                      {"correct", a.correct},
+                                      {"correspondences", a.correspondences},
+                                      {"precision", a.precision()},
+                                      {"recall", a.recall()}};
+    };
+    return {{"tolerance_px", tol.disparity}, {"stereo", j(stereo)}, {"trace", j(trace)}};
 }
 
 }  // namespace
@@ -162,6 +216,8 @@ int sc_main(int argc, char** argv) {
                 o.quiet = true;
             } else if (opt == "--list-params") {
                 o.list_params = true;
+            } else if (opt == "--accuracy") {
+                o.accuracy = true;
             } else if (opt == "--baseline") {
                 o.baseline = args.value(opt);
             } else if (opt == "--write-baseline") {
@@ -204,6 +260,8 @@ int sc_main(int argc, char** argv) {
             source = make_video_source(o.videos[0], o.videos.size() > 1 ? o.videos[1] : "");
         }
         validate(o.cfg);
+        if (o.accuracy && source)
+            throw ParamError("--accuracy needs the generated sequence (its ground truth)");
         if (!source) {
             o.scene.width = o.cfg.width;
             o.scene.height = o.cfg.height;
@@ -309,6 +367,7 @@ int sc_main(int argc, char** argv) {
                        {"records", count("records_dropped")},
                        {"results", count("dma.results_dropped")}};
         js["matches"] = matches.size();
+        if (o.accuracy) js["accuracy"] = accuracy_json(o.scene, soc, feats, matches);
         js["input"] = source->describe();
         js["simulator"] = {
             {"wall_seconds", wall},

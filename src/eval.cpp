@@ -265,6 +265,22 @@ int stereo_correspondences(const std::vector<Point>& left, const std::vector<Poi
     return n;
 }
 
+bool trace_correct(Point current, Point previous, const Plane<float>& prev_x,
+                   const Plane<float>& prev_y, double tol) {
+    const float px = disparity_at(prev_x, current), py = disparity_at(prev_y, current);
+    return !std::isnan(px) && !std::isnan(py) && std::abs(previous.x - px) <= tol &&
+           std::abs(previous.y - py) <= tol;
+}
+
+int trace_correspondences(const std::vector<Point>& current, const std::vector<Point>& previous,
+                          const Plane<float>& prev_x, const Plane<float>& prev_y, double tol) {
+    int n = 0;
+    for (const Point& c : current)
+        n += std::any_of(previous.begin(), previous.end(),
+                         [&](Point p) { return trace_correct(c, p, prev_x, prev_y, tol); });
+    return n;
+}
+
 bool passes_parallel(Point left, Point right, const MatchParams& p) {
     const double disparity = left.x - right.x;
     return std::abs(left.y - right.y) <= p.parallel_tolerance && disparity >= 0 &&

@@ -121,6 +121,24 @@ bool stereo_correct(Point left, Point right, const Plane<float>& disparity,
 // (xL - d, yL); not one-to-one.
 int stereo_correspondences(const std::vector<Point>& left, const std::vector<Point>& right,
                            const Plane<float>& disparity, const StereoTolerance& tol);
+// Trace matching against a generated sequence's ground truth: (prev_x, prev_y) is where a left
+// pixel of frame n was in frame n - 1's left image (NaN where unknown). Correct: the previous
+// point is within `tol` pixels of it in x and in y.
+bool trace_correct(Point current, Point previous, const Plane<float>& prev_x,
+                   const Plane<float>& prev_y, double tol);
+// Current key points with ground truth that have a previous key point within `tol` of it.
+int trace_correspondences(const std::vector<Point>& current, const std::vector<Point>& previous,
+                          const Plane<float>& prev_x, const Plane<float>& prev_y, double tol);
+
+// Matches, how many are correct, and how many correct ones there were to find.
+struct MatchAccuracy {
+    int matches = 0, correct = 0, correspondences = 0;
+    double precision() const { return matches ? static_cast<double>(correct) / matches : 0; }
+    double recall() const {
+        return correspondences ? static_cast<double>(correct) / correspondences : 0;
+    }
+};
+
 // The hardware's parallel check (match.hpp's passes_parallel) on real-valued coordinates:
 // |yL - yR| <= tolerance and 0 <= xL - xR <= max_disparity.
 bool passes_parallel(Point left, Point right, const MatchParams& p);

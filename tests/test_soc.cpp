@@ -567,3 +567,23 @@ TEST(Soc, MatcherVariantsEqualTheReferenceAndCostWhatTheyDo) {
         }
     }
 }
+
+// --accuracy scores the matches against the generated sequence's ground truth; the left-right
+// check trades stereo recall for precision there.
+TEST(Soc, AccuracyAgainstTheSequencesGroundTruth) {
+    const json a = run("soc_acc", kPaper + "--frames 4 --accuracy");
+    const json b = run("soc_acc_lr", kPaper + "--frames 4 --accuracy --set algo.left_right=true");
+    for (const char* kind : {"stereo", "trace"}) {
+        const json& s = a["accuracy"][kind];
+        EXPECT_GT(s["matches"].get<int>(), 100) << kind;
+        EXPECT_GT(s["precision"].get<double>(), 0.5) << kind;
+        EXPECT_LE(s["precision"].get<double>(), 1.0) << kind;
+        EXPECT_GT(s["recall"].get<double>(), 0.5) << kind;
+    }
+    EXPECT_GT(b["accuracy"]["stereo"]["precision"].get<double>(),
+              a["accuracy"]["stereo"]["precision"].get<double>());
+    EXPECT_LT(b["accuracy"]["stereo"]["matches"].get<int>(),
+              a["accuracy"]["stereo"]["matches"].get<int>());
+    EXPECT_EQ(2, sim("soc_acc_files", "--accuracy --image " + kData + "/left01.jpg"))
+        << "files have no ground truth";
+}

@@ -200,6 +200,12 @@ Json row_of(const Point& p) {
     const double bytes = ddr.value("bytes_read", 0.0) + ddr.value("bytes_written", 0.0);
     r["ddr.MBps"] = sec > 0 ? bytes / sec / 1e6 : 0.0;
     if (ddr.contains("device")) r["ddr.efficiency"] = ddr["device"]["efficiency"];
+    if (s.contains("accuracy")) {
+        for (const char* kind : {"stereo", "trace"}) {
+            r[std::string(kind) + "_precision"] = s["accuracy"][kind]["precision"];
+            r[std::string(kind) + "_recall"] = s["accuracy"][kind]["recall"];
+        }
+    }
     if (s.contains("resources") && s["resources"].contains("total"))
         for (const auto& [k, v] : s["resources"]["total"].items()) r["resources." + k] = v;
     return r;
@@ -352,6 +358,8 @@ int main(int argc, char** argv) {
                 slurm_args = args.value(opt);
             } else if (opt == "--sim") {
                 sim = absolute(args.value(opt));
+            } else if (opt == "--accuracy") {
+                sim_args += " --accuracy";
             } else if (opt == "--no-report") {
                 report = false;
             } else if (opt == "--help" || opt == "-h") {

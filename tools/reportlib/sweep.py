@@ -27,11 +27,19 @@ def _axes(rows):
     return keys[1:keys.index("exit_code")] if "exit_code" in keys else []
 
 
+ACCURACY = [("stereo_precision", "stereo precision"), ("trace_precision", "trace precision")]
+
+
+def _figures(rows):
+    return FIGURES + [f for f in ACCURACY if any(f[0] in r for r in rows)]
+
+
 def plot_axis(rows, axis, out):
     others = [a for a in _axes(rows) if a != axis]
-    fig, panels = plt.subplots(1, len(FIGURES), figsize=(5 * len(FIGURES), 4))
+    figures = _figures(rows)
+    fig, panels = plt.subplots(1, len(figures), figsize=(5 * len(figures), 4))
     bottlenecks = sorted({str(r.get("bottleneck")) for r in rows})
-    for ax, (key, label) in zip(panels, FIGURES):
+    for ax, (key, label) in zip(panels, figures):
         groups = {}
         for r in rows:
             groups.setdefault(tuple(str(r.get(o)) for o in others), []).append(r)
@@ -66,14 +74,14 @@ def pareto(points):
     return front
 
 
-def plot_pareto(rows, out):
+def plot_pareto(rows, out, figure="fps"):
     costs = [(k, l) for k, l in COSTS if any(not math.isnan(_num(r.get(k))) for r in rows)]
     if not costs:
         raise ReportError("no point reports resources")
     fig, panels = plt.subplots(1, len(costs), figsize=(5 * len(costs), 4), squeeze=False)
     for ax, (key, label) in zip(panels[0], costs):
-        pts = [(_num(r.get(key)), _num(r.get("fps")), r) for r in rows
-               if not math.isnan(_num(r.get(key))) and not math.isnan(_num(r.get("fps")))]
+        pts = [(_num(r.get(key)), _num(r.get(figure)), r) for r in rows
+               if not math.isnan(_num(r.get(key))) and not math.isnan(_num(r.get(figure)))]
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o", color="#999", label="design points")
         front = pareto(pts)
         ax.plot([p[0] for p in front], [p[1] for p in front], "-o", color="#1f5fbf",
@@ -81,7 +89,7 @@ def plot_pareto(rows, out):
         for c, f, r in front:
             ax.annotate(r.get("point", "")[5:40], (c, f), fontsize=6)
         ax.set_xlabel(label)
-        ax.set_ylabel("fps")
+        ax.set_ylabel(figure)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     fig.tight_layout()
@@ -102,6 +110,8 @@ def cmd_sweep(d):
     cols = ["point"] + axes + ["status", "fps", "bottleneck", "latency_p50_cycles",
                                "latency_p99_cycles", "ddr.MBps"]
     cols += [k for k, _ in COSTS if k in rows[0]]
+    cols += [k for k in ("stereo_precision", "stereo_recall", "trace_precision", "trace_recall")
+             if k in rows[0]]
     page.table(cols, [[r.get(c) for c in cols] for r in rows])
     for axis in axes:
         page.h2(f"Figures against {axis}")
@@ -116,6 +126,11 @@ def cmd_sweep(d):
         attempt(page, "pareto.png", lambda: (plot_pareto(rows, out), page.picture(
             out, "fps against each resource; the line joins the points no other point beats in "
                  "both.")))
+        for key, label in ACCURACY:
+            if any(key in r for r in rows):
+                o = os.path.join(d, f"pareto_{key}.png")
+                attempt(page, os.path.basename(o), lambda k=key, lb=label, o=o: (
+                    plot_pareto(rows, o, k), page.picture(o, f"{lb} against each resource.")))
     else:
         page.note("No point reports FPGA resources (stats.json 'resources'): no Pareto fronts.")
     page.text("Every point's own folder (points/<name>/) holds its stats.json, CSVs and pcap; "
