@@ -449,6 +449,13 @@ BlockCost match_executor(const SocConfig& cfg) {
     core += compares(1, kDistanceBits);                    // new < best
     core += ff(kDistanceBits + 2 * kRecordCoordBits + 1);  // best distance, its point, valid
     core += compares(1, kDistanceBits);                    // threshold check
+    const bool ratio = cfg.algo.match.ratio_percent > 0;
+    if (ratio) {
+        // The ratio test: a second-best distance register and its compare, and the products
+        // best x 100 and ratio x second (constant and 7-bit multipliers as shift-add adders).
+        core += ff(kDistanceBits) + compares(1, kDistanceBits);
+        core += adder(kDistanceBits + 7, false) * 3 + compares(1, kDistanceBits + 7);
+    }
     Resources stereo_checks = adder(kRecordCoordBits + 1, false) * 2 +
                               compares(2, kRecordCoordBits + 1) + ff(2);  // |dy|, 0..max disp
     Resources group = ff(kRecordBits) + core * kinds;  // A register: current left i
@@ -463,10 +470,18 @@ BlockCost match_executor(const SocConfig& cfg) {
     r += lut(n) + ff(n);
     r += ff(kDistanceBits + (kRecordCoordBits + 1) * 2) + lut(10);
     r += handshake();
+    const bool lr = cfg.binocular() && cfg.algo.match.left_right;
+    if (lr) {
+        // The left-right check: a table of |RR| best-left indices (written by the reverse
+        // pass, read at TRANSPORT), its index compare, and the pass's extra FSM state.
+        r.bram += bram36_for(static_cast<std::uint64_t>(cfg.algo.max_records), cw);
+        r += compares(1, cw) + ff(cw + 2) + lut(6);
+    }
     return {"match_executor", r,
             std::to_string(n) + " groups x (148-bit A + " + std::to_string(kinds) +
-                " cores: XOR/popcount 128, compare, distance/point registers, checks), FSM, " +
-                std::to_string(n * kinds) + ":1 transport mux"};
+                " cores: XOR/popcount 128, compare, distance/point registers, checks" +
+                (ratio ? ", ratio test" : "") + "), FSM, " + std::to_string(n * kinds) +
+                ":1 transport mux" + (lr ? ", left-right table" : "")};
 }
 
 BlockCost tx_fifo(const SocConfig& cfg) {

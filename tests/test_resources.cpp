@@ -267,5 +267,21 @@ TEST(Totals, SumOfBlocks) {
               find_block(b, "match_executor").r.lut);  // no stereo cores
 }
 
+// The matcher variants cost what they add: the ratio test a second-best register and its
+// arithmetic per core, the left-right check a table of best-left indices.
+TEST(Scaling, MatcherVariantsCostLogicAndATable) {
+    const SocConfig base = paper_preset();
+    SocConfig ratio = base, lr = base;
+    ratio.algo.match.ratio_percent = 80;
+    lr.algo.match.left_right = true;
+    const Resources b = find_block(estimate_resources(base), "match_executor").r;
+    const Resources r = find_block(estimate_resources(ratio), "match_executor").r;
+    const Resources l = find_block(estimate_resources(lr), "match_executor").r;
+    EXPECT_GT(r.lut, b.lut);
+    EXPECT_GT(r.ff, b.ff);
+    EXPECT_GT(l.bram, b.bram);
+    EXPECT_DOUBLE_EQ(r.bram, b.bram);
+}
+
 }  // namespace
 }  // namespace binofeat::model

@@ -413,7 +413,13 @@ int main(int argc, char** argv) {
                 p.set.emplace_back(axes[a].key, axes[a].values[idx[a]]);
             p.name = point_name(i, p.set);
             p.dir = abs_out + "/points/" + p.name;
-            std::string cmd = quote(sim) + " --quiet --out " + quote(p.dir);
+            // Sanitizer options reach the points on other machines too (ssh does not pass the
+            // environment on).
+            std::string cmd;
+            for (const char* var : {"ASAN_OPTIONS", "UBSAN_OPTIONS", "LSAN_OPTIONS"})
+                if (const char* v = std::getenv(var))
+                    cmd += std::string(var) + "=" + quote(v) + " ";
+            cmd += quote(sim) + " --quiet --out " + quote(p.dir);
             for (const std::string& b : base) cmd += " " + b;
             for (const auto& [k, v] : p.set) cmd += " --set " + quote(k + "=" + v);
             if (!frames.empty()) cmd += " --frames " + quote(frames);
