@@ -118,7 +118,7 @@ Phases burst_run(Socket& socket, const AxiMaster& master, tlm::tlm_command cmd, 
     for (std::size_t off = 0; off < length;) {
         // A slot: the oldest response frees one. Engines that want a slot at the same time
         // take them in engine order (a higher one yields for a delta while a lower one waits).
-        bool registered = false;
+        bool registered = false, yielded = false;
         while (true) {
             const sc_core::sc_time now = sc_core::sc_time_stamp();
             in_flight.erase(std::remove_if(in_flight.begin(), in_flight.end(),
@@ -129,15 +129,19 @@ Phases burst_run(Socket& socket, const AxiMaster& master, tlm::tlm_command cmd, 
             const bool lower_waits =
                 waiting != nullptr && std::any_of(waiting->begin(), waiting->end(),
                                                   [&](unsigned e) { return e < master.engine; });
-            if (in_flight.size() < master.outstanding && !lower_waits) break;
+            // A lower engine waiting now gets one delta to take the slot; one asleep until a
+            // later response does not hold it up longer.
+            if (in_flight.size() < master.outstanding && (!lower_waits || yielded)) break;
             if (waiting != nullptr && !registered) {
                 waiting->push_back(master.engine);
                 registered = true;
             }
             if (in_flight.size() < master.outstanding) {
                 sc_core::wait(sc_core::SC_ZERO_TIME);
+                yielded = true;
             } else {
                 sc_core::wait(*std::min_element(in_flight.begin(), in_flight.end()) - now);
+                yielded = false;
             }
         }
         if (registered) {
