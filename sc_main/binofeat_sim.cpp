@@ -154,7 +154,6 @@ nlohmann::ordered_json accuracy_json(const SceneParams& scene_params, const Soc&
 
 int sc_main(int argc, char** argv) {
     const char* prog = "binofeat-sim";
-    setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
     Options o;
     try {
         ParamTable table;
@@ -489,4 +488,12 @@ int sc_main(int argc, char** argv) {
     } catch (const std::exception& e) {
         return cli::fail(prog, e.what());
     }
+}
+
+// The program owns main: SystemC reads SYSTEMC_DISABLE_COPYRIGHT_MESSAGE when its kernel is first
+// created, before sc_main runs, so the banner is switched off here (stderr carries only the
+// program's own one-line messages).
+int main(int argc, char** argv) {
+    setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
+    return sc_core::sc_elab_and_sim(argc, argv);
 }

@@ -374,7 +374,8 @@ TEST(Soc, BadConfigurationFailsWithOneLine) {
     for (const char* c : cases) {
         EXPECT_EQ(2, sim("soc_bad", c)) << c;
         const std::string err = slurp("soc_bad.err");
-        EXPECT_NE(std::string::npos, err.find("binofeat-sim: error: ")) << c << ": " << err;
+        EXPECT_EQ(0u, err.find("binofeat-sim: error: ")) << c << ": " << err;
+        EXPECT_EQ(1, std::count(err.begin(), err.end(), '\n')) << "one line: " << c << ": " << err;
         EXPECT_EQ(std::string::npos, slurp("soc_bad/stats.json").find("fps")) << c;
     }
 }

@@ -304,8 +304,10 @@ int main(int argc, char** argv) {
         std::vector<std::string> base;  // --config / --set arguments passed on
         std::vector<Axis> axes;
         std::string out = "explore", engine = "local", sshlogins, sim_args, frames, slurm_args;
-        std::string sim = absolute(
-            std::string(argv[0]).substr(0, std::string(argv[0]).rfind('/') + 1) + "binofeat-sim");
+        // The simulator beside this program (found through /proc, so a call through PATH works).
+        std::string self = absolute("/proc/self/exe");
+        if (self == "/proc/self/exe") self = absolute(argv[0]);
+        std::string sim = self.substr(0, self.rfind('/') + 1) + "binofeat-sim";
         int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
         bool report = true;
         binofeat::cli::Args args(argc, argv);
