@@ -3,6 +3,9 @@
 // matches.csv, ethernet.pcap (and trace.vcd) into --out DIR. Exit status: 0 the run finished,
 // 2 bad input or configuration (nothing written), 3 the watchdog stopped a run that could not
 // keep up or stalled (everything measured until then is written, with its status and reason).
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -91,7 +94,8 @@ std::uint64_t whole_number(const std::string& option, const std::string& v, doub
                            double max) {
     char* end = nullptr;
     const double n = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0' || !(n >= min && n <= max) || n != std::floor(n)) {
+    const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+    if (!digits || *end != '\0' || !(n >= min && n <= max) || n != std::floor(n)) {
         throw ParamError(option + " needs a whole number in [" +
                          std::to_string(static_cast<long long>(min)) + ", " +
                          std::to_string(static_cast<long long>(max)) + "], got '" + v + "'");
@@ -155,6 +159,7 @@ nlohmann::ordered_json accuracy_json(const SceneParams& scene_params, const Soc&
 int sc_main(int argc, char** argv) {
     const char* prog = "binofeat-sim";
     Options o;
+    bool created_out = false;  // this run made the output folder
     try {
         ParamTable table;
         register_params(table, o.cfg);
@@ -228,6 +233,13 @@ int sc_main(int argc, char** argv) {
                 throw ParamError("unknown option '" + opt + "' (see --help)");
             }
         }
+        const bool vcd_options = o.vcd_start != 0 || o.vcd_end != ~std::uint64_t{0} ||
+                                 !o.vcd_blocks.empty() || o.vcd_first_frame >= 0;
+        if (vcd_options && !o.vcd)
+            throw ParamError("--vcd-start, --vcd-end, --vcd-frames and --vcd-blocks need --vcd");
+        if (o.vcd_end != ~std::uint64_t{0} && o.vcd_start >= o.vcd_end)
+            throw ParamError("--vcd-start " + std::to_string(o.vcd_start) +
+                             " is not before --vcd-end " + std::to_string(o.vcd_end));
         if (o.list_params) {  // the values after every --config and --set
             std::cout << table.describe();
             return 0;
@@ -267,7 +279,10 @@ int sc_main(int argc, char** argv) {
             source = make_scene_source(o.scene, o.cfg.cameras());
         }
         OutputDir out(o.out);
+        struct stat before {};
+        const bool existed = stat(o.out.c_str(), &before) == 0;
         out.check_writable();
+        created_out = !existed;
 
         Tracer tracer;
         const sc_core::sc_time pl_period(1e6 / o.cfg.pl_clock_mhz, sc_core::SC_PS);
@@ -289,6 +304,8 @@ int sc_main(int argc, char** argv) {
                         : o.left.empty() && o.images.empty() && o.videos.empty() ? 10
                                                                                  : 65535;
         Soc soc("soc", o.cfg, *source, length, tracer);
+        if (const std::string bad = tracer.unknown_blocks(); !bad.empty())
+            throw ParamError("--vcd-blocks: " + bad);
 
         const auto wall0 = std::chrono::steady_clock::now();
         // Run in slices so that long runs show progress; the SoC stops itself.
@@ -486,6 +503,8 @@ int sc_main(int argc, char** argv) {
         }
         return 0;
     } catch (const std::exception& e) {
+        // A run that fails before writing anything leaves no empty folder behind.
+        if (created_out) rmdir(o.out.c_str());
         return cli::fail(prog, e.what());
     }
 }

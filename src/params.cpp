@@ -1,5 +1,7 @@
 #include "params.hpp"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -99,7 +101,13 @@ void ParamTable::set(const std::string& key, const std::string& raw) {
         }
     };
     auto integral = [&](double v) {
-        if (v != std::floor(v)) {
+        // Integers are written in decimal digits (no 0x.., 1e3 or 5.0).
+        const bool digits =
+            !text.empty() &&
+            text.find_first_not_of("0123456789", text[0] == '-' || text[0] == '+') ==
+                std::string::npos &&
+            text.size() > (text[0] == '-' || text[0] == '+' ? 1u : 0u);
+        if (!digits || v != std::floor(v)) {
             throw ParamError("parameter '" + key + "' needs an integer, got '" + text + "'");
         }
         check_range(v);
@@ -154,6 +162,9 @@ std::string folder_of(const std::string& file) {
 }  // namespace
 
 void ParamTable::load_file(const std::string& path) {
+    struct stat st {};
+    if (stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+        throw ParamError("config file '" + path + "' is not a readable file");
     std::ifstream in(path);
     if (!in) throw ParamError("cannot read config file '" + path + "'");
     std::string line;

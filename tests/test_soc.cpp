@@ -370,13 +370,20 @@ TEST(Soc, BadConfigurationFailsWithOneLine) {
                            "--set fe.count=2 --set soc.mode=monocular",
                            "--set ddr.burst_beats=17",
                            "--set ddr.beat_bytes=3",
-                           "--set ddr.timing=/nonexistent.cfg"};
+                           "--set ddr.timing=/nonexistent.cfg",
+                           "--vcd --vcd-blocks nope,ddr",
+                           "--vcd-start 10",
+                           "--vcd --vcd-start 100 --vcd-end 50",
+                           "--config /tmp",
+                           "--set soc.width=0xA0",
+                           "--frames 1e0"};
     for (const char* c : cases) {
         EXPECT_EQ(2, sim("soc_bad", c)) << c;
         const std::string err = slurp("soc_bad.err");
         EXPECT_EQ(0u, err.find("binofeat-sim: error: ")) << c << ": " << err;
         EXPECT_EQ(1, std::count(err.begin(), err.end(), '\n')) << "one line: " << c << ": " << err;
         EXPECT_EQ(std::string::npos, slurp("soc_bad/stats.json").find("fps")) << c;
+        EXPECT_FALSE(binofeat::test::exists("soc_bad")) << "no empty output folder: " << c;
     }
 }
 

@@ -28,6 +28,7 @@ bool Tracer::selected(const std::string& block) const {
 }
 
 Probe Tracer::probe(const std::string& block, const std::string& name, int width) {
+    seen_.insert(block);
     Probe p;
     if (!selected(block)) return p;
     p.tracer_ = this;
@@ -35,6 +36,19 @@ Probe Tracer::probe(const std::string& block, const std::string& name, int width
     signals_.push_back({block, name, width});
     changes_.push_back({0, p.id_, 0});  // every signal starts at 0
     return p;
+}
+
+std::string Tracer::unknown_blocks() const {
+    std::string unknown, all;
+    for (const auto& b : blocks_) {
+        bool found = false;
+        for (const auto& s : seen_) found = found || s == b || s.rfind(b + ".", 0) == 0;
+        if (!found) unknown += (unknown.empty() ? "'" : ", '") + b + "'";
+    }
+    if (unknown.empty()) return "";
+    for (const auto& s : seen_)
+        if (s.find('.') == std::string::npos) all += (all.empty() ? "" : ", ") + s;
+    return "no block " + unknown + " (blocks: " + all + ")";
 }
 
 void Tracer::record(int id, std::uint64_t value, const sc_core::sc_time& t) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <set>
 #include <string>
 #include <systemc>
 #include <vector>
@@ -39,6 +40,9 @@ class Tracer {
     void set_window(Window window) { window_ = window; }
     bool enabled() const { return enabled_; }
     Probe probe(const std::string& block, const std::string& name, int width);
+    // After elaboration: "" if every name given to enable() names a block that has probes;
+    // otherwise a line naming the unknown ones and listing the blocks.
+    std::string unknown_blocks() const;
     // Writes the VCD to `path` (via a temporary file); returns the number of changes written.
     std::size_t write(const std::string& path) const;
 
@@ -58,6 +62,7 @@ class Tracer {
 
     bool enabled_ = false;
     std::vector<std::string> blocks_;
+    std::set<std::string> seen_;  // every block that asked for a probe
     Window window_;
     std::vector<Signal> signals_;
     std::vector<Change> changes_;
