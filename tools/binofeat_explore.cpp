@@ -255,7 +255,7 @@ int run_shell(const std::string& cmd) {
 }
 
 // Local engine: up to `jobs` points at once, with a progress line.
-void run_local(std::vector<Point*>& todo, int jobs, std::size_t total, std::size_t skipped) {
+void run_local(std::vector<Point*>& todo, int jobs, std::size_t skipped) {
     std::mutex m;
     std::size_t next = 0, finished = 0, running = 0;
     const auto t0 = std::chrono::steady_clock::now();
@@ -270,7 +270,6 @@ void run_local(std::vector<Point*>& todo, int jobs, std::size_t total, std::size
             stderr,
             "\rbinofeat-explore: %zu done (%zu skipped), %zu running, %zu left, ETA %.0f s   ",
             finished + skipped, skipped, running, left, eta);
-        (void)total;
     };
     std::vector<std::thread> pool;
     for (int w = 0; w < jobs; ++w) {
@@ -446,7 +445,7 @@ int main(int argc, char** argv) {
                 for (const Point* p : todo) cmds << p->command << "\n";
             }
             if (engine == "local") {
-                run_local(todo, jobs, points.size(), skipped);
+                run_local(todo, jobs, skipped);
             } else if (engine == "parallel") {
                 // GNU parallel runs the commands on the ssh logins (the paths must be the same
                 // there: a shared folder); --joblog keeps what ran where.
