@@ -113,7 +113,7 @@ file(WRITE ${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp.tmp
 configure_file(${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp.tmp
   ${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp COPYONLY)
 # Hardware models without SystemC: the DDR3 device timing and the FPGA resource model.
-add_library(binofeat_hw STATIC models/ddr3_device.cpp models/resources.cpp)
+add_library(binofeat_hw STATIC models/ddr3_device.cpp models/resources.cpp models/config.cpp)
 target_include_directories(binofeat_hw PUBLIC models src)
 target_link_libraries(binofeat_hw PUBLIC binofeat_core)
 binofeat_test(test_ddr3 LIBS binofeat_hw LABELS fast)
@@ -122,7 +122,7 @@ binofeat_test(test_resources LIBS binofeat_hw LABELS fast)
 # The SoC model: one SystemC module per block (models/), the top level (sc_main/).
 add_library(binofeat_models STATIC
   models/common/tracer.cpp models/common/stats.cpp models/common/performance.cpp
-  models/common/registers.cpp models/config.cpp models/ddr.cpp models/frame_buffers.cpp
+  models/common/registers.cpp models/ddr.cpp models/frame_buffers.cpp
   models/camera.cpp models/capture.cpp models/rectifier.cpp
   models/multi_buffer.cpp models/feature_extractor.cpp models/match_executor.cpp models/dma.cpp
   models/arm.cpp models/ethernet.cpp models/cycle/match_executor_cycle.cpp

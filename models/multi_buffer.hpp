@@ -78,13 +78,15 @@ class MultiBuffer : public sc_core::sc_module {
     Probe state_[kSections], count_[kSections];
 };
 
-// The extractor's side of the write port: one record (or a section's control word).
+// One access of either port (a record, records, or a section's control word); an error
+// response is reported through SC_REPORT_ERROR.
 template <typename Socket>
-void write_multi_buffer(Socket& socket, std::uint64_t address, const void* data, unsigned length) {
+void access_multi_buffer(Socket& socket, tlm::tlm_command cmd, std::uint64_t address, void* data,
+                         unsigned length) {
     tlm::tlm_generic_payload p;
-    p.set_command(tlm::TLM_WRITE_COMMAND);
+    p.set_command(cmd);
     p.set_address(address);
-    p.set_data_ptr(const_cast<unsigned char*>(static_cast<const unsigned char*>(data)));
+    p.set_data_ptr(static_cast<unsigned char*>(data));
     p.set_data_length(length);
     p.set_streaming_width(length);
     p.set_byte_enable_ptr(nullptr);
@@ -93,7 +95,13 @@ void write_multi_buffer(Socket& socket, std::uint64_t address, const void* data,
     socket->b_transport(p, d);
     if (!p.is_response_ok())
         SC_REPORT_ERROR(socket.name(),
-                        ("multi-buffer write failed: " + p.get_response_string()).c_str());
+                        ("multi-buffer access failed: " + p.get_response_string()).c_str());
+}
+
+// The extractor's side of the write port.
+template <typename Socket>
+void write_multi_buffer(Socket& socket, std::uint64_t address, const void* data, unsigned length) {
+    access_multi_buffer(socket, tlm::TLM_WRITE_COMMAND, address, const_cast<void*>(data), length);
 }
 
 // A key point into the next slot of its section, unless the section is full; `offered` counts
@@ -125,19 +133,7 @@ void close_section(Socket& socket, const MultiBuffer& mb, int section, std::uint
 template <typename Socket>
 std::vector<Feature> read_section(Socket& socket, const MultiBuffer& mb, int section) {
     auto read = [&](std::uint64_t address, void* data, unsigned length) {
-        tlm::tlm_generic_payload p;
-        p.set_command(tlm::TLM_READ_COMMAND);
-        p.set_address(address);
-        p.set_data_ptr(static_cast<unsigned char*>(data));
-        p.set_data_length(length);
-        p.set_streaming_width(length);
-        p.set_byte_enable_ptr(nullptr);
-        p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-        sc_core::sc_time d = sc_core::SC_ZERO_TIME;
-        socket->b_transport(p, d);
-        if (!p.is_response_ok())
-            SC_REPORT_ERROR(socket.name(),
-                            ("multi-buffer read failed: " + p.get_response_string()).c_str());
+        access_multi_buffer(socket, tlm::TLM_READ_COMMAND, address, data, length);
     };
     if (section < 0) return {};
     const auto s = static_cast<std::uint64_t>(section);

@@ -24,21 +24,6 @@ constexpr std::uint64_t ps(std::uint64_t tick) {
     return tick * kTck;
 }
 
-std::string source_dir() {
-#ifdef BINOFEAT_SOURCE_DIR
-    return BINOFEAT_SOURCE_DIR;
-#else
-    const std::string file = __FILE__;
-    const std::string suffix = "tests/test_ddr3.cpp";
-    if (file.size() >= suffix.size() &&
-        file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0) {
-        const std::string dir = file.substr(0, file.size() - suffix.size());
-        return dir.empty() ? "." : dir;
-    }
-    return ".";
-#endif
-}
-
 // A complete timing text, one key per line in this order (line numbers are known: line 1 is
 // part, line 9 cl, line 21 tccd, ...).
 std::vector<std::string> good_lines() {
@@ -77,7 +62,8 @@ bool contains(const std::string& s, const std::string& part) {
 }
 
 TEST(Ddr3Timing, ShippedFileParsesToTheZc706Values) {
-    const Ddr3Timing t = load_ddr3_timing(source_dir() + "/configs/ddr3/zc706_ddr3_1066_x32.cfg");
+    const Ddr3Timing t =
+        load_ddr3_timing(BINOFEAT_SOURCE_DIR "/configs/ddr3/zc706_ddr3_1066_x32.cfg");
     EXPECT_EQ(t.part, "MT41J256M8-187E x4");
     EXPECT_EQ(t.tck_ps, 1875u);
     EXPECT_EQ(t.data_bytes, 4);

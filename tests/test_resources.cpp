@@ -6,55 +6,18 @@
 #include <fstream>
 #include <sstream>
 
+#include "params.hpp"
 #include "resources.hpp"
 
 namespace binofeat::model {
 namespace {
 
-std::string source_dir() {
-#ifdef BINOFEAT_SOURCE_DIR
-    return BINOFEAT_SOURCE_DIR;
-#else
-    const std::string file = __FILE__;
-    const std::string suffix = "tests/test_resources.cpp";
-    if (file.size() >= suffix.size() &&
-        file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0) {
-        const std::string dir = file.substr(0, file.size() - suffix.size());
-        return dir.empty() ? "." : dir;
-    }
-    return ".";
-#endif
-}
-
-// configs/paper.cfg, applied to the fields that size the hardware. Keys that only set timing
-// are skipped; any other key fails the test, so a preset that grows a sizing key is noticed.
+// configs/paper.cfg, read through the simulator's own parameter table.
 SocConfig paper_preset() {
     SocConfig c;
-    std::ifstream in(source_dir() + "/configs/paper.cfg");
-    EXPECT_TRUE(in) << "configs/paper.cfg not found under " << source_dir();
-    std::string line;
-    while (std::getline(in, line)) {
-        line = line.substr(0, line.find('#'));
-        const auto eq = line.find('=');
-        if (eq == std::string::npos) continue;
-        std::istringstream k(line.substr(0, eq)), v(line.substr(eq + 1));
-        std::string key, value;
-        k >> key;
-        v >> value;
-        if (key == "soc.mode") {
-            c.mode = value;
-        } else if (key == "soc.width") {
-            c.width = std::stoi(value);
-        } else if (key == "soc.height") {
-            c.height = std::stoi(value);
-        } else if (key == "me.cores") {
-            c.me.cores = std::stoi(value);
-        } else if (key == "algo.max_records") {
-            c.algo.max_records = std::stoi(value);
-        } else if (key.rfind("camera.", 0) != 0 && key != "soc.pl_clock_mhz") {
-            ADD_FAILURE() << "paper.cfg key " << key << " not handled by the resource test";
-        }
-    }
+    ParamTable t;
+    register_params(t, c);
+    t.load_file(BINOFEAT_SOURCE_DIR "/configs/paper.cfg");
     return c;
 }
 
