@@ -37,6 +37,8 @@ pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET systemc)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(PNG REQUIRED)
 
 # The algorithm: plain C++, no SystemC, no OpenCV.
 add_library(binofeat_core STATIC
@@ -46,8 +48,10 @@ target_include_directories(binofeat_core PUBLIC src)
 
 # Files, calibration, generated scenes and the reference chain (OpenCV for I/O only).
 add_library(binofeat_io STATIC
-  src/io.cpp src/reference.cpp src/calibration.cpp src/scene.cpp src/frame_source.cpp src/results.cpp)
-target_link_libraries(binofeat_io PUBLIC binofeat_core ${OpenCV_LIBS})
+  src/io.cpp src/image_io.cpp src/reference.cpp src/calibration.cpp src/scene.cpp
+  src/frame_source.cpp src/results.cpp)
+# libjpeg and libpng directly too: image_io.cpp checks JPEG and PNG streams strictly.
+target_link_libraries(binofeat_io PUBLIC binofeat_core ${OpenCV_LIBS} PRIVATE JPEG::JPEG PNG::PNG)
 target_include_directories(binofeat_io PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 add_library(binofeat_cli STATIC tools/cli.cpp tools/baseline.cpp)
@@ -94,6 +98,7 @@ binofeat_test(test_rectify LIBS binofeat_io LABELS fast)
 binofeat_test(test_scene LIBS binofeat_io LABELS fast)
 binofeat_test(test_ref_tool LIBS binofeat_io LABELS fast)
 binofeat_test(test_frame_source LIBS binofeat_io LABELS fast)
+binofeat_test(test_image_io LIBS binofeat_io PNG::PNG LABELS fast)
 
 if(BINOFEAT_BENCH)
   find_package(benchmark REQUIRED)

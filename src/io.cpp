@@ -8,22 +8,9 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 namespace binofeat {
-
-ImageU8 load_grey(const std::string& path) {
-    if (access(path.c_str(), R_OK) != 0) {
-        throw InputError("cannot read image '" + path + "': " + std::strerror(errno));
-    }
-    cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    if (m.empty()) throw InputError("cannot decode image '" + path + "'");
-    ImageU8 img(m.cols, m.rows);
-    for (int y = 0; y < m.rows; ++y) std::memcpy(img.row(y), m.ptr<std::uint8_t>(y), m.cols);
-    return img;
-}
 
 std::vector<std::string> expand_globs(const std::vector<std::string>& args) {
     std::vector<std::string> out;

@@ -1,5 +1,6 @@
-// File input and output shared by the programs: images in, CSV / JSON out. Output files are
-// written to a temporary name and renamed, so a failed run never leaves a half-written file.
+// File input and output shared by the programs: images in (image_io.hpp), CSV / JSON out. Output
+// files are written to a temporary name and renamed, so a failed run never leaves a half-written
+// file.
 #pragma once
 
 #include <stdexcept>
@@ -8,6 +9,7 @@
 
 #include "feature.hpp"
 #include "image.hpp"
+#include "image_io.hpp"  // load_grey, decode_grey
 #include "match.hpp"
 
 namespace binofeat {
@@ -17,9 +19,6 @@ class InputError : public std::runtime_error {
   public:
     using std::runtime_error::runtime_error;
 };
-
-// Reads an image file as 8-bit grey (colour is converted with OpenCV's BT.601 weights).
-ImageU8 load_grey(const std::string& path);
 
 // Expands shell-style patterns ('*', '?') in each argument; a plain path is kept as it is.
 std::vector<std::string> expand_globs(const std::vector<std::string>& args);
