@@ -1,10 +1,13 @@
 #include "frame_source.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <list>
@@ -12,6 +15,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 #include <stdexcept>
 #include <utility>
 
@@ -140,10 +144,51 @@ class FileSource final : public FrameSource {
     std::string describe_;
 };
 
-// One video file, decoded in order.
+// What kind of still image the first bytes of a file say it is, or nullptr.
+const char* image_kind(const unsigned char* b, std::size_t n) {
+    auto is = [&](const char* magic, std::size_t len) {
+        return n >= len && std::memcmp(b, magic, len) == 0;
+    };
+    if (is("\x89PNG", 4)) return "PNG";
+    if (is("\xFF\xD8\xFF", 3)) return "JPEG";
+    if (is("BM", 2)) return "BMP";
+    if (is("II*\0", 4) || is("MM\0*", 4)) return "TIFF";
+    if (n >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '7' && std::isspace(b[2])) return "PNM";
+    if (n >= 12 && is("RIFF", 4) && std::memcmp(b + 8, "WEBP", 4) == 0) return "WebP";
+    return nullptr;
+}
+
+// Refuses what FFmpeg would open without being a video: an empty file, a directory, or a still
+// image (which it reads as a one-frame video).
+void check_video_file(const std::string& path) {
+    if (access(path.c_str(), R_OK) != 0) {
+        throw InputError("cannot read video '" + path + "': " + std::strerror(errno));
+    }
+    struct stat st {};
+    const bool known = stat(path.c_str(), &st) == 0;
+    if (known && S_ISDIR(st.st_mode))
+        throw InputError("cannot read video '" + path + "': a directory");
+    if (known && S_ISREG(st.st_mode) && st.st_size == 0)
+        throw InputError("video '" + path + "' is empty");
+    unsigned char head[12] = {};
+    std::size_t n = 0;
+    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+        n = std::fread(head, 1, sizeof head, f);
+        std::fclose(f);
+    }
+    if (const char* kind = image_kind(head, n))
+        throw InputError("video '" + path + "' is a " + kind + " image, not a video");
+}
+
+// One video file, decoded in order, by FFmpeg where OpenCV has it (no other backend is tried,
+// so none prints its own complaints about a file it cannot read).
 class VideoStream {
   public:
-    explicit VideoStream(std::string path) : path_(std::move(path)) { rewind(); }
+    explicit VideoStream(std::string path) : path_(std::move(path)) {
+        quiet_libraries();
+        check_video_file(path_);
+        rewind();
+    }
 
     const std::string& path() const { return path_; }
     // The index of the frame read() decodes next.
@@ -157,7 +202,9 @@ class VideoStream {
         cap_.release();
         bool ok = false;
         try {
-            ok = cap_.open(path_) && cap_.isOpened();
+            const int backend =
+                cv::videoio_registry::hasBackend(cv::CAP_FFMPEG) ? cv::CAP_FFMPEG : cv::CAP_ANY;
+            ok = cap_.open(path_, backend) && cap_.isOpened();
         } catch (const cv::Exception&) {
             ok = false;
         }

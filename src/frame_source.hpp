@@ -46,13 +46,16 @@ std::unique_ptr<FrameSource> make_scene_source(const SceneParams& p, int cameras
 std::unique_ptr<FrameSource> make_file_source(const std::vector<std::string>& left,
                                               const std::vector<std::string>& right);
 
-// Reads videos with cv::VideoCapture, converted to grey; `right` empty means monocular. Frames
-// are decoded on demand, in order, both videos in step; decoded frames are kept up to
-// `cache_bytes` in all (at least eight per video; the default holds e.g. all 795 frames of
-// OpenCV's vtest.avi), beyond which the least recently used are dropped and, if needed again,
-// decoded anew from the start. The length is that of the shorter video, known once its end has
-// been decoded. Throws InputError if a file cannot be opened, has no frames, or the two differ in
-// size.
+// Reads videos with cv::VideoCapture (the FFmpeg backend where OpenCV has it, no other backend
+// tried), converted to grey; `right` empty means monocular. Frames are decoded on demand, in
+// order, both videos in step; decoded frames are kept up to `cache_bytes` in all (at least eight
+// per video; the default holds e.g. all 795 frames of OpenCV's vtest.avi), beyond which the least
+// recently used are dropped and, if needed again, decoded anew from the start. The length is that
+// of the shorter video, known once its end has been decoded. Throws InputError, one line naming
+// the file, if a file is empty, a directory, a still image (PNG, JPEG, BMP, TIFF, PNM or WebP by
+// its first bytes, which FFmpeg would otherwise read as a one-frame video), cannot be opened, has
+// no frames, or the two differ in size. OpenCV's and FFmpeg's own messages are kept off stderr
+// (quiet_libraries(), image_io.hpp).
 constexpr std::size_t kVideoCacheBytes = std::size_t{512} << 20;
 std::unique_ptr<FrameSource> make_video_source(const std::string& left, const std::string& right,
                                                std::size_t cache_bytes = kVideoCacheBytes);

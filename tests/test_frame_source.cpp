@@ -3,14 +3,17 @@
 
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <functional>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "capture.hpp"
 #include "frame_source.hpp"
 #include "io.hpp"
 
@@ -253,6 +256,61 @@ TEST(VideoSource, StereoLengthIsTheShorterVideo) {
     EXPECT_EQ(s->frame(0, 11).data, a[11].data);
     EXPECT_EQ(s->frame(1, 24).data, b[0].data);
     EXPECT_EQ(s->frame(0, 24).data, a[0].data);
+}
+
+// Only videos: an image, an empty file, a directory or a file no backend opens is one line naming
+// the file, and neither OpenCV nor FFmpeg (nor GStreamer, which is not tried) prints anything.
+TEST(VideoSource, OpensVideosOnly) {
+    const std::string dir = testing::TempDir() + "binofeat_" + std::to_string(getpid()) + "_";
+    const cv::Mat img(48, 64, CV_8U, cv::Scalar(90));
+    struct Case {
+        std::string file, expect;
+    };
+    std::vector<Case> cases;
+    for (const char* ext : {"png", "jpg", "bmp", "tiff", "pgm"}) {
+        const std::string path = dir + "still." + ext;
+        ASSERT_TRUE(cv::imwrite(path, img)) << path;
+        std::string kind = ext == std::string("jpg")   ? "JPEG"
+                           : ext == std::string("pgm") ? "PNM"
+                                                       : ext;
+        for (char& c : kind) c = static_cast<char>(std::toupper(c));
+        cases.push_back({path, "video '" + path + "' is a " + kind + " image, not a video"});
+    }
+    const std::string empty = dir + "empty.avi", text = dir + "text.avi";
+    std::fclose(std::fopen(empty.c_str(), "w"));
+    if (std::FILE* f = std::fopen(text.c_str(), "w")) {
+        std::fputs("not a video at all\n", f);
+        std::fclose(f);
+    }
+    cases.push_back({empty, "video '" + empty + "' is empty"});
+    cases.push_back({text, "cannot open video '" + text + "'"});
+    cases.push_back({testing::TempDir(), "a directory"});
+    for (const Case& c : cases) {
+        const std::string err = test::stderr_of([&] {
+            expect_input_error([&] { make_video_source(c.file, ""); }, c.expect);
+            expect_input_error([&] { make_video_source(data("vtest.avi"), c.file); }, c.expect);
+        });
+        EXPECT_EQ(err, "") << c.file;
+        if (c.file != testing::TempDir()) std::remove(c.file.c_str());
+    }
+    // A cut video still opens (its frames up to the cut), and FFmpeg's complaints about the
+    // broken last frame stay off stderr.
+    const std::string cut = dir + "cut.avi";
+    {
+        std::ifstream in(data("vtest.avi"), std::ios::binary);
+        std::vector<char> head(400000);
+        in.read(head.data(), static_cast<std::streamsize>(head.size()));
+        std::ofstream(cut, std::ios::binary).write(head.data(), in.gcount());
+    }
+    int frames = 0;
+    const std::string err = test::stderr_of([&] {
+        auto s = make_video_source(cut, "");
+        while (s->has_frame(frames)) (void)s->frame(0, frames++);
+    });
+    EXPECT_EQ(err, "");
+    EXPECT_GT(frames, 10);
+    EXPECT_LT(frames, 795);
+    std::remove(cut.c_str());
 }
 
 TEST(VideoSource, Errors) {
