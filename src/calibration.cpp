@@ -1,24 +1,45 @@
 #include "calibration.hpp"
 
+#include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <opencv2/calib3d.hpp>
+#include <sstream>
 #include <stdexcept>
+#include <utility>
+
+#include "io.hpp"
 
 namespace binofeat {
 
 namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& problem) {
-    throw std::runtime_error("stereo calibration " + path + ": " + problem);
+    throw InputError("calibration '" + path + "': " + problem);
 }
 
 std::string shape(const cv::Mat& m) {
     return std::to_string(m.rows) + "x" + std::to_string(m.cols);
 }
 
+std::string number(double v) {
+    if (std::isnan(v)) return "NaN";
+    std::ostringstream os;
+    os << std::setprecision(6) << v;
+    return os.str();
+}
+
 cv::Mat read_matrix(const cv::FileStorage& fs, const std::string& path, const char* name) {
     const cv::FileNode node = fs[name];
     if (node.empty()) fail(path, std::string("missing matrix ") + name);
+    // Every matrix here is small; the declared size is checked before OpenCV allocates it.
+    if (node.isMap() && node["rows"].isInt() && node["cols"].isInt()) {
+        const int rows = static_cast<int>(node["rows"]), cols = static_cast<int>(node["cols"]);
+        if (rows < 1 || cols < 1 || rows > 16 || cols > 16) {
+            fail(path, std::string(name) + " is " + std::to_string(rows) + "x" +
+                           std::to_string(cols) + ", far from any calibration matrix");
+        }
+    }
     cv::Mat m;
     try {
         node >> m;
@@ -47,12 +68,83 @@ void expect_vector(const std::string& path, const char* name, const cv::Mat& m) 
     }
 }
 
+void expect_finite(const std::string& path, const char* name, const cv::Mat& m) {
+    for (int r = 0; r < m.rows; ++r) {
+        for (int c = 0; c < m.cols; ++c) {
+            if (!std::isfinite(m.at<double>(r, c))) {
+                fail(path, std::string(name) + " holds " + number(m.at<double>(r, c)) + " (row " +
+                               std::to_string(r) + ", column " + std::to_string(c) + ")");
+            }
+        }
+    }
+}
+
+// [fx s cx; 0 fy cy; 0 0 1] with fx, fy > 0 and the principal point on the image.
+void expect_camera(const std::string& path, const char* name, const cv::Mat& M, int width,
+                   int height) {
+    const double scale = cv::norm(M, cv::NORM_INF);
+    const double det = cv::determinant(M);
+    if (scale == 0 || std::fabs(det) <= kCalibrationLimits.singular * scale * scale * scale)
+        fail(path, std::string(name) + " is singular");
+    const double fx = M.at<double>(0, 0), fy = M.at<double>(1, 1);
+    if (fx <= 0 || fy <= 0) {
+        fail(path, std::string(name) + " has focal lengths fx = " + number(fx) +
+                       ", fy = " + number(fy) + "; both must be positive");
+    }
+    const double tol = kCalibrationLimits.camera_form;
+    if (std::fabs(M.at<double>(1, 0)) > tol * fy || std::fabs(M.at<double>(2, 0)) > tol ||
+        std::fabs(M.at<double>(2, 1)) > tol || std::fabs(M.at<double>(2, 2) - 1) > tol) {
+        fail(path, std::string(name) + " is not a camera matrix [fx s cx; 0 fy cy; 0 0 1]");
+    }
+    const double cx = M.at<double>(0, 2), cy = M.at<double>(1, 2);
+    if (cx < 0 || cx > width || cy < 0 || cy > height) {
+        fail(path, std::string(name) + " has its principal point at (" + number(cx) + ", " +
+                       number(cy) + "), outside the " + std::to_string(width) + "x" +
+                       std::to_string(height) + " image");
+    }
+}
+
+void expect_distortion(const std::string& path, const char* name, const cv::Mat& D) {
+    for (int i = 0; i < static_cast<int>(D.total()); ++i) {
+        const double d = D.at<double>(i);
+        if (std::fabs(d) > kCalibrationLimits.distortion) {
+            fail(path, std::string(name) + " coefficient " + std::to_string(i) + " is " +
+                           number(d) + ", beyond +-" + number(kCalibrationLimits.distortion));
+        }
+    }
+}
+
+void expect_rotation(const std::string& path, const char* name, const cv::Mat& R) {
+    const double off = cv::norm(R.t() * R - cv::Mat::eye(3, 3, CV_64F), cv::NORM_INF);
+    const double det = cv::determinant(R);
+    if (off > kCalibrationLimits.rotation) {
+        fail(path, std::string(name) + " is not a rotation (R^T R differs from I by " +
+                       number(off) + ")");
+    }
+    if (std::fabs(det - 1) > kCalibrationLimits.rotation) {
+        fail(path, std::string(name) + " is not a rotation (determinant " + number(det) + ")");
+    }
+}
+
+void expect_baseline(const std::string& path, const cv::Mat& T) {
+    const double length = std::hypot(T.at<double>(0), T.at<double>(1), T.at<double>(2));
+    if (!(length >= kCalibrationLimits.min_baseline)) {
+        fail(path, "T has length " + number(length) + "; the cameras must be apart");
+    }
+    if (length > kCalibrationLimits.max_baseline) {
+        fail(path, "T has length " + number(length) + ", beyond " +
+                       number(kCalibrationLimits.max_baseline) + " (in the calibration's units)");
+    }
+}
+
 int read_optional_int(const cv::FileStorage& fs, const std::string& path, const char* name,
                       int fallback) {
     const cv::FileNode node = fs[name];
     if (node.empty()) return fallback;
     if (!node.isInt()) fail(path, std::string(name) + " is not an integer");
-    return static_cast<int>(node);
+    const int v = static_cast<int>(node);
+    if (v <= 0) fail(path, std::string(name) + " is " + std::to_string(v) + ", not positive");
+    return v;
 }
 
 RectifyMap make_map(const cv::Mat& M, const cv::Mat& D, const cv::Mat& R, const cv::Mat& P,
@@ -64,25 +156,19 @@ RectifyMap make_map(const cv::Mat& M, const cv::Mat& D, const cv::Mat& R, const 
                                   frac_bits);
 }
 
-}  // namespace
+void expect_in_view(const std::string& path, const char* camera, const char* fields,
+                    const RectifyMap& map) {
+    const double share = in_view_share(map);
+    if (share < kCalibrationLimits.min_in_view) {
+        fail(path, std::string("the ") + camera + " camera's rectified image (" + fields +
+                       ", R, T) shows its source at only " + number(100 * share) +
+                       "% of the pixels, less than " +
+                       number(100 * kCalibrationLimits.min_in_view) + "%");
+    }
+}
 
-StereoMaps load_stereo_maps(const std::string& path, int width, int height, int frac_bits) {
-    if (width <= 0 || height <= 0) {
-        fail(path, "requested size " + std::to_string(width) + "x" + std::to_string(height) +
-                       " is not positive");
-    }
-    if (frac_bits < 0 || frac_bits > RectifyMap::kMaxFracBits) {
-        fail(path, "frac_bits " + std::to_string(frac_bits) + " outside 0.." +
-                       std::to_string(RectifyMap::kMaxFracBits));
-    }
-    // Checked first so that a missing file gives our message, not OpenCV's log line.
-    if (!std::ifstream(path).good()) fail(path, "cannot open file");
-    cv::FileStorage fs;
-    try {
-        if (!fs.open(path, cv::FileStorage::READ)) fail(path, "cannot open file");
-    } catch (const cv::Exception& e) {
-        fail(path, "cannot parse file (" + e.msg + ")");
-    }
+StereoMaps maps_from_storage(const cv::FileStorage& fs, const std::string& path, int width,
+                             int height, int frac_bits) {
     const cv::Mat M1 = read_matrix(fs, path, "M1");
     const cv::Mat D1 = read_matrix(fs, path, "D1");
     const cv::Mat M2 = read_matrix(fs, path, "M2");
@@ -106,18 +192,78 @@ StereoMaps load_stereo_maps(const std::string& path, int width, int height, int 
                        ", requested " + std::to_string(width) + "x" + std::to_string(height));
     }
 
+    const std::pair<const char*, const cv::Mat*> all[] = {{"M1", &M1}, {"D1", &D1}, {"M2", &M2},
+                                                          {"D2", &D2}, {"R", &R},   {"T", &T}};
+    for (const auto& [name, m] : all) expect_finite(path, name, *m);
+    expect_camera(path, "M1", M1, width, height);
+    expect_camera(path, "M2", M2, width, height);
+    expect_distortion(path, "D1", D1);
+    expect_distortion(path, "D2", D2);
+    expect_rotation(path, "R", R);
+    expect_baseline(path, T);
+
     const cv::Size size(width, height);
     cv::Mat R1, R2, P1, P2, Q;
+    StereoMaps maps;
     try {
         cv::stereoRectify(M1, D1, M2, D2, size, R, T, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY,
                           0.0, size);
-        StereoMaps maps;
         maps.left = make_map(M1, D1, R1, P1, size, frac_bits);
         maps.right = make_map(M2, D2, R2, P2, size, frac_bits);
-        return maps;
     } catch (const cv::Exception& e) {
-        fail(path, "rectification failed (" + e.msg + ")");
+        fail(path, "rectification failed (" + e.err + ")");
     }
+    expect_in_view(path, "left", "M1, D1", maps.left);
+    expect_in_view(path, "right", "M2, D2", maps.right);
+    return maps;
+}
+
+void check_request(const std::string& path, int width, int height, int frac_bits) {
+    if (width <= 0 || height <= 0) {
+        fail(path, "requested size " + std::to_string(width) + "x" + std::to_string(height) +
+                       " is not positive");
+    }
+    if (frac_bits < 0 || frac_bits > RectifyMap::kMaxFracBits) {
+        fail(path, "frac_bits " + std::to_string(frac_bits) + " outside 0.." +
+                       std::to_string(RectifyMap::kMaxFracBits));
+    }
+}
+
+}  // namespace
+
+double in_view_share(const RectifyMap& map) {
+    std::size_t inside = 0;
+    for (std::size_t i = 0; i < map.src_x.size(); ++i) inside += map.inside(i) ? 1 : 0;
+    return map.src_x.empty() ? 0.0
+                             : static_cast<double>(inside) / static_cast<double>(map.src_x.size());
+}
+
+StereoMaps load_stereo_maps(const std::string& path, int width, int height, int frac_bits) {
+    quiet_libraries();
+    check_request(path, width, height, frac_bits);
+    // Checked first so that a missing file gives our message, not OpenCV's log line.
+    if (!std::ifstream(path).good()) fail(path, "cannot open file");
+    cv::FileStorage fs;
+    try {
+        if (!fs.open(path, cv::FileStorage::READ)) fail(path, "cannot open file");
+    } catch (const cv::Exception& e) {
+        fail(path, "cannot parse file (" + e.err + ")");
+    }
+    return maps_from_storage(fs, path, width, height, frac_bits);
+}
+
+StereoMaps stereo_maps_from_text(const std::string& text, const std::string& name, int width,
+                                 int height, int frac_bits) {
+    quiet_libraries();
+    check_request(name, width, height, frac_bits);
+    cv::FileStorage fs;
+    try {
+        if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY))
+            fail(name, "cannot parse file");
+    } catch (const cv::Exception& e) {
+        fail(name, "cannot parse file (" + e.err + ")");
+    }
+    return maps_from_storage(fs, name, width, height, frac_bits);
 }
 
 void save_stereo_calibration(const std::string& path, const cv::Mat& M1, const cv::Mat& D1,
@@ -130,7 +276,7 @@ void save_stereo_calibration(const std::string& path, const cv::Mat& M1, const c
         fs << "M1" << M1 << "D1" << D1 << "M2" << M2 << "D2" << D2 << "R" << R << "T" << T;
         fs.release();
     } catch (const cv::Exception& e) {
-        fail(path, "cannot write file (" + e.msg + ")");
+        fail(path, "cannot write file (" + e.err + ")");
     }
 }
 

@@ -8,6 +8,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -16,6 +19,7 @@
 #include <vector>
 
 #include "calibration.hpp"
+#include "io.hpp"
 #include "rectify.hpp"
 
 namespace binofeat {
@@ -292,6 +296,134 @@ TEST(Calibration, SaveLoadRoundTrip) {
     const StereoMaps b = load_stereo_maps(path, 640, 480);
     EXPECT_EQ(a.left.src_x, b.left.src_x);
     EXPECT_EQ(a.right.src_y, b.right.src_y);
+    std::remove(path.c_str());
+}
+
+// The shipped calibration's matrices, for tests that change one field.
+struct Calib {
+    cv::Mat M1, D1, M2, D2, R, T;
+};
+
+Calib shipped_matrices() {
+    cv::FileStorage fs(shipped_calibration(), cv::FileStorage::READ);
+    Calib c;
+    fs["M1"] >> c.M1;
+    fs["D1"] >> c.D1;
+    fs["M2"] >> c.M2;
+    fs["D2"] >> c.D2;
+    fs["R"] >> c.R;
+    fs["T"] >> c.T;
+    return c;
+}
+
+// The one-line message load_stereo_maps gives for `c` at 640x480 ("" if it loads).
+std::string problem_with(const Calib& c) {
+    const std::string path = ::testing::TempDir() + "binofeat_check_calib.yml";
+    save_stereo_calibration(path, c.M1, c.D1, c.M2, c.D2, c.R, c.T, 640, 480);
+    std::string message;
+    try {
+        load_stereo_maps(path, 640, 480);
+    } catch (const InputError& e) {
+        message = e.what();
+        EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+        EXPECT_EQ(message.rfind("calibration '" + path + "': ", 0), 0u) << message;
+        message = message.substr(message.find("': ") + 3);
+    }
+    std::remove(path.c_str());
+    return message;
+}
+
+TEST(Calibration, ShippedCalibrationPassesTheChecks) {
+    EXPECT_EQ(problem_with(shipped_matrices()), "");
+    const StereoMaps maps = load_stereo_maps(shipped_calibration(), 640, 480);
+    std::printf("shipped calibration in view: left %.4f%%, right %.4f%%\n",
+                100 * in_view_share(maps.left), 100 * in_view_share(maps.right));
+    EXPECT_GT(in_view_share(maps.left), 0.99);
+    EXPECT_GT(in_view_share(maps.right), 0.99);
+    EXPECT_EQ(in_view_share(RectifyMap::identity(64, 48)), 1.0);
+    // The same from the file's text.
+    std::ifstream in(shipped_calibration());
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    const StereoMaps again = stereo_maps_from_text(text, "shipped", 640, 480);
+    EXPECT_EQ(again.left.src_x, maps.left.src_x);
+    EXPECT_EQ(again.right.src_y, maps.right.src_y);
+}
+
+TEST(Calibration, ImplausibleValuesAreErrorsNamingTheField) {
+    const Calib good = shipped_matrices();
+    auto with = [&](const std::function<void(Calib&)>& change) {
+        Calib c{good.M1.clone(), good.D1.clone(), good.M2.clone(),
+                good.D2.clone(), good.R.clone(),  good.T.clone()};
+        change(c);
+        return problem_with(c);
+    };
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(with([&](Calib& c) { c.M1.at<double>(0, 2) = nan; }),
+              "M1 holds NaN (row 0, column 2)");
+    EXPECT_EQ(with([](Calib& c) { c.D2.at<double>(1) = HUGE_VAL; }),
+              "D2 holds inf (row 0, column 1)");
+    EXPECT_EQ(with([](Calib& c) { c.M1 = cv::Mat::zeros(3, 3, CV_64F); }), "M1 is singular");
+    EXPECT_EQ(with([](Calib& c) { c.M2.row(1) = c.M2.row(0) * 2; }), "M2 is singular");
+    EXPECT_EQ(with([](Calib& c) { c.M1.at<double>(1, 1) *= -1; }).find("M1 has focal lengths"), 0u);
+    EXPECT_EQ(with([](Calib& c) { c.M2.at<double>(2, 2) = 2; }),
+              "M2 is not a camera matrix [fx s cx; 0 fy cy; 0 0 1]");
+    EXPECT_EQ(with([](Calib& c) { c.M1.at<double>(0, 2) = 900; }),
+              "M1 has its principal point at (900, 235.032), outside the 640x480 image");
+    EXPECT_EQ(with([](Calib& c) { c.D1.at<double>(4) = 1e5; }),
+              "D1 coefficient 4 is 100000, beyond +-1000");
+    EXPECT_EQ(with([](Calib& c) { c.T.at<double>(0) = 1e300; }),
+              "T has length 1e+300, beyond 1e+06 (in the calibration's units)");
+    EXPECT_EQ(with([](Calib& c) { c.T = cv::Mat::zeros(3, 1, CV_64F); }),
+              "T has length 0; the cameras must be apart");
+    EXPECT_EQ(with([](Calib& c) { c.R.at<double>(0, 1) = 0.5; }).find("R is not a rotation (R^T R"),
+              0u);
+    EXPECT_EQ(with([](Calib& c) { c.R = -cv::Mat::eye(3, 3, CV_64F); }),
+              "R is not a rotation (determinant -1)");
+    // A rotation of 60 degrees about the vertical axis: every field is plausible, but the left
+    // camera's rectified view leaves its image.
+    const std::string away = with(
+        [](Calib& c) { cv::Rodrigues(cv::Mat((cv::Mat_<double>(3, 1) << 0, CV_PI / 3, 0)), c.R); });
+    EXPECT_EQ(away.find("the left camera's rectified image (M1, D1, R, T) shows its source at "
+                        "only "),
+              0u)
+        << away;
+    EXPECT_NE(away.find("less than 50%"), std::string::npos) << away;
+}
+
+TEST(Calibration, BadFileFieldsAreErrors) {
+    const std::string path = ::testing::TempDir() + "binofeat_fields_calib.yml";
+    auto message = [&](const std::string& text) {
+        std::ofstream(path) << text;
+        try {
+            load_stereo_maps(path, 640, 480);
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no exception");
+    };
+    std::ifstream in(shipped_calibration());
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    auto replaced = [&](const std::string& from, const std::string& to) {
+        std::string t = text;
+        t.replace(t.find(from), from.size(), to);
+        return t;
+    };
+    EXPECT_NE(
+        message(replaced("image_width: 640", "image_width: -640")).find("image_width is -640"),
+        std::string::npos);
+    // A matrix declared huge is refused before OpenCV allocates it.
+    EXPECT_NE(message(replaced("rows: 3\n   cols: 3", "rows: 100000\n   cols: 100000"))
+                  .find("M1 is 100000x100000, far from any calibration matrix"),
+              std::string::npos);
+    EXPECT_NE(message("%YAML:1.0\nM1: [").find("cannot parse file"), std::string::npos);
+    EXPECT_NE(message("").find("cannot parse file"), std::string::npos);
+    try {
+        stereo_maps_from_text("nonsense", "mem.yml", 640, 480);
+        ADD_FAILURE() << "no exception";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("calibration 'mem.yml': cannot parse file", 0), 0u)
+            << e.what();
+    }
     std::remove(path.c_str());
 }
 
