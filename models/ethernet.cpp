@@ -43,9 +43,9 @@ void EthernetMac::run() {
         const std::size_t wire = 8 + std::max<std::size_t>(frame.size(), 60) + 4;
         const sc_core::sc_time last_byte = start + byte_time_ * static_cast<double>(wire);
         line_free = last_byte + byte_time_ * 12.0;
-        sent_.push_back({start.value(), std::move(frame)});
         PayloadView view;
         parse_payload(payload.data(), payload.size(), view);
+        if (on_sent) on_sent({start.value(), std::move(frame)});
         activity_.add(start, last_byte);
         frame_.set(static_cast<std::uint64_t>(view.frame), start);
         stats_.stage(basename(), view.frame, start, last_byte);

@@ -1,12 +1,13 @@
 // Ethernet MAC stub: a transmit queue of `eth.queue_packets` UDP packets (the one on the wire
 // included: it leaves the queue when its last byte has been sent) and a line of eth.rate_mbps.
 // Each frame occupies the wire for preamble (8) + frame (at least 60) + FCS (4) bytes, then the
-// inter-frame gap (12). Every frame is kept for ethernet.pcap, stamped with its start time.
+// inter-frame gap (12). Every frame goes to on_sent (ethernet.pcap), stamped with its start time.
 #pragma once
 
 #include <tlm_utils/simple_target_socket.h>
 
 #include <deque>
+#include <functional>
 #include <systemc>
 #include <tlm>
 
@@ -22,7 +23,8 @@ class EthernetMac : public sc_core::sc_module {
     tlm_utils::simple_target_socket<EthernetMac> arm2eth;
 
     EthernetMac(sc_core::sc_module_name name, const SocConfig& cfg, Stats& stats, Tracer& tracer);
-    const std::vector<PcapRecord>& sent() const { return sent_; }
+    // Called with each frame as it starts on the wire.
+    std::function<void(PcapRecord&&)> on_sent;
 
   private:
     void accept(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
@@ -33,7 +35,6 @@ class EthernetMac : public sc_core::sc_module {
     sc_core::sc_time byte_time_;
     std::deque<std::vector<std::uint8_t>> queue_;
     sc_core::sc_event pushed_, popped_;
-    std::vector<PcapRecord> sent_;
     std::uint16_t ip_id_ = 0;
     Activity& activity_;
     Probe queue_probe_, frame_;

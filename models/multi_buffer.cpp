@@ -6,8 +6,13 @@
 namespace binofeat::model {
 
 MultiBuffer::MultiBuffer(sc_core::sc_module_name name, const SocConfig& cfg, Stats& stats,
-                         Tracer& tracer, std::vector<ImageFeatures>& written)
-    : sc_module(name), fe2mb("fe2mb"), mb2me("mb2me"), cfg_(cfg), stats_(stats), written_(written) {
+                         Tracer& tracer, std::function<void(ImageFeatures&&)> written)
+    : sc_module(name),
+      fe2mb("fe2mb"),
+      mb2me("mb2me"),
+      cfg_(cfg),
+      stats_(stats),
+      written_(std::move(written)) {
     fe2mb.register_b_transport(this, &MultiBuffer::write);
     mb2me.register_b_transport(this, &MultiBuffer::read);
     for (int s = 0; s < kSections; ++s) {
@@ -78,7 +83,7 @@ void MultiBuffer::write(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
         Section& sec = sections_[s];
         sec.dropped = offered - std::min<std::size_t>(offered, sec.records.size());
         if (sec.dropped > 0) stats_.count("records_dropped", sec.dropped);
-        written_.push_back({sec.frame, sec.camera ? 'R' : 'L', sec.records, sec.dropped});
+        written_({sec.frame, sec.camera ? 'R' : 'L', sec.records, sec.dropped});
         stats_.frame_value(sec.frame, sec.camera ? "features_R" : "features_L", sec.records.size());
         stats_.frame_value(sec.frame, sec.camera ? "dropped_R" : "dropped_L", sec.dropped);
         set_state(static_cast<int>(s), State::Full);

@@ -15,6 +15,7 @@
 
 #include <tlm_utils/simple_target_socket.h>
 
+#include <functional>
 #include <systemc>
 #include <tlm>
 #include <vector>
@@ -36,7 +37,7 @@ class MultiBuffer : public sc_core::sc_module {
     static constexpr unsigned kRecordBytes = sizeof(Feature);
 
     MultiBuffer(sc_core::sc_module_name name, const SocConfig& cfg, Stats& stats, Tracer& tracer,
-                std::vector<ImageFeatures>& written);
+                std::function<void(ImageFeatures&&)> written);
 
     // The extractor's section-free handshake at start of image: blocks until a section is free.
     int acquire(int frame, int camera);
@@ -71,7 +72,7 @@ class MultiBuffer : public sc_core::sc_module {
 
     const SocConfig& cfg_;
     Stats& stats_;
-    std::vector<ImageFeatures>& written_;
+    std::function<void(ImageFeatures&&)> written_;
     Section sections_[kSections];
     int next_ = 0;  // ring pointer
     sc_core::sc_event changed_;

@@ -2,8 +2,11 @@
 // until the figures converge, or the input ends) and writes stats.json, features.csv,
 // matches.csv, ethernet.pcap (and trace.vcd) into --out DIR. Exit status: 0 the run finished,
 // 2 bad input or configuration (nothing written), 3 the watchdog stopped a run that could not
-// keep up or stalled (everything measured until then is written, with its status and reason).
-#include <sys/stat.h>
+// keep up or stalled (everything measured until then is written, with its status and reason),
+// 4 a figure moved outside its baseline, 130 / 143 interrupted by SIGINT / SIGTERM (the frames
+// done are written, status "interrupted"; a second signal leaves --out as it was). The output
+// folder is replaced as a whole when the run ends (output_set.hpp).
+#include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -15,6 +18,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <systemc>
 
@@ -22,8 +26,10 @@
 #include "cli.hpp"
 #include "eval.hpp"
 #include "io.hpp"
+#include "output_set.hpp"
 #include "params.hpp"
 #include "resources.hpp"
+#include "result_files.hpp"
 #include "results.hpp"
 #include "scene.hpp"
 #include "soc.hpp"
@@ -49,10 +55,37 @@ const char* kUsage =
     "FILE stores them (docs/baselines.md). --accuracy (generated sequence only) scores the\n"
     "stereo and trace matches against the sequence's ground truth.\n"
     "Exit status: 0 done, 2 bad input or configuration, 3 stopped by the watchdog (stats.json\n"
-    "says why), 4 a figure moved outside its baseline's tolerance.\n";
+    "says why), 4 a figure moved outside its baseline's tolerance, 130/143 interrupted by\n"
+    "SIGINT/SIGTERM at a frame boundary (the frames done are written; a second signal stops at\n"
+    "once and leaves --out as it was).\n";
 
 constexpr int kExitWatchdog = 3;
 constexpr int kExitBaseline = 4;
+
+// SIGINT / SIGTERM: the first asks the run to stop at the next frame boundary; a second one, or
+// any once the simulation is over (the files are being written), stops at once and leaves the
+// output folder as it was.
+volatile sig_atomic_t g_signal = 0;
+volatile sig_atomic_t g_at_once = 0;
+
+void on_signal(int sig) {
+    if (g_signal != 0 || g_at_once != 0) {
+        OutputSet::remove_staging_from_signal();
+        const char msg[] = "binofeat-sim: interrupted; the output folder is unchanged\n";
+        const ssize_t n = write(STDERR_FILENO, msg, sizeof msg - 1);
+        (void)n;
+        _exit(128 + sig);
+    }
+    g_signal = sig;
+}
+
+void install_signal_handlers() {
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+}
 
 struct Options {
     SocConfig cfg;
@@ -106,60 +139,95 @@ std::uint64_t whole_number(const std::string& option, const std::string& v, doub
 // The run's stereo and trace matches against the generated sequence's ground truth (a
 // tolerance of 1.5 px, as binofeat-eval's): precision, and recall over the correspondences the
 // key points offered. A trace match needs its previous frame to be the camera frame before.
-nlohmann::ordered_json accuracy_json(const SceneParams& scene_params, const Soc& soc,
-                                     const std::vector<ImageFeatures>& feats,
-                                     const std::vector<Match>& matches) {
-    const SceneGenerator scene(scene_params);
-    using eval::MatchAccuracy;
-    using eval::Point;
-    const eval::StereoTolerance tol;
-    MatchAccuracy stereo, trace;
-    std::map<std::pair<int, char>, std::vector<Point>> points;
-    for (const ImageFeatures& f : feats)
-        for (const Feature& k : f.features)
-            points[{f.frame, f.camera}].push_back(
-                {static_cast<double>(k.x), static_cast<double>(k.y)});
-    const auto& frames = soc.stats.frames();
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-        if (!frames[k].done || frames[k].camera_frame < 0) continue;
-        const int n = frames[k].camera_frame;
-        const SceneFrame gt = scene.render(n, true);
-        const int fk = static_cast<int>(k);
-        const bool has_prev = k > 0 && frames[k - 1].camera_frame == n - 1;
-        stereo.correspondences +=
-            eval::stereo_correspondences(points[{fk, 'L'}], points[{fk, 'R'}], gt.disparity, tol);
-        if (has_prev)
-            trace.correspondences += eval::trace_correspondences(
-                points[{fk, 'L'}], points[{fk - 1, 'L'}], gt.prev_x, gt.prev_y, tol.row);
-        for (const Match& m : matches) {
-            if (m.frame != fk) continue;
-            const Point a{static_cast<double>(m.x0), static_cast<double>(m.y0)},
-                b{static_cast<double>(m.x1), static_cast<double>(m.y1)};
-            if (m.kind == MatchKind::Stereo) {
-                ++stereo.matches;
-                stereo.correct += eval::stereo_correct(a, b, gt.disparity, tol);
-            } else if (has_prev) {
-                ++trace.matches;
-                trace.correct += eval::trace_correct(a, b, gt.prev_x, gt.prev_y, tol.row);
+// Frames are scored as they are written; only the frames that finished count.
+class AccuracyCounter {
+  public:
+    // The sequence as the scene source plays it: as long as its motion allows, then again.
+    AccuracyCounter(SceneParams scene, const Stats& stats)
+        : scene_(longest(scene)), stats_(stats) {}
+
+    void add(int fk, const std::vector<ImageFeatures>& images, const std::vector<Match>& matches) {
+        using eval::Point;
+        std::vector<Point> left, right;
+        for (const ImageFeatures& f : images)
+            for (const Feature& k : f.features)
+                (f.camera == 'L' ? left : right)
+                    .push_back({static_cast<double>(k.x), static_cast<double>(k.y)});
+        const auto& frames = stats_.frames();
+        const auto k = static_cast<std::size_t>(fk);
+        if (k < frames.size() && frames[k].camera_frame >= 0) {
+            Row row{fk, {}, {}};
+            const int n = frames[k].camera_frame, length = scene_.params().frames;
+            const SceneFrame gt = scene_.render(n % length, true);
+            const bool has_prev = k > 0 && frames[k - 1].camera_frame == n - 1 && n % length != 0;
+            const std::vector<Point> none;
+            const std::vector<Point>& prev = prev_frame_ == fk - 1 ? prev_left_ : none;
+            row.stereo.correspondences +=
+                eval::stereo_correspondences(left, right, gt.disparity, tol_);
+            if (has_prev)
+                row.trace.correspondences +=
+                    eval::trace_correspondences(left, prev, gt.prev_x, gt.prev_y, tol_.row);
+            for (const Match& m : matches) {
+                const Point a{static_cast<double>(m.x0), static_cast<double>(m.y0)},
+                    b{static_cast<double>(m.x1), static_cast<double>(m.y1)};
+                if (m.kind == MatchKind::Stereo) {
+                    ++row.stereo.matches;
+                    row.stereo.correct += eval::stereo_correct(a, b, gt.disparity, tol_);
+                } else if (has_prev) {
+                    ++row.trace.matches;
+                    row.trace.correct += eval::trace_correct(a, b, gt.prev_x, gt.prev_y, tol_.row);
+                }
             }
+            rows_.push_back(row);
         }
+        prev_left_ = std::move(left);
+        prev_frame_ = fk;
     }
-    auto j = [](const MatchAccuracy& a) {
-        return nlohmann::ordered_json{{"matches", a.matches},
-                                      {"correct", a.correct},
-                                      {"correspondences", a.correspondences},
-                                      {"precision", a.precision()},
-                                      {"recall", a.recall()}};
+
+    nlohmann::ordered_json json() const {
+        eval::MatchAccuracy stereo, trace;
+        const auto& frames = stats_.frames();
+        for (const Row& r : rows_) {
+            if (!frames[static_cast<std::size_t>(r.frame)].done) continue;
+            stereo.matches += r.stereo.matches;
+            stereo.correct += r.stereo.correct;
+            stereo.correspondences += r.stereo.correspondences;
+            trace.matches += r.trace.matches;
+            trace.correct += r.trace.correct;
+            trace.correspondences += r.trace.correspondences;
+        }
+        auto j = [](const eval::MatchAccuracy& a) {
+            return nlohmann::ordered_json{{"matches", a.matches},
+                                          {"correct", a.correct},
+                                          {"correspondences", a.correspondences},
+                                          {"precision", a.precision()},
+                                          {"recall", a.recall()}};
+        };
+        return {{"tolerance_px", tol_.disparity}, {"stereo", j(stereo)}, {"trace", j(trace)}};
+    }
+
+  private:
+    static SceneParams longest(SceneParams p) {
+        p.frames = std::max(p.frames, SceneGenerator::max_frames(p));
+        return p;
+    }
+    struct Row {
+        int frame;
+        eval::MatchAccuracy stereo, trace;
     };
-    return {{"tolerance_px", tol.disparity}, {"stereo", j(stereo)}, {"trace", j(trace)}};
-}
+    const SceneGenerator scene_;
+    const Stats& stats_;
+    const eval::StereoTolerance tol_;
+    std::vector<Row> rows_;
+    std::vector<eval::Point> prev_left_;
+    int prev_frame_ = -1;
+};
 
 }  // namespace
 
 int sc_main(int argc, char** argv) {
     const char* prog = "binofeat-sim";
     Options o;
-    bool created_out = false;  // this run made the output folder
     try {
         ParamTable table;
         register_params(table, o.cfg);
@@ -278,15 +346,11 @@ int sc_main(int argc, char** argv) {
             o.scene.height = o.cfg.height;
             source = make_scene_source(o.scene, o.cfg.cameras());
         }
-        OutputDir out(o.out);
-        struct stat before {};
-        const bool existed = stat(o.out.c_str(), &before) == 0;
-        out.check_writable();
-        created_out = !existed;
-
         Tracer tracer;
         const sc_core::sc_time pl_period(1e6 / o.cfg.pl_clock_mhz, sc_core::SC_PS);
-        if (o.vcd) {
+        if (o.vcd_first_frame >= 0) {
+            tracer.enable_frames(o.vcd_blocks, o.vcd_first_frame, o.vcd_last_frame);
+        } else if (o.vcd) {
             Tracer::Window w;
             w.start = pl_period * static_cast<double>(o.vcd_start);
             if (o.vcd_end != ~std::uint64_t{0}) w.end = pl_period * static_cast<double>(o.vcd_end);
@@ -299,13 +363,34 @@ int sc_main(int argc, char** argv) {
                                                 sc_core::SC_DO_NOTHING);
         RunLength length;
         length.until_steady = o.frames_auto;
-        length.frames = o.frames_auto                                            ? o.max_frames
-                        : o.frames > 0                                           ? o.frames
-                        : o.left.empty() && o.images.empty() && o.videos.empty() ? 10
-                                                                                 : 65535;
-        Soc soc("soc", o.cfg, *source, length, tracer);
+        const bool files = !(o.left.empty() && o.images.empty() && o.videos.empty());
+        length.frames = o.frames_auto ? o.max_frames : o.frames > 0 ? o.frames : files ? 65535 : 10;
+        length.interrupted = [] { return g_signal != 0; };
+        // The frames a run can reach, where the input says it before the run.
+        int reachable = length.frames;
+        if (!o.images.empty()) reachable = std::min<int>(reachable, o.images.size());
+        if (!o.left.empty())
+            reachable = std::min<int>(reachable, std::min(o.left.size(), o.right.size()));
+        if (o.vcd_last_frame >= reachable && o.videos.empty()) {
+            throw ParamError("--vcd-frames " + std::to_string(o.vcd_first_frame) + ":" +
+                             std::to_string(o.vcd_last_frame) + " is past the run, which has " +
+                             std::to_string(reachable) + " frames (0.." +
+                             std::to_string(reachable - 1) + ")");
+        }
+
+        OutputSet out(o.out);
+        ResultFiles results(out.staging());
+        Soc soc("soc", o.cfg, *source, length, tracer, results);
         if (const std::string bad = tracer.unknown_blocks(); !bad.empty())
             throw ParamError("--vcd-blocks: " + bad);
+        std::optional<AccuracyCounter> accuracy;
+        if (o.accuracy) {
+            accuracy.emplace(o.scene, soc.stats);
+            results.on_frame = [&accuracy](int k, const std::vector<ImageFeatures>& f,
+                                           const std::vector<Match>& m) { accuracy->add(k, f, m); };
+        }
+        if (o.vcd) tracer.open(out.file("trace.vcd"));
+        install_signal_handlers();
 
         const auto wall0 = std::chrono::steady_clock::now();
         // Run in slices so that long runs show progress; the SoC stops itself.
@@ -318,19 +403,21 @@ int sc_main(int argc, char** argv) {
             }
         }
         if (!o.quiet) std::fprintf(stderr, "\n");
+        g_at_once = 1;  // from here on a signal leaves the output folder as it was
+        soc.advance_trace(true);
         soc.stats.flush();
+        results.finish();
+        if (o.vcd && !tracer.finish()) {
+            throw ParamError("--vcd-frames " + std::to_string(o.vcd_first_frame) + ":" +
+                             std::to_string(o.vcd_last_frame) + " is past the run, which ended " +
+                             "after " + std::to_string(soc.stats.frames().size()) + " frames");
+        }
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
         const sc_core::sc_time end = sc_core::sc_time_stamp();
         const std::uint64_t cycles = soc.stats.cycles(end);
         const Performance perf = soc.performance();
 
-        const std::vector<Match> matches = soc.received_matches();
-        std::vector<ImageFeatures> feats = soc.features;
-        std::stable_sort(feats.begin(), feats.end(),
-                         [](const ImageFeatures& a, const ImageFeatures& b) {
-                             return a.frame != b.frame ? a.frame < b.frame : a.camera < b.camera;
-                         });
         const auto count = [&](const std::string& k) { return soc.stats.counter(k); };
         const std::uint64_t lost_lines =
             count("capture_L.lost_lines") + count("capture_R.lost_lines");
@@ -382,8 +469,17 @@ int sc_main(int argc, char** argv) {
                        {"capture_lost_lines", lost_lines},
                        {"records", count("records_dropped")},
                        {"results", count("dma.results_dropped")}};
-        js["matches"] = matches.size();
-        if (o.accuracy) js["accuracy"] = accuracy_json(o.scene, soc, feats, matches);
+        js["matches"] = results.matches();
+        if (accuracy) js["accuracy"] = accuracy->json();
+        if (o.vcd) {
+            const Tracer::Figures& t = tracer.figures();
+            js["trace"] = {{"start_cycle", soc.stats.cycles(t.start_ps)},
+                           {"end_cycle", t.end_ps == Tracer::kNever ? soc.stats.cycles(end)
+                                                                    : soc.stats.cycles(t.end_ps)},
+                           {"changes", t.changes_written},
+                           {"late_changes", t.late_changes},
+                           {"peak_buffered_changes", t.peak_buffered}};
+        }
         js["input"] = source->describe();
         js["simulator"] = {
             {"wall_seconds", wall},
@@ -397,17 +493,7 @@ int sc_main(int argc, char** argv) {
                                     "\n# Repeat the run with --config this file (and the same "
                                     "inputs and --frames).\n" +
                                     table.to_config());
-        out.write("features.csv", features_csv(feats));
-        out.write("matches.csv", matches_csv(matches));
-        out.write("ethernet.pcap", pcap_file(soc.packets()));
-        if (o.vcd) {
-            Tracer::Window w;
-            if (o.vcd_first_frame >= 0 &&
-                soc.stats.frame_span(o.vcd_first_frame, o.vcd_last_frame, w.start, w.end)) {
-                tracer.set_window(w);
-            }
-            tracer.write(out.file("trace.vcd"));
-        }
+        out.commit();
 
         const bool ok = soc.status == "ok";
         std::printf("%-28s %s\n", "status", (soc.status + ": " + soc.reason).c_str());
@@ -474,10 +560,16 @@ int sc_main(int argc, char** argv) {
             100 * (used.lut + used.lutram) / device.capacity.lut, used.ff, used.bram,
             100 * used.bram / device.capacity.bram, used.dsp, device.part.c_str(),
             over.empty() ? "" : "  DOES NOT FIT");
-        std::printf("%-28s %zu\n", "matches sent", matches.size());
+        std::printf("%-28s %zu\n", "matches sent", results.matches());
         std::printf("%-28s %.2f s wall, %.2f frames/s, %.3g cycles/s\n", "simulator", wall,
                     soc.stats.frames_done() / wall, cycles / wall);
         std::printf("%-28s %s\n", "output", o.out.c_str());
+        if (o.vcd) {
+            const Tracer::Figures& t = tracer.figures();
+            std::printf(
+                "%-28s %s/trace.vcd: %zu changes%s\n", "trace", o.out.c_str(), t.changes_written,
+                t.late_changes ? " (SOME CHANGES ARRIVED TOO LATE: see stats.json trace)" : "");
+        }
         if (!o.write_baseline.empty()) {
             std::ofstream bf(o.write_baseline);
             bf << baseline::make(baseline::Json::parse(js.dump()), command).dump(2) << "\n";
@@ -496,6 +588,12 @@ int sc_main(int argc, char** argv) {
             std::printf("%-28s %s: every figure within its tolerance\n", "baseline",
                         o.baseline.c_str());
         }
+        if (soc.status == "interrupted") {
+            std::fprintf(stderr, "%s: interrupted by %s after %d frames; their figures are in %s\n",
+                         prog, g_signal == SIGTERM ? "SIGTERM" : "SIGINT", soc.stats.frames_done(),
+                         o.out.c_str());
+            return 128 + (g_signal == SIGTERM ? SIGTERM : SIGINT);
+        }
         if (!ok) {
             std::fprintf(stderr, "%s: %s: %s (figures so far in %s/stats.json)\n", prog,
                          soc.status.c_str(), soc.reason.c_str(), o.out.c_str());
@@ -503,8 +601,7 @@ int sc_main(int argc, char** argv) {
         }
         return 0;
     } catch (const std::exception& e) {
-        // A run that fails before writing anything leaves no empty folder behind.
-        if (created_out) rmdir(o.out.c_str());
+        // The output folder is as it was: the staging folder went with the OutputSet.
         return cli::fail(prog, e.what());
     }
 }

@@ -13,13 +13,14 @@ constexpr int kAutoMinFrames = 8;
 }  // namespace
 
 Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source, RunLength length,
-         Tracer& tracer)
+         Tracer& tracer, ResultSink& results)
     : sc_module(name),
       stats(sc_core::sc_time(1e6 / cfg.pl_clock_mhz, sc_core::SC_PS)),
       cfg_(cfg),
-      length_(length),
+      length_(std::move(length)),
       pl_(cfg.pl_clock_mhz),
-      irq_("irq") {
+      irq_("irq"),
+      tracer_(tracer) {
     if (source.width() != cfg.width || source.height() != cfg.height) {
         throw InputError("input is " + std::to_string(source.width()) + "x" +
                          std::to_string(source.height()) + " but soc.width x soc.height is " +
@@ -80,7 +81,9 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     if (cfg.check_mode) pl_clock = std::make_unique<ClockTick>("pl_clock", pl_.period());
     rectifier = std::make_unique<Rectifier>("rectifier", cfg_, pl_, address_map_, *frame_buffers,
                                             maps, stats, tracer, pl_clock.get());
-    multi_buffer = std::make_unique<MultiBuffer>("multi_buffer", cfg_, stats, tracer, features);
+    multi_buffer = std::make_unique<MultiBuffer>(
+        "multi_buffer", cfg_, stats, tracer,
+        [&results](ImageFeatures&& f) { results.image_features(std::move(f)); });
     if (cfg.check_mode) {
         std::vector<StreamWires*> wires;
         for (int l = 0; l < rectifier->lanes(); ++l) wires.push_back(&rectifier->stream_wires(l));
@@ -101,6 +104,7 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     dma = std::make_unique<Dma>("dma", cfg_, pl_, *tx_fifo, stats, tracer);
     arm = std::make_unique<Arm>("arm", cfg_, pl_, stats, tracer);
     ethernet = std::make_unique<EthernetMac>("ethernet", cfg_, stats, tracer);
+    ethernet->on_sent = [&results](PcapRecord&& r) { results.packet(std::move(r)); };
     ddr->add_port("S_AXI_HP2", "rectifier");
     rectifier->rect2ddr.bind(ddr->axi);
     if (feature_extractor) {
@@ -134,16 +138,16 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     arm->irq.bind(irq_);
 
     // The idle watchdog's span: four times the longer of a camera frame and the extractor's
-    // work on a frame, unless set.
-    if (cfg.watchdog_cycles > 0) {
-        watchdog_ps_ = static_cast<std::uint64_t>(cfg.watchdog_cycles) * stats.pl_ps();
-    } else {
-        const double camera_ps =
-            static_cast<double>(camera[0]->frame_period_pclk()) * 1e6 / cfg.camera.pclk_mhz;
-        const double extractor_ps = static_cast<double>(cams) / cfg.fe.count * cfg.width *
-                                    cfg.height * static_cast<double>(stats.pl_ps());
-        watchdog_ps_ = static_cast<std::uint64_t>(4 * std::max(camera_ps, extractor_ps));
-    }
+    // work on a frame, unless set. The tracer allows the same span for a change to arrive
+    // after its time (at least: it grows with the longest frame latency, advance_trace).
+    const double camera_ps =
+        static_cast<double>(camera[0]->frame_period_pclk()) * 1e6 / cfg.camera.pclk_mhz;
+    const double extractor_ps = static_cast<double>(cams) / cfg.fe.count * cfg.width * cfg.height *
+                                static_cast<double>(stats.pl_ps());
+    trace_lag_ps_ = static_cast<std::uint64_t>(4 * std::max(camera_ps, extractor_ps));
+    watchdog_ps_ = cfg.watchdog_cycles > 0
+                       ? static_cast<std::uint64_t>(cfg.watchdog_cycles) * stats.pl_ps()
+                       : trace_lag_ps_;
     SC_HAS_PROCESS(Soc);
     SC_THREAD(control);
 }
@@ -173,9 +177,18 @@ void Soc::stop(const std::string& st, const std::string& why) {
 void Soc::control() {
     const sc_core::sc_time idle(static_cast<double>(watchdog_ps_), sc_core::SC_PS);
     const std::uint64_t idle_cycles = stats.cycles(watchdog_ps_);
+    int done_before = 0;
     while (true) {
         sc_core::wait(idle / 4, stats.progress | input_end_);
+        advance_trace();
         const int done = stats.frames_done();
+        // A signal ends the run when a frame has just finished (the output is a set of whole
+        // frames).
+        if (length_.interrupted && done > done_before && length_.interrupted()) {
+            stop("interrupted", "stopped by a signal after " + std::to_string(done) + " frames");
+            return;
+        }
+        done_before = done;
         if (length_.until_steady && done >= kAutoMinFrames && performance().steady_state) {
             stop("ok", "steady state reached after " + std::to_string(done) + " frames");
             return;
@@ -205,22 +218,41 @@ void Soc::control() {
     }
 }
 
-std::vector<Match> Soc::received_matches() const {
-    std::vector<Match> out;
-    std::vector<std::uint8_t> payload;
-    for (const auto& r : ethernet->sent()) {
-        PayloadView v;
-        if (!udp_payload(r.frame, payload) || !parse_payload(payload.data(), payload.size(), v))
-            continue;
-        for (std::uint64_t w : v.words) out.push_back(unpack_result(w, v.frame));
+void Soc::advance_trace(bool end) {
+    if (!tracer_.enabled()) return;
+    const auto& frames = stats.frames();
+    auto registered = [&](int k) {
+        return k >= 0 && static_cast<std::size_t>(k) < frames.size() &&
+               frames[static_cast<std::size_t>(k)].camera_frame >= 0;
+    };
+    for (; lag_scanned_ < frames.size() && frames[lag_scanned_].done; ++lag_scanned_) {
+        const Stats::Frame& f = frames[lag_scanned_];
+        trace_lag_ps_ = std::max(trace_lag_ps_, 2 * (f.done_ps - f.first_pixel_ps));
     }
-    std::stable_sort(out.begin(), out.end(), [](const Match& a, const Match& b) {
-        if (a.frame != b.frame) return a.frame < b.frame;
-        if (a.kind != b.kind) return a.kind == MatchKind::Stereo;
-        if (a.y0 != b.y0) return a.y0 < b.y0;
-        return a.x0 < b.x0;
-    });
-    return out;
+    const std::uint64_t lag = trace_lag_ps_;
+    if (tracer_.frame_window()) {
+        // --vcd-frames A:B: the window is frame_span(A, B). Frame A's stages start at or after
+        // the capture of frame A - 1 began, and all of them are known once frame A has been
+        // registered (its captures) and frame B has left through Ethernet (the last stage).
+        const int a = tracer_.first_frame(), b = tracer_.last_frame();
+        sc_core::sc_time s, e;
+        if (!tracer_.window_started()) {
+            if (registered(a) && stats.frame_span(a, a, s, e)) {
+                tracer_.window_start(s.value());
+            } else if (registered(a - 1) && stats.frame_span(a - 1, a - 1, s, e)) {
+                tracer_.window_floor(s.value());
+            }
+        }
+        if (tracer_.window_started() && !tracer_.window_ended() && registered(b) &&
+            frames[static_cast<std::size_t>(b)].done && stats.frame_span(a, b, s, e)) {
+            tracer_.window_end(e.value());
+        }
+    }
+    if (end) return;
+    const std::uint64_t now = sc_core::sc_time_stamp().value();
+    const std::uint64_t horizon = now > lag ? now - lag : 0;
+    stats.close_before(horizon);
+    tracer_.advance(horizon);
 }
 
 }  // namespace binofeat::model

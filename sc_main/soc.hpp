@@ -5,6 +5,7 @@
 // the run ends (docs/timing.md, "When a run stops") and why.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -37,18 +38,26 @@ namespace binofeat::model {
 struct RunLength {
     int frames = 10;
     bool until_steady = false;
+    // Asked at each frame boundary: true ends the run there (status "interrupted").
+    std::function<bool()> interrupted;
+};
+
+// Where the SoC's results go as they appear, so that a run holds none of them: each image's
+// features as the extractor wrote them into the multi buffer, and each Ethernet frame as it
+// starts on the wire.
+class ResultSink {
+  public:
+    virtual ~ResultSink() = default;
+    virtual void image_features(ImageFeatures&& f) = 0;
+    virtual void packet(PcapRecord&& r) = 0;
 };
 
 class Soc : public sc_core::sc_module {
   public:
     Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source, RunLength length,
-        Tracer& tracer);
+        Tracer& tracer, ResultSink& results);
 
     Stats stats;
-    std::vector<ImageFeatures> features;  // what the extractor wrote into the multi buffer
-    const std::vector<PcapRecord>& packets() const { return ethernet->sent(); }
-    // The matches the PC received, decoded from the Ethernet frames, in reference order.
-    std::vector<Match> received_matches() const;
     std::uint64_t ddr_bytes_read() const { return ddr->bytes_read(); }
     std::uint64_t ddr_bytes_written() const { return ddr->bytes_written(); }
     std::uint64_t ddr_busy_cycles() const { return ddr->busy_cycles(); }
@@ -59,8 +68,12 @@ class Soc : public sc_core::sc_module {
     std::vector<std::string> blocks() const;
     Performance performance() const;
 
-    // Why the run stopped: status "ok" (reason: target reached, input exhausted, converged) or
-    // "unsustainable" / "stalled" (the watchdog). Empty while running.
+    // Writes the trace up to what can no longer change (called at every frame boundary and by
+    // the caller at the end); with --vcd-frames it also finds the window as the frames run.
+    void advance_trace(bool end = false);
+
+    // Why the run stopped: status "ok" (reason: target reached, input exhausted, converged),
+    // "unsustainable" / "stalled" (the watchdog) or "interrupted". Empty while running.
     std::string status, reason;
     bool stopped() const { return !status.empty(); }
 
@@ -79,6 +92,10 @@ class Soc : public sc_core::sc_module {
     int input_frames_ = -1;  // camera frames the input holds, once its end has been reached
     sc_core::sc_event input_end_;
     std::uint64_t watchdog_ps_ = 0;
+    Tracer& tracer_;
+    // How far behind the simulation time a block may still record a change (docs/tracing.md).
+    std::uint64_t trace_lag_ps_ = 0;
+    std::size_t lag_scanned_ = 0;  // frames whose latency trace_lag_ps_ has seen
     // Stands in for the right capture's registers in monocular mode: every access fails.
     std::unique_ptr<tlm_utils::simple_target_socket<Soc>> no_regs_;
     void no_regs(tlm::tlm_generic_payload& p, sc_core::sc_time&) {

@@ -108,7 +108,7 @@ bool udp_payload(const std::vector<std::uint8_t>& f, std::vector<std::uint8_t>& 
     return true;
 }
 
-std::string pcap_file(const std::vector<PcapRecord>& records) {
+std::string pcap_header() {
     std::string s;
     put32le(s, 0xa1b23c4d);  // nanosecond resolution
     s += std::string("\x02\x00\x04\x00", 4);
@@ -116,14 +116,21 @@ std::string pcap_file(const std::vector<PcapRecord>& records) {
     put32le(s, 0);
     put32le(s, 65535);
     put32le(s, 1);  // LINKTYPE_ETHERNET
-    for (const auto& r : records) {
-        const std::uint64_t ns = r.time_ps / 1000;
-        put32le(s, static_cast<std::uint32_t>(ns / 1000000000u));
-        put32le(s, static_cast<std::uint32_t>(ns % 1000000000u));
-        put32le(s, static_cast<std::uint32_t>(r.frame.size()));
-        put32le(s, static_cast<std::uint32_t>(r.frame.size()));
-        s.append(reinterpret_cast<const char*>(r.frame.data()), r.frame.size());
-    }
+    return s;
+}
+
+void append_pcap_record(std::string& s, const PcapRecord& r) {
+    const std::uint64_t ns = r.time_ps / 1000;
+    put32le(s, static_cast<std::uint32_t>(ns / 1000000000u));
+    put32le(s, static_cast<std::uint32_t>(ns % 1000000000u));
+    put32le(s, static_cast<std::uint32_t>(r.frame.size()));
+    put32le(s, static_cast<std::uint32_t>(r.frame.size()));
+    s.append(reinterpret_cast<const char*>(r.frame.data()), r.frame.size());
+}
+
+std::string pcap_file(const std::vector<PcapRecord>& records) {
+    std::string s = pcap_header();
+    for (const auto& r : records) append_pcap_record(s, r);
     return s;
 }
 

@@ -40,6 +40,9 @@ struct PcapRecord {
     std::vector<std::uint8_t> frame;
 };
 std::string pcap_file(const std::vector<PcapRecord>& records);
+// Its parts, for a capture written as it is made: the file header, then each record.
+std::string pcap_header();
+void append_pcap_record(std::string& out, const PcapRecord& record);
 // Reads back what pcap_file wrote; returns false on a malformed file.
 bool read_pcap(const std::string& path, std::vector<PcapRecord>& out);
 // Extracts the UDP payload of a frame built by udp_frame; returns false otherwise.

@@ -19,7 +19,14 @@ std::vector<std::string> Args::values(const std::string& option) {
 }
 
 int fail(const char* program, const std::string& message) {
-    std::fprintf(stderr, "%s: error: %s\n", program, message.c_str());
+    // One line: an exception that left a SystemC process comes wrapped in the kernel's report
+    // ("Error: (E549) uncaught exception: WHAT\nIn file: ...\nIn process: ..."); WHAT is the
+    // message.
+    std::string m = message.substr(0, message.find('\n'));
+    const std::string wrapped = "uncaught exception: ";
+    if (const auto at = m.find(wrapped); m.rfind("Error: (E", 0) == 0 && at != std::string::npos)
+        m = m.substr(at + wrapped.size());
+    std::fprintf(stderr, "%s: error: %s\n", program, m.c_str());
     return 2;
 }
 

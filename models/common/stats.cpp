@@ -15,11 +15,12 @@ void Activity::add(std::uint64_t s, std::uint64_t e) {
         if (e >= start_) {
             start_ = s;
             end_ = std::max(end_, e);
+            edge(1, s);  // the open interval now rises earlier
             return;
         }
         closed_ps_ += e - s;  // on its own, between the closed ones and the open one
-        probe_.set(1, sc_core::sc_time(static_cast<double>(s), sc_core::SC_PS));
-        probe_.set(0, sc_core::sc_time(static_cast<double>(e), sc_core::SC_PS));
+        edge(1, s);
+        edge(0, e);
         closed_end_ = e;
         return;
     }
@@ -31,15 +32,21 @@ void Activity::add(std::uint64_t s, std::uint64_t e) {
     start_ = s;
     end_ = e;
     open_ = true;
+    // The rising edge is recorded now, the falling one when the interval closes, so that the
+    // trace can be written while the run goes on (Tracer::advance).
+    edge(1, s);
 }
 
 void Activity::flush() {
     if (!open_) return;
     closed_ps_ += end_ - start_;
     closed_end_ = end_;
-    probe_.set(1, sc_core::sc_time(static_cast<double>(start_), sc_core::SC_PS));
-    probe_.set(0, sc_core::sc_time(static_cast<double>(end_), sc_core::SC_PS));
+    edge(0, end_);
     open_ = false;
+}
+
+void Activity::close_before(std::uint64_t t) {
+    if (open_ && end_ < t) flush();
 }
 
 std::uint64_t Activity::busy_ps(std::uint64_t t) const {
@@ -57,6 +64,10 @@ Activity& Stats::activity(const std::string& block, Probe busy) {
 void Stats::stall(const std::string& block, const std::string& queue, const sc_core::sc_time& d) {
     if (d == sc_core::SC_ZERO_TIME) return;
     stall_ps_[block][queue] += d.value();
+}
+
+void Stats::close_before(std::uint64_t t) {
+    for (auto& [name, a] : activities_) a.close_before(t);
 }
 
 void Stats::flush() {

@@ -32,10 +32,16 @@ class Activity {
     // Busy picoseconds before `t_ps` (the intervals recorded so far, the open one clipped).
     std::uint64_t busy_ps(std::uint64_t t_ps) const;
     std::uint64_t total_ps() const { return closed_ps_ + (open_ ? end_ - start_ : 0); }
-    // Writes the open interval to the VCD (at the end of the run).
+    // Closes the open interval (its falling edge goes to the VCD), at the end of the run.
     void flush();
+    // Closes the open interval if it ended before `t_ps`: no interval will arrive that touches
+    // it (the tracer's horizon, Soc::advance_trace).
+    void close_before(std::uint64_t t_ps);
 
   private:
+    void edge(std::uint64_t value, std::uint64_t ps) {
+        if (probe_) probe_.set(value, sc_core::sc_time(static_cast<double>(ps), sc_core::SC_PS));
+    }
     Probe probe_;
     std::uint64_t* last_activity_ps_ = nullptr;
     std::uint64_t closed_ps_ = 0, closed_end_ = 0, start_ = 0, end_ = 0;
@@ -94,6 +100,8 @@ class Stats {
     sc_core::sc_event progress;
     // Writes every block's open busy interval to the VCD.
     void flush();
+    // Closes the busy intervals that ended before `t_ps`.
+    void close_before(std::uint64_t t_ps);
 
     std::uint64_t cycles(const sc_core::sc_time& t) const { return cycles(t.value()); }
     std::uint64_t cycles(std::uint64_t ps) const { return (ps + pl_ps_ - 1) / pl_ps_; }

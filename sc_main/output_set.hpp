@@ -1,0 +1,45 @@
+// The output folder written as a set. A run writes into a staging folder beside --out
+// (".NAME.binofeat-PID"), which takes --out's place only when the run has finished, so a
+// failure, a crash or an interruption leaves --out as it was. Files in --out that
+// binofeat-sim does not write (a user's notes, a report) stay. docs/formats.md, "The output
+// folder".
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace binofeat {
+
+class OutputSet {
+  public:
+    // The files a run may write: the ones an earlier run left are replaced or removed.
+    static const std::vector<std::string>& run_files();
+
+    // Checks --out (a folder or nothing, not the working directory, a writable parent) and
+    // creates the staging folder.
+    explicit OutputSet(const std::string& out);
+    // Unless committed: removes the staging folder and what was written into it.
+    ~OutputSet();
+    OutputSet(const OutputSet&) = delete;
+    OutputSet& operator=(const OutputSet&) = delete;
+
+    // The path of `name` in the staging folder (one of run_files()).
+    std::string file(const std::string& name) const;
+    const std::string& staging() const { return staging_; }
+    const std::string& out() const { return out_; }
+    // Writes a whole file into the staging folder.
+    void write(const std::string& name, const std::string& content) const;
+    // Puts the staging folder in --out's place (signals held off meanwhile).
+    void commit();
+
+    // From a signal handler: removes the staging folder of the live OutputSet, with
+    // async-signal-safe calls only.
+    static void remove_staging_from_signal();
+
+  private:
+    void remove_staging();
+    std::string out_, staging_;
+    bool committed_ = false;
+};
+
+}  // namespace binofeat
