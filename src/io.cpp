@@ -62,27 +62,36 @@ void OutputDir::write(const std::string& name, const std::string& content) const
     }
 }
 
-std::string features_csv(const std::vector<ImageFeatures>& images) {
-    std::string s = "frame,camera,x,y,scale,response,descriptor\n";
+const char* const kFeaturesCsvHeader = "frame,camera,x,y,scale,response,descriptor\n";
+const char* const kMatchesCsvHeader = "frame,kind,x0,y0,x1,y1,distance\n";
+
+void append_features_csv(std::string& s, const ImageFeatures& img) {
     char buf[160];
-    for (const auto& img : images) {
-        for (const auto& f : img.features) {
-            std::snprintf(buf, sizeof buf, "%d,%c,%d,%d,%d,%.9g,%s\n", img.frame, img.camera, f.x,
-                          f.y, f.scale, f.response, f.descriptor.hex().c_str());
-            s += buf;
-        }
+    for (const auto& f : img.features) {
+        std::snprintf(buf, sizeof buf, "%d,%c,%d,%d,%d,%.9g,%s\n", img.frame, img.camera, f.x, f.y,
+                      f.scale, f.response, f.descriptor.hex().c_str());
+        s += buf;
     }
-    return s;
 }
 
-std::string matches_csv(const std::vector<Match>& matches) {
-    std::string s = "frame,kind,x0,y0,x1,y1,distance\n";
+void append_matches_csv(std::string& s, const std::vector<Match>& matches) {
     char buf[96];
     for (const auto& m : matches) {
         std::snprintf(buf, sizeof buf, "%d,%s,%d,%d,%d,%d,%d\n", m.frame, to_string(m.kind), m.x0,
                       m.y0, m.x1, m.y1, m.distance);
         s += buf;
     }
+}
+
+std::string features_csv(const std::vector<ImageFeatures>& images) {
+    std::string s = kFeaturesCsvHeader;
+    for (const auto& img : images) append_features_csv(s, img);
+    return s;
+}
+
+std::string matches_csv(const std::vector<Match>& matches) {
+    std::string s = kMatchesCsvHeader;
+    append_matches_csv(s, matches);
     return s;
 }
 

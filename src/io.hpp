@@ -48,5 +48,10 @@ struct ImageFeatures {
 
 std::string features_csv(const std::vector<ImageFeatures>& images);
 std::string matches_csv(const std::vector<Match>& matches);
+// The same files written piece by piece: the header line, then rows appended.
+extern const char* const kFeaturesCsvHeader;
+extern const char* const kMatchesCsvHeader;
+void append_features_csv(std::string& out, const ImageFeatures& image);
+void append_matches_csv(std::string& out, const std::vector<Match>& matches);
 
 }  // namespace binofeat
