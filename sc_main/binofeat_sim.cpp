@@ -486,7 +486,18 @@ int sc_main(int argc, char** argv) {
             {"simulated_cycles_per_second", wall > 0 ? cycles / wall : 0.0},
             {"frames_per_wall_second", wall > 0 ? soc.stats.frames_done() / wall : 0.0}};
         js["config"] = J::parse(table.to_json(0));
-        out.write("stats.json", js.dump(2) + "\n");
+        {
+            // The per-frame records and the DDR timeline are written one by one (a long run's
+            // would otherwise be built as one JSON value at the end).
+            std::ofstream f(out.file("stats.json"), std::ios::binary | std::ios::trunc);
+            std::string head = js.dump(2);
+            head.erase(head.size() - 2);  // "\n}"
+            f << head << ",\n  ";
+            write_frames_json(f, soc.stats);
+            f << "\n}\n";
+            f.close();
+            if (!f) throw InputError("cannot write '" + o.out + "/stats.json'");
+        }
         std::string command = "binofeat-sim";
         for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
         out.write("config.cfg", "# The effective parameters of: " + command +

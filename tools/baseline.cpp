@@ -81,8 +81,12 @@ Json figures(const Json& s) {
         }
     }
     if (s.contains("resources")) numbers(f, "resources", s["resources"]);
-    // Feature counts over the run.
-    if (s.contains("frames")) {
+    // Feature counts over the run (stats.json's totals; older files only had them per frame).
+    if (s.contains("features") && s["features"].is_object()) {
+        f["features.L"] = s["features"].value("left", std::uint64_t{0});
+        f["features.R"] = s["features"].value("right", std::uint64_t{0});
+        f["features.dropped"] = s["features"].value("dropped", std::uint64_t{0});
+    } else if (s.contains("frames")) {
         std::uint64_t left = 0, right = 0, dropped = 0;
         for (const Json& fr : s["frames"]) {
             left += fr.value("features_L", std::uint64_t{0});

@@ -126,8 +126,7 @@ Performance analyse(const Stats& stats, double pl_mhz, const std::vector<std::st
         std::vector<std::uint64_t> d;
         for (int i = from; i <= to; ++i) {
             const auto& st = frames[static_cast<std::size_t>(done[static_cast<std::size_t>(i)])];
-            const auto it = st.stages.find(stage);
-            if (it != st.stages.end()) d.push_back(it->second.end_ps);
+            if (const Stats::Span* sp = stats.stage_span(st, stage)) d.push_back(sp->end_ps);
         }
         return d;
     };
@@ -141,11 +140,10 @@ Performance analyse(const Stats& stats, double pl_mhz, const std::vector<std::st
         f.name = b;
         const auto a = stats.activities().find(b);
         auto window_share = [&](const std::string& activity) {
-            const auto lo = first.busy_at_done.find(activity),
-                       hi = last.busy_at_done.find(activity);
-            if (lo == first.busy_at_done.end() || hi == last.busy_at_done.end() || window_ps <= 0)
-                return 0.0;
-            return static_cast<double>(hi->second - lo->second) / window_ps;
+            const std::uint64_t lo = stats.busy_at_done(first, activity),
+                                hi = stats.busy_at_done(last, activity);
+            if (lo == Stats::kNoValue || hi == Stats::kNoValue || window_ps <= 0) return 0.0;
+            return static_cast<double>(hi - lo) / window_ps;
         };
         if (a != stats.activities().end()) {
             f.busy_cycles = stats.cycles(a->second.total_ps());
@@ -242,12 +240,15 @@ nlohmann::ordered_json stats_json(const Stats& stats, const Performance& p,
                    {"end_cycle", stats.cycles(p.window_end_ps)}};
     std::vector<double> latency;
     std::map<std::string, std::vector<double>> durations;
+    const auto stage_names = stats.stage_names();
     for (const auto& f : stats.frames()) {
         if (f.done)
             latency.push_back(static_cast<double>(f.done_ps - f.first_pixel_ps) /
                               static_cast<double>(stats.pl_ps()));
-        for (const auto& [name, sp] : f.stages) {
-            if (sp.end_ps >= sp.start_ps && sp.start_ps != ~std::uint64_t{0})
+        for (const auto& [name, id] : stage_names) {
+            if (static_cast<std::size_t>(id) >= f.stages.size()) continue;
+            const Stats::Span& sp = f.stages[static_cast<std::size_t>(id)].all;
+            if (sp.end_ps >= sp.start_ps && sp.reached())
                 durations[name].push_back(static_cast<double>(stats.cycles(sp.end_ps)) -
                                           static_cast<double>(stats.cycles(sp.start_ps)));
         }
@@ -292,35 +293,70 @@ nlohmann::ordered_json stats_json(const Stats& stats, const Performance& p,
     }
     j["buffers"] = buffers;
     j["counters"] = stats.counters();
-    J frames = J::array();
-    const auto& fr = stats.frames();
-    for (std::size_t i = 0; i < fr.size(); ++i) {
-        const Stats::Frame& f = fr[i];
-        J o;
-        o["frame"] = i;
-        o["camera_frame"] = f.camera_frame;
-        o["first_pixel_cycle"] = stats.cycles(f.first_pixel_ps);
-        o["done"] = f.done;
-        o["done_cycle"] = f.done ? J(stats.cycles(f.done_ps)) : J();
-        o["latency_cycles"] = f.done ? J(static_cast<double>(f.done_ps - f.first_pixel_ps) /
-                                         static_cast<double>(stats.pl_ps()))
-                                     : J();
-        for (const auto& [name, v] : f.values) o[name] = v;
-        J st = J::object();
-        for (const auto& [name, sp] : f.stages) {
-            J s = span_json(stats, sp);
-            for (const char* side : {"L", "R"}) {
-                const auto im = f.images.find(name + "." + side);
-                if (im != f.images.end()) s[side] = span_json(stats, im->second);
-            }
-            st[name] = s;
+    // The features over the run (the per-frame records hold them frame by frame).
+    std::uint64_t features[2] = {0, 0}, dropped = 0;
+    for (const auto& [name, id] : stats.value_names()) {
+        const int side = name == "features_L" ? 0 : name == "features_R" ? 1 : -1;
+        const bool drop = name == "dropped_L" || name == "dropped_R";
+        if (side < 0 && !drop) continue;
+        for (const auto& f : stats.frames()) {
+            if (static_cast<std::size_t>(id) >= f.values.size()) continue;
+            const std::uint64_t v = f.values[static_cast<std::size_t>(id)];
+            if (v == Stats::kNoValue) continue;
+            (drop ? dropped : features[side]) += v;
         }
-        o["stages"] = st;
-        frames.push_back(o);
     }
-    j["frames"] = frames;
-    j["ddr_timeline"] = {{"bin_cycles", Stats::kDdrBinCycles}, {"bytes", stats.ddr_bins()}};
+    j["features"] = {{"left", features[0]}, {"right", features[1]}, {"dropped", dropped}};
     return j;
+}
+
+nlohmann::ordered_json frame_json(const Stats& stats, std::size_t k) {
+    using J = nlohmann::ordered_json;
+    const Stats::Frame& f = stats.frames()[k];
+    J o;
+    o["frame"] = k;
+    o["camera_frame"] = f.camera_frame;
+    o["first_pixel_cycle"] = stats.cycles(f.first_pixel_ps);
+    o["done"] = f.done;
+    o["done_cycle"] = f.done ? J(stats.cycles(f.done_ps)) : J();
+    o["latency_cycles"] = f.done ? J(static_cast<double>(f.done_ps - f.first_pixel_ps) /
+                                     static_cast<double>(stats.pl_ps()))
+                                 : J();
+    for (const auto& [name, id] : stats.value_names()) {
+        if (static_cast<std::size_t>(id) < f.values.size() &&
+            f.values[static_cast<std::size_t>(id)] != Stats::kNoValue)
+            o[name] = f.values[static_cast<std::size_t>(id)];
+    }
+    J st = J::object();
+    for (const auto& [name, id] : stats.stage_names()) {
+        const Stats::Span* sp = stats.stage_span(f, name);
+        if (sp == nullptr) continue;
+        J s = span_json(stats, *sp);
+        for (int side = 0; side < 2; ++side)
+            if (const Stats::Span* im = stats.stage_span(f, name, side))
+                s[side ? "R" : "L"] = span_json(stats, *im);
+        st[name] = s;
+    }
+    o["stages"] = st;
+    return o;
+}
+
+void write_frames_json(std::ostream& out, const Stats& stats) {
+    out << "\"frames\": [";
+    for (std::size_t k = 0; k < stats.frames().size(); ++k) {
+        std::string item = frame_json(stats, k).dump(2);
+        // Indented as an element of a top-level array.
+        for (std::size_t at = item.find('\n'); at != std::string::npos;
+             at = item.find('\n', at + 1))
+            item.insert(at + 1, "    ");
+        out << (k ? ",\n    " : "\n    ") << item;
+    }
+    out << (stats.frames().empty() ? "]" : "\n  ]");
+    out << ",\n  \"ddr_timeline\": {\n    \"bin_cycles\": " << Stats::kDdrBinCycles
+        << ",\n    \"bytes\": [";
+    const auto& bins = stats.ddr_bins();
+    for (std::size_t i = 0; i < bins.size(); ++i) out << (i ? ", " : "") << bins[i];
+    out << "]\n  }";
 }
 
 }  // namespace binofeat::model

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -36,8 +37,14 @@ struct Performance {
 // `blocks` in pipeline order.
 Performance analyse(const Stats& stats, double pl_mhz, const std::vector<std::string>& blocks);
 
-// The "stats" part of stats.json: the figures, per-stage details, buffers, counters, frames.
+// The "stats" part of stats.json: the figures, per-stage details, buffers, counters, the
+// feature totals.
 nlohmann::ordered_json stats_json(const Stats& stats, const Performance& perf,
                                   const sc_core::sc_time& end);
+// Frame k's record in stats.json "frames".
+nlohmann::ordered_json frame_json(const Stats& stats, std::size_t k);
+// The long parts of stats.json, written record by record rather than built as one JSON value:
+// `"frames": [...], "ddr_timeline": {...}` (no leading or trailing comma).
+void write_frames_json(std::ostream& out, const Stats& stats);
 
 }  // namespace binofeat::model

@@ -56,9 +56,32 @@ std::uint64_t Activity::busy_ps(std::uint64_t t) const {
 
 Activity& Stats::activity(const std::string& block, Probe busy) {
     auto it = activities_.find(block);
-    if (it == activities_.end())
+    if (it == activities_.end()) {
         it = activities_.emplace(block, Activity(busy, &last_activity_ps_)).first;
+        id(activity_ids_, block);
+        activity_order_.push_back(&it->second);
+    }
     return it->second;
+}
+
+int Stats::id(std::map<std::string, int>& ids, const std::string& name) {
+    return ids.emplace(name, static_cast<int>(ids.size())).first->second;
+}
+
+const Stats::Span* Stats::stage_span(const Frame& f, const std::string& name, int image) const {
+    const auto it = stage_ids_.find(name);
+    if (it == stage_ids_.end() || static_cast<std::size_t>(it->second) >= f.stages.size())
+        return nullptr;
+    const Frame::Stage& st = f.stages[static_cast<std::size_t>(it->second)];
+    const Span& sp = image < 0 ? st.all : st.image[image ? 1 : 0];
+    return sp.reached() ? &sp : nullptr;
+}
+
+std::uint64_t Stats::busy_at_done(const Frame& f, const std::string& name) const {
+    const auto it = activity_ids_.find(name);
+    if (it == activity_ids_.end() || static_cast<std::size_t>(it->second) >= f.busy_at_done.size())
+        return kNoValue;
+    return f.busy_at_done[static_cast<std::size_t>(it->second)];
 }
 
 void Stats::stall(const std::string& block, const std::string& queue, const sc_core::sc_time& d) {
@@ -87,8 +110,10 @@ void Stats::stage(const std::string& block, int f, const sc_core::sc_time& start
         s.start_ps = std::min<std::uint64_t>(s.start_ps, start.value());
         s.end_ps = std::max<std::uint64_t>(s.end_ps, end.value());
     };
-    widen(fr.stages[block]);
-    if (image >= 0) widen(fr.images[block + (image ? ".R" : ".L")]);
+    const auto k = static_cast<std::size_t>(id(stage_ids_, block));
+    if (k >= fr.stages.size()) fr.stages.resize(k + 1);
+    widen(fr.stages[k].all);
+    if (image >= 0) widen(fr.stages[k].image[image ? 1 : 0]);
     lost_since_progress_ = 0;
 }
 
@@ -121,7 +146,9 @@ void Stats::frame_done(int f, const sc_core::sc_time& last_byte) {
     if (!fr.done) ++frames_done_;
     fr.done = true;
     fr.done_ps = last_byte.value();
-    for (const auto& [name, a] : activities_) fr.busy_at_done[name] = a.busy_ps(fr.done_ps);
+    fr.busy_at_done.resize(activity_order_.size());
+    for (std::size_t i = 0; i < activity_order_.size(); ++i)
+        fr.busy_at_done[i] = activity_order_[i]->busy_ps(fr.done_ps);
     progress.notify(sc_core::SC_ZERO_TIME);
 }
 
@@ -131,9 +158,9 @@ bool Stats::frame_span(int first, int last, sc_core::sc_time& start, sc_core::sc
          ++f) {
         const Frame& fr = frames_[static_cast<std::size_t>(f)];
         lo = std::min(lo, fr.first_pixel_ps);
-        for (const auto& [name, sp] : fr.stages) {
-            lo = std::min(lo, sp.start_ps);
-            hi = std::max(hi, sp.end_ps);
+        for (const Frame::Stage& st : fr.stages) {
+            lo = std::min(lo, st.all.start_ps);
+            hi = std::max(hi, st.all.end_ps);
         }
     }
     if (hi == 0) return false;
@@ -143,7 +170,10 @@ bool Stats::frame_span(int first, int last, sc_core::sc_time& start, sc_core::sc
 }
 
 void Stats::frame_value(int f, const std::string& name, std::uint64_t v) {
-    frame(f).values[name] = v;
+    Frame& fr = frame(f);
+    const auto k = static_cast<std::size_t>(id(value_ids_, name));
+    if (k >= fr.values.size()) fr.values.resize(k + 1, kNoValue);
+    fr.values[k] = v;
 }
 
 void Stats::ddr_bytes(const sc_core::sc_time& t, std::uint64_t bytes) {

@@ -111,20 +111,34 @@ class Stats {
 
     struct Span {
         std::uint64_t start_ps = ~std::uint64_t{0}, end_ps = 0;
+        bool reached() const { return start_ps != ~std::uint64_t{0}; }
     };
     struct Buffer {
         std::uint64_t capacity = 0, max = 0, last = 0, last_ps = 0;
         long double weighted = 0;  // level * ps
     };
+    static constexpr std::uint64_t kNoValue = ~std::uint64_t{0};
+    // One processed frame, held for the whole run (the figures are over all frames), so it is
+    // kept small: stages, values and busy times are indexed by the ids of stage_names(),
+    // value_names() and activity_names(); an index past a vector's end was not recorded.
     struct Frame {
+        struct Stage {
+            Span all, image[2];  // the stage's span, and the left / right image's own
+        };
         int camera_frame = -1;
         std::uint64_t first_pixel_ps = 0, done_ps = 0;
         bool done = false;
-        std::map<std::string, Span> stages;
-        std::map<std::string, Span> images;  // "<block>.L" / "<block>.R"
-        std::map<std::string, std::uint64_t> values;
-        std::map<std::string, std::uint64_t> busy_at_done;  // every block's busy ps at done_ps
+        std::vector<Stage> stages;
+        std::vector<std::uint64_t> values;        // kNoValue where not recorded
+        std::vector<std::uint64_t> busy_at_done;  // every activity's busy ps at done_ps
     };
+    // The span of stage `name` in frame `f` (image 0/1: that image's), or nullptr.
+    const Span* stage_span(const Frame& f, const std::string& name, int image = -1) const;
+    // Activity `name`'s busy ps when frame `f` was done, or kNoValue.
+    std::uint64_t busy_at_done(const Frame& f, const std::string& name) const;
+    // Names and ids, in name order (as stats.json lists them).
+    std::vector<std::pair<std::string, int>> stage_names() const { return sorted(stage_ids_); }
+    std::vector<std::pair<std::string, int>> value_names() const { return sorted(value_ids_); }
     const std::vector<Frame>& frames() const { return frames_; }
     const std::map<std::string, Activity>& activities() const { return activities_; }
     const std::map<std::string, std::map<std::string, std::uint64_t>>& stalls() const {
@@ -136,6 +150,12 @@ class Stats {
 
   private:
     Frame& frame(int f);
+    static int id(std::map<std::string, int>& ids, const std::string& name);
+    static std::vector<std::pair<std::string, int>> sorted(const std::map<std::string, int>& ids) {
+        return {ids.begin(), ids.end()};
+    }
+    std::map<std::string, int> stage_ids_, value_ids_, activity_ids_;
+    std::vector<const Activity*> activity_order_;  // by activity id
 
     std::uint64_t pl_ps_;
     std::map<std::string, Activity> activities_;
