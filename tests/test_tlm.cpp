@@ -239,7 +239,8 @@ int sc_main(int argc, char** argv) {
     Ddr ddr("ddr", pl, cfg.ddr, map, stats, tracer);
     Ddr ideal("ideal", pl, ideal_cfg, map, stats, tracer);
     std::vector<binofeat::ImageFeatures> written;
-    MultiBuffer mb("multi_buffer", cfg, stats, tracer, written);
+    MultiBuffer mb("multi_buffer", cfg, stats, tracer,
+                   [&written](binofeat::ImageFeatures&& f) { written.push_back(std::move(f)); });
     RegisterBlock block("block");
     Tester t("tester", mb);
     ddr.add_port("S_AXI_HP0", "tester");
