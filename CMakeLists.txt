@@ -13,6 +13,9 @@ option(BINOFEAT_NATIVE "Tune for the build machine's CPU (-march=native)" ON)
 option(BINOFEAT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(BINOFEAT_WERROR "Treat warnings as errors" OFF)
 option(BINOFEAT_BENCH "Build the benchmarks" ON)
+# Only the SystemC-free libraries and the libFuzzer targets, with ASan + UBSan (clang;
+# scripts/fuzz.sh, docs/fuzzing.md).
+option(BINOFEAT_FUZZ "Build the libFuzzer targets (tests/fuzz/) and nothing else; needs clang++" OFF)
 
 add_compile_options(-Wall -Wextra)
 # Floating point as written: no fused multiply-add contraction, so that every build (native,
@@ -21,7 +24,7 @@ add_compile_options(-ffp-contract=off)
 if(BINOFEAT_WERROR)
   add_compile_options(-Werror)
 endif()
-if(BINOFEAT_NATIVE AND NOT BINOFEAT_SANITIZE)
+if(BINOFEAT_NATIVE AND NOT BINOFEAT_SANITIZE AND NOT BINOFEAT_FUZZ)
   add_compile_options(-march=native)
 endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -29,6 +32,14 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
 endif()
 if(BINOFEAT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(BINOFEAT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BINOFEAT_FUZZ needs clang++ (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -53,6 +64,18 @@ add_library(binofeat_io STATIC
 # libjpeg and libpng directly too: image_io.cpp checks JPEG and PNG streams strictly.
 target_link_libraries(binofeat_io PUBLIC binofeat_core ${OpenCV_LIBS} PRIVATE JPEG::JPEG PNG::PNG)
 target_include_directories(binofeat_io PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+# Hardware models without SystemC: the DDR3 device timing and the FPGA resource model.
+add_library(binofeat_hw STATIC models/ddr3_device.cpp models/resources.cpp models/config.cpp)
+target_include_directories(binofeat_hw PUBLIC models src)
+target_link_libraries(binofeat_hw PUBLIC binofeat_core)
+
+# The fuzz targets: libFuzzer programs with BINOFEAT_FUZZ (which builds nothing else), their seed
+# corpora and regressions replayed as tests otherwise.
+include(cmake/fuzz.cmake)
+if(BINOFEAT_FUZZ)
+  return()
+endif()
 
 add_library(binofeat_cli STATIC tools/cli.cpp tools/baseline.cpp)
 target_link_libraries(binofeat_cli PUBLIC binofeat_core)
@@ -117,10 +140,6 @@ file(WRITE ${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp.tmp
   "inline constexpr const char* kDefaultDdr3Timing = R\"cfg(${BINOFEAT_DDR3_TEXT})cfg\";\n")
 configure_file(${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp.tmp
   ${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp COPYONLY)
-# Hardware models without SystemC: the DDR3 device timing and the FPGA resource model.
-add_library(binofeat_hw STATIC models/ddr3_device.cpp models/resources.cpp models/config.cpp)
-target_include_directories(binofeat_hw PUBLIC models src)
-target_link_libraries(binofeat_hw PUBLIC binofeat_core)
 binofeat_test(test_ddr3 LIBS binofeat_hw LABELS fast)
 binofeat_test(test_resources LIBS binofeat_hw LABELS fast)
 
@@ -148,6 +167,8 @@ set_target_properties(binofeat-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_B
 binofeat_test(test_soc LIBS binofeat_io LABELS system TIMEOUT 900)
 binofeat_test(test_check_mode LIBS binofeat_io LABELS system TIMEOUT 900)
 add_dependencies(test_check_mode binofeat-sim)
+binofeat_test(test_robustness LIBS binofeat_io LABELS system TIMEOUT 900)
+add_dependencies(test_robustness binofeat-sim)
 add_dependencies(test_soc binofeat-sim binofeat-ref)
 add_dependencies(test_ref_tool binofeat-ref)
 include(cmake/eval.cmake)

@@ -22,6 +22,12 @@ std::string shape(const cv::Mat& m) {
     return std::to_string(m.rows) + "x" + std::to_string(m.cols);
 }
 
+std::string one_line(std::string s) {
+    for (char& c : s)
+        if (c == '\n' || c == '\r') c = ' ';
+    return s;
+}
+
 std::string number(double v) {
     if (std::isnan(v)) return "NaN";
     std::ostringstream os;
@@ -32,18 +38,20 @@ std::string number(double v) {
 cv::Mat read_matrix(const cv::FileStorage& fs, const std::string& path, const char* name) {
     const cv::FileNode node = fs[name];
     if (node.empty()) fail(path, std::string("missing matrix ") + name);
-    // Every matrix here is small; the declared size is checked before OpenCV allocates it.
-    if (node.isMap() && node["rows"].isInt() && node["cols"].isInt()) {
-        const int rows = static_cast<int>(node["rows"]), cols = static_cast<int>(node["cols"]);
-        if (rows < 1 || cols < 1 || rows > 16 || cols > 16) {
-            fail(path, std::string(name) + " is " + std::to_string(rows) + "x" +
-                           std::to_string(cols) + ", far from any calibration matrix");
-        }
+    // Every matrix here is small; the declared size is checked before OpenCV allocates it (it
+    // takes a size that is not a number as a huge one: fuzzing found "cols: x" allocating 16 GB).
+    if (!node.isMap()) fail(path, std::string(name) + " is not a matrix");
+    if (!node["rows"].isInt() || !node["cols"].isInt())
+        fail(path, std::string(name) + " is not a matrix (rows and cols must be integers)");
+    const int rows = static_cast<int>(node["rows"]), cols = static_cast<int>(node["cols"]);
+    if (rows < 1 || cols < 1 || rows > 16 || cols > 16) {
+        fail(path, std::string(name) + " is " + std::to_string(rows) + "x" + std::to_string(cols) +
+                       ", far from any calibration matrix");
     }
     cv::Mat m;
     try {
         node >> m;
-    } catch (const cv::Exception&) {
+    } catch (const std::exception&) {  // cv::Exception or another escaping OpenCV
         fail(path, std::string(name) + " is not a matrix");
     }
     if (m.empty()) fail(path, std::string(name) + " is not a matrix");
@@ -169,6 +177,8 @@ void expect_in_view(const std::string& path, const char* camera, const char* fie
 
 StereoMaps maps_from_storage(const cv::FileStorage& fs, const std::string& path, int width,
                              int height, int frac_bits) {
+    // fs[name] asserts a map at the top (fuzzing found a file holding a bare value).
+    if (!fs.root().isMap()) fail(path, "holds no named matrices (M1, D1, ...)");
     const cv::Mat M1 = read_matrix(fs, path, "M1");
     const cv::Mat D1 = read_matrix(fs, path, "D1");
     const cv::Mat M2 = read_matrix(fs, path, "M2");
@@ -211,11 +221,44 @@ StereoMaps maps_from_storage(const cv::FileStorage& fs, const std::string& path,
         maps.left = make_map(M1, D1, R1, P1, size, frac_bits);
         maps.right = make_map(M2, D2, R2, P2, size, frac_bits);
     } catch (const cv::Exception& e) {
-        fail(path, "rectification failed (" + e.err + ")");
+        fail(path, "rectification failed (" + one_line(e.err) + ")");
+    } catch (const std::exception& e) {
+        fail(path, std::string("rectification failed (") + e.what() + ")");
     }
     expect_in_view(path, "left", "M1, D1", maps.left);
     expect_in_view(path, "right", "M2, D2", maps.right);
     return maps;
+}
+
+// Opens `source` (a path, or the text itself with MEMORY). Whatever OpenCV's parser lets out is
+// a parse error: a cv::Exception, or another exception (fuzzing found a std::length_error).
+void open_storage(cv::FileStorage& fs, const std::string& source, int flags,
+                  const std::string& path, const char* not_opened) {
+    bool opened = false;
+    std::string why;
+    try {
+        opened = fs.open(source, flags);
+    } catch (const cv::Exception& e) {
+        why = e.err;
+    } catch (const std::exception& e) {
+        why = e.what();
+    }
+    if (!why.empty()) fail(path, "cannot parse file (" + one_line(why) + ")");
+    if (!opened) fail(path, not_opened);
+}
+
+// maps_from_storage, with anything OpenCV lets out while reading the nodes made an InputError.
+StereoMaps read_maps(const cv::FileStorage& fs, const std::string& path, int width, int height,
+                     int frac_bits) {
+    try {
+        return maps_from_storage(fs, path, width, height, frac_bits);
+    } catch (const InputError&) {
+        throw;
+    } catch (const cv::Exception& e) {
+        fail(path, "cannot read the file (" + one_line(e.err) + ")");
+    } catch (const std::exception& e) {
+        fail(path, std::string("cannot read the file (") + e.what() + ")");
+    }
 }
 
 void check_request(const std::string& path, int width, int height, int frac_bits) {
@@ -244,12 +287,8 @@ StereoMaps load_stereo_maps(const std::string& path, int width, int height, int 
     // Checked first so that a missing file gives our message, not OpenCV's log line.
     if (!std::ifstream(path).good()) fail(path, "cannot open file");
     cv::FileStorage fs;
-    try {
-        if (!fs.open(path, cv::FileStorage::READ)) fail(path, "cannot open file");
-    } catch (const cv::Exception& e) {
-        fail(path, "cannot parse file (" + e.err + ")");
-    }
-    return maps_from_storage(fs, path, width, height, frac_bits);
+    open_storage(fs, path, cv::FileStorage::READ, path, "cannot open file");
+    return read_maps(fs, path, width, height, frac_bits);
 }
 
 StereoMaps stereo_maps_from_text(const std::string& text, const std::string& name, int width,
@@ -257,13 +296,9 @@ StereoMaps stereo_maps_from_text(const std::string& text, const std::string& nam
     quiet_libraries();
     check_request(name, width, height, frac_bits);
     cv::FileStorage fs;
-    try {
-        if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY))
-            fail(name, "cannot parse file");
-    } catch (const cv::Exception& e) {
-        fail(name, "cannot parse file (" + e.err + ")");
-    }
-    return maps_from_storage(fs, name, width, height, frac_bits);
+    open_storage(fs, text, cv::FileStorage::READ | cv::FileStorage::MEMORY, name,
+                 "cannot parse file");
+    return read_maps(fs, name, width, height, frac_bits);
 }
 
 void save_stereo_calibration(const std::string& path, const cv::Mat& M1, const cv::Mat& D1,

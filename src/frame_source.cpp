@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -144,20 +143,6 @@ class FileSource final : public FrameSource {
     std::string describe_;
 };
 
-// What kind of still image the first bytes of a file say it is, or nullptr.
-const char* image_kind(const unsigned char* b, std::size_t n) {
-    auto is = [&](const char* magic, std::size_t len) {
-        return n >= len && std::memcmp(b, magic, len) == 0;
-    };
-    if (is("\x89PNG", 4)) return "PNG";
-    if (is("\xFF\xD8\xFF", 3)) return "JPEG";
-    if (is("BM", 2)) return "BMP";
-    if (is("II*\0", 4) || is("MM\0*", 4)) return "TIFF";
-    if (n >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '7' && std::isspace(b[2])) return "PNM";
-    if (n >= 12 && is("RIFF", 4) && std::memcmp(b + 8, "WEBP", 4) == 0) return "WebP";
-    return nullptr;
-}
-
 // Refuses what FFmpeg would open without being a video: an empty file, a directory, or a still
 // image (which it reads as a one-frame video).
 void check_video_file(const std::string& path) {
@@ -170,13 +155,13 @@ void check_video_file(const std::string& path) {
         throw InputError("cannot read video '" + path + "': a directory");
     if (known && S_ISREG(st.st_mode) && st.st_size == 0)
         throw InputError("video '" + path + "' is empty");
-    unsigned char head[12] = {};
+    std::uint8_t head[12] = {};
     std::size_t n = 0;
     if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
         n = std::fread(head, 1, sizeof head, f);
         std::fclose(f);
     }
-    if (const char* kind = image_kind(head, n))
+    if (const char* kind = image_format(head, n))
         throw InputError("video '" + path + "' is a " + kind + " image, not a video");
 }
 

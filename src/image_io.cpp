@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <csetjmp>
 #include <cstdio>
@@ -178,8 +179,9 @@ void check_png(const std::uint8_t* data, std::size_t size, std::uint64_t max_pix
     run_png_check(s, max_pixels);
 }
 
-bool starts_with(const std::uint8_t* data, std::size_t size, const char* magic, std::size_t n) {
-    return size >= n && std::memcmp(data, magic, n) == 0;
+bool has_at(const std::uint8_t* data, std::size_t size, std::size_t at, const char* magic,
+            std::size_t n) {
+    return size >= at + n && std::memcmp(data + at, magic, n) == 0;
 }
 
 std::string one_line(std::string s) {
@@ -227,6 +229,20 @@ class CerrCapture {
 
 }  // namespace
 
+const char* image_format(const std::uint8_t* data, std::size_t size) {
+    auto is = [&](std::size_t at, const char* magic, std::size_t n) {
+        return has_at(data, size, at, magic, n);
+    };
+    if (is(0, "\xFF\xD8\xFF", 3)) return "JPEG";
+    if (is(0, "\x89PNG\r\n\x1A\n", 8)) return "PNG";
+    if (is(0, "BM", 2)) return "BMP";
+    if (is(0, "II*\0", 4) || is(0, "MM\0*", 4)) return "TIFF";
+    if (size >= 3 && data[0] == 'P' && data[1] >= '1' && data[1] <= '7' && std::isspace(data[2]))
+        return "PNM";
+    if (is(0, "RIFF", 4) && is(8, "WEBP", 4)) return "WebP";
+    return nullptr;
+}
+
 void quiet_libraries() {
     static std::once_flag once;
     std::call_once(once, [] {
@@ -244,10 +260,21 @@ ImageU8 decode_grey(const std::uint8_t* data, std::size_t size, const std::strin
     quiet_libraries();
     if (size == 0) throw InputError("image '" + name + "' is empty");
     if (size > 0x7fffffff) throw InputError("image '" + name + "' is larger than 2 GiB");
+    const char* format = image_format(data, size);
+    if (format == nullptr) {
+        throw InputError("cannot decode image '" + name +
+                         "': not a JPEG, PNG, BMP, TIFF, PNM or WebP file");
+    }
+    // OpenCV gives a file with these marks to GDCM or GDAL whatever its first bytes say, if the
+    // decoder those name declines it (fuzzing found GDCM aborting the process on a bad one).
+    if (has_at(data, size, 128, "DICM", 4) || has_at(data, size, 140, "DTED", 4)) {
+        throw InputError("cannot decode image '" + name + "': a " + format +
+                         " file with a DICOM or DTED mark, which OpenCV would misread");
+    }
     CheckResult check;
-    if (starts_with(data, size, "\xFF\xD8\xFF", 3)) {
+    if (format == std::string("JPEG")) {
         check_jpeg(data, size, max_pixels, check);
-    } else if (starts_with(data, size, "\x89PNG\r\n\x1A\n", 8)) {
+    } else if (format == std::string("PNG")) {
         check_png(data, size, max_pixels, check);
     }
     if (check.verdict == Verdict::corrupt) {

@@ -27,11 +27,17 @@ ImageU8 load_grey(const std::string& path);
 // before the end of the image (JPEG EOI, PNG IEND) and anything after the image data that
 // libpng complains about. So a truncated or corrupt file is an InputError
 // ("image 'x.jpg' is truncated or corrupt: <the library's message>"), never a partial image, and
-// nothing is printed. Other formats are decoded by OpenCV alone. Images of more than max_pixels
+// nothing is printed. BMP, TIFF, PNM and WebP are decoded by OpenCV alone; other formats are
+// refused (image_format), among them those Debian's OpenCV hands to GDCM (DICOM) or GDAL, which
+// abort the process or print on bad input. Images of more than max_pixels
 // pixels are refused (JPEG and PNG from their headers, before any pixel is decoded). Every
 // message is one line and names the file.
 ImageU8 decode_grey(const std::uint8_t* data, std::size_t size, const std::string& name,
                     std::uint64_t max_pixels = kMaxImagePixels);
+
+// The still-image format a file's first bytes name, among those decode_grey reads: "JPEG", "PNG",
+// "BMP", "TIFF", "PNM" (PBM, PGM, PPM, PAM) or "WebP"; nullptr for anything else.
+const char* image_format(const std::uint8_t* data, std::size_t size);
 
 // Keeps OpenCV's log (and FFmpeg's, through OpenCV's videoio) off stderr, and bounds the image
 // size OpenCV's own decoders accept to kMaxImagePixels. Takes effect once per process, before

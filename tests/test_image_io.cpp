@@ -267,6 +267,29 @@ TEST(LoadGrey, EmptyMissingDirectoryAndUnknownFilesAreErrors) {
     }
 }
 
+// Only JPEG, PNG, BMP, TIFF, PNM and WebP: other formats OpenCV has readers for (Sun raster,
+// Radiance HDR, ...) are refused, and so is any file OpenCV would hand to GDCM (DICOM) or GDAL,
+// whatever it starts with.
+TEST(LoadGrey, OtherFormatsAreRefused) {
+    std::vector<std::uint8_t> ras;
+    ASSERT_TRUE(cv::imencode(".ras", colour_pattern(8, 8), ras));
+    expect_rejected(ras, "sun.ras", "cannot decode image");
+    expect_rejected(ras, "sun.ras", "not a JPEG, PNG, BMP, TIFF, PNM or WebP file");
+    std::vector<std::uint8_t> hdr;
+    ASSERT_TRUE(cv::imencode(".hdr", cv::Mat(4, 4, CV_32FC3, cv::Scalar(0.5, 1, 2)), hdr));
+    expect_rejected(hdr, "light.hdr", "not a JPEG, PNG, BMP, TIFF, PNM or WebP file");
+    // A BMP with "DICM" at byte 128, as a DICOM file has.
+    std::vector<std::uint8_t> bmp;
+    ASSERT_TRUE(cv::imencode(".bmp", colour_pattern(16, 16), bmp));
+    ASSERT_GT(bmp.size(), 132u);
+    std::copy_n("DICM", 4, bmp.begin() + 128);
+    expect_rejected(bmp, "dicom.bmp", "a BMP file with a DICOM or DTED mark");
+    // Found by fuzz_image: GDCM's reader aborted the process on this file.
+    expect_rejected(read_bytes(std::string(BINOFEAT_SOURCE_DIR) +
+                               "/tests/fuzz/regressions/image/crash_gdcm_assert.dcm"),
+                    "gdcm.dcm", "cannot decode image");
+}
+
 TEST(LoadGrey, OversizedImagesAreRefusedFromTheHeader) {
     // A PNG header claiming 20000 x 20000 pixels, and nothing more: refused before decoding.
     std::vector<std::uint8_t> png;

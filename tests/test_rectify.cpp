@@ -415,6 +415,22 @@ TEST(Calibration, BadFileFieldsAreErrors) {
     EXPECT_NE(message(replaced("rows: 3\n   cols: 3", "rows: 100000\n   cols: 100000"))
                   .find("M1 is 100000x100000, far from any calibration matrix"),
               std::string::npos);
+    // Found by fuzz_calibration: a size that is not a number made OpenCV allocate 16 GB.
+    EXPECT_NE(message(replaced("cols: 3", "cols: \xff 3"))
+                  .find("M1 is not a matrix (rows and cols must be integers)"),
+              std::string::npos);
+    EXPECT_NE(message(replaced("M1: !!opencv-matrix", "M1: [ 1, 2, 3 ]\nX1: !!opencv-matrix"))
+                  .find("M1 is not a matrix"),
+              std::string::npos);
+    // Found by fuzz_calibration: OpenCV's parser let a std::length_error out.
+    std::ifstream crash(source_dir() +
+                        "/tests/fuzz/regressions/calibration/"
+                        "crash_length_error_in_parser.yml");
+    EXPECT_NE(message(std::string((std::istreambuf_iterator<char>(crash)), {}))
+                  .find("cannot parse file (basic_string::_M_create)"),
+              std::string::npos);
+    // Found by fuzz_calibration: a file holding a bare value, not a map.
+    EXPECT_NE(message("%YAML:1.0\n-%").find("holds no named matrices"), std::string::npos);
     EXPECT_NE(message("%YAML:1.0\nM1: [").find("cannot parse file"), std::string::npos);
     EXPECT_NE(message("").find("cannot parse file"), std::string::npos);
     try {
