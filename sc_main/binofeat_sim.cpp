@@ -227,6 +227,7 @@ class AccuracyCounter {
 
 int sc_main(int argc, char** argv) {
     const char* prog = "binofeat-sim";
+    install_signal_handlers();
     Options o;
     try {
         ParamTable table;
@@ -390,7 +391,6 @@ int sc_main(int argc, char** argv) {
                                            const std::vector<Match>& m) { accuracy->add(k, f, m); };
         }
         if (o.vcd) tracer.open(out.file("trace.vcd"));
-        install_signal_handlers();
 
         const auto wall0 = std::chrono::steady_clock::now();
         // Run in slices so that long runs show progress; the SoC stops itself.
@@ -473,12 +473,13 @@ int sc_main(int argc, char** argv) {
         if (accuracy) js["accuracy"] = accuracy->json();
         if (o.vcd) {
             const Tracer::Figures& t = tracer.figures();
-            js["trace"] = {{"start_cycle", soc.stats.cycles(t.start_ps)},
-                           {"end_cycle", t.end_ps == Tracer::kNever ? soc.stats.cycles(end)
-                                                                    : soc.stats.cycles(t.end_ps)},
-                           {"changes", t.changes_written},
-                           {"late_changes", t.late_changes},
-                           {"peak_buffered_changes", t.peak_buffered}};
+            js["trace"] = {
+                {"start_cycle", soc.stats.cycles(t.start_ps)},
+                {"end_cycle", t.end_ps == Tracer::kNever ? J()  // no end: every change recorded
+                                                         : J(soc.stats.cycles(t.end_ps))},
+                {"changes", t.changes_written},
+                {"late_changes", t.late_changes},
+                {"peak_buffered_changes", t.peak_buffered}};
         }
         js["input"] = source->describe();
         js["simulator"] = {

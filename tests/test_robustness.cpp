@@ -1,0 +1,330 @@
+// Nothing lost, nothing silently wrong (issue 10), through binofeat-sim as a user runs it:
+// - the catalogue of bad inputs: each ends in one line on stderr, exit 2, and an output
+//   folder exactly as it was (an earlier run's files and a user's file untouched, nothing
+//   left beside it);
+// - SIGINT / SIGTERM stop at a frame boundary with a complete set marked "interrupted"
+//   (exit 130 / 143); a second signal stops at once and leaves the folder as it was; a signal
+//   at any moment leaves either the old set or a whole new one, never a mix;
+// - the trace is written while the run goes on and no change arrives after its time was
+//   written, in every regime.
+#include <dirent.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <thread>
+
+#include "program.hpp"
+
+using binofeat::test::exists;
+using binofeat::test::lines;
+using binofeat::test::slurp;
+using nlohmann::json;
+
+namespace {
+
+const std::string kSim = BINOFEAT_BINARY_DIR "/binofeat-sim";
+const std::string kData = BINOFEAT_DATA;
+const std::string kSource = BINOFEAT_SOURCE_DIR;
+const std::string kSmall = "--config " BINOFEAT_SOURCE_DIR "/configs/small.cfg ";
+
+void write_file(const std::string& path, const std::string& content) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << content;
+}
+
+// Every file in `dir` with its content ("" if the folder does not exist).
+std::map<std::string, std::string> folder(const std::string& dir) {
+    std::map<std::string, std::string> files;
+    if (DIR* d = opendir(dir.c_str())) {
+        while (dirent* e = readdir(d)) {
+            const std::string name = e->d_name;
+            if (name != "." && name != "..") files[name] = slurp(dir + "/" + name);
+        }
+        closedir(d);
+    }
+    return files;
+}
+
+// Entries of the working directory left by a run's staging ("." + name + ".binofeat-").
+std::vector<std::string> staging_left(const std::string& name) {
+    std::vector<std::string> left;
+    if (DIR* d = opendir(".")) {
+        while (dirent* e = readdir(d)) {
+            const std::string n = e->d_name;
+            if (n.rfind("." + name + ".binofeat-", 0) == 0) left.push_back(n);
+        }
+        closedir(d);
+    }
+    return left;
+}
+
+// An output folder holding an earlier run's set and a user's file.
+void earlier_run(const std::string& dir) {
+    std::system(("rm -rf " + dir).c_str());
+    ASSERT_EQ(0, std::system((kSim + " --quiet " + kSmall + "--frames 2 --vcd --out " + dir +
+                              " >/dev/null 2>&1")
+                                 .c_str()));
+    write_file(dir + "/notes.txt", "the user's own notes\n");
+}
+
+// Starts binofeat-sim with `args` (split at spaces), stdout and stderr to `log`.
+pid_t start(const std::string& args, const std::string& log) {
+    std::vector<std::string> words = {kSim};
+    std::istringstream in(args);
+    for (std::string w; in >> w;) words.push_back(w);
+    const pid_t pid = fork();
+    if (pid == 0) {
+        std::vector<char*> argv;
+        for (auto& w : words) argv.push_back(w.data());
+        argv.push_back(nullptr);
+        FILE* f = std::fopen(log.c_str(), "w");
+        dup2(fileno(f), STDOUT_FILENO);
+        dup2(fileno(f), STDERR_FILENO);
+        execv(kSim.c_str(), argv.data());
+        _exit(127);
+    }
+    return pid;
+}
+
+int wait_exit(pid_t pid) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// The frames a CSV's rows name.
+std::set<int> csv_frames(const std::string& path) {
+    std::set<int> f;
+    const auto rows = lines(path);
+    for (std::size_t i = 1; i < rows.size(); ++i) f.insert(std::stoi(rows[i]));
+    return f;
+}
+
+// A set is whole: stats.json parses, and the CSVs and the capture end with what it counts.
+void expect_whole_set(const std::string& dir, const std::string& why) {
+    const json js = json::parse(slurp(dir + "/stats.json"), nullptr, false);
+    ASSERT_FALSE(js.is_discarded()) << why << ": stats.json";
+    const std::string csv = slurp(dir + "/matches.csv");
+    EXPECT_EQ(js["matches"].get<long>(), std::count(csv.begin(), csv.end(), '\n') - 1) << why;
+    EXPECT_EQ(0u, slurp(dir + "/features.csv").find("frame,camera,")) << why;
+    EXPECT_TRUE(exists(dir + "/ethernet.pcap")) << why;
+    EXPECT_TRUE(exists(dir + "/config.cfg")) << why;
+}
+
+}  // namespace
+
+// The bad inputs of issue 10's catalogue that binofeat-sim itself meets: one line, exit 2,
+// the output folder as it was.
+TEST(BadInput, EachIsOneLineAndLeavesTheOutputFolderAsItWas) {
+    const std::string jpg = slurp(kData + "/left01.jpg");
+    ASSERT_GT(jpg.size(), 10000u);
+    write_file("bad_truncated.jpg", jpg.substr(0, jpg.size() * 6 / 10));
+    std::string corrupt = jpg;
+    for (std::size_t i = corrupt.size() / 2; i < corrupt.size() / 2 + 64; ++i) corrupt[i] = '\xff';
+    write_file("bad_corrupt.jpg", corrupt);
+    write_file("bad_empty.avi", "");
+    const std::string calib = slurp(kSource + "/configs/opencv_stereo_calib.yml");
+    ASSERT_NE(std::string::npos, calib.find("M1")) << "the shipped calibration names M1";
+    // M1's data with NaN, then all zeros; T's x huge.
+    auto edit_matrix = [&](const std::string& name, const std::string& data) {
+        std::string c = calib;
+        const auto at = c.find(name + ":");
+        const auto open = c.find('[', at), close = c.find(']', at);
+        return c.replace(open + 1, close - open - 1, data);
+    };
+    write_file("bad_nan.yml", edit_matrix("M1", " .nan, 0., 320., 0., 530., 240., 0., 0., 1. "));
+    write_file("bad_zero.yml", edit_matrix("M1", " 0., 0., 0., 0., 0., 0., 0., 0., 0. "));
+    write_file("bad_far.yml", edit_matrix("T", " 1e300, 0., 0. "));
+    write_file("bad_dup.cfg", "soc.width = 160\nsoc.width = 320\n");
+
+    const std::string pair = "--left " + kData + "/left01.jpg --right " + kData + "/right01.jpg ";
+    const std::string paper = "--config " + kSource + "/configs/paper.cfg ";
+    const std::vector<std::string> cases = {
+        // images and videos
+        paper + "--left bad_truncated.jpg --right " + kData + "/right01.jpg",
+        paper + "--left bad_corrupt.jpg --right " + kData + "/right01.jpg",
+        "--image /nonexistent.png",
+        "--video " + kData + "/left01.jpg",
+        "--video bad_empty.avi",
+        "--video /nonexistent.avi",
+        // calibration
+        paper + pair + "--set rect.calib=bad_nan.yml",
+        paper + pair + "--set rect.calib=bad_zero.yml",
+        paper + pair + "--set rect.calib=bad_far.yml",
+        // configuration and options
+        "--config bad_dup.cfg",
+        "--config /tmp",
+        "--set soc.width=0xA0",
+        "--frames 1e0",
+        "--set me.cores=0",
+        "--set soc.width=32 --set soc.height=32",
+        "--vcd-start 10",
+        "--vcd --vcd-start 100 --vcd-end 50",
+        "--vcd --vcd-blocks nope,ddr",
+        kSmall + "--frames 4 --vcd --vcd-frames 5:6",
+        paper + pair + "--vcd --vcd-frames 1",
+        // the output folder itself
+        "--out /proc/binofeat",
+    };
+    earlier_run("bad_out");
+    const auto before = folder("bad_out");
+    ASSERT_TRUE(before.count("stats.json") && before.count("trace.vcd") &&
+                before.count("notes.txt"));
+    for (const std::string& c : cases) {
+        std::string err;
+        const int rc = binofeat::test::run_program(kSim, "--quiet --out bad_out " + c, &err);
+        EXPECT_EQ(2, rc) << c;
+        EXPECT_EQ(0u, err.find("binofeat-sim: error: ")) << c << ": " << err;
+        EXPECT_EQ(std::string::npos, err.find("(more lines)")) << "one line: " << c << ": " << err;
+        EXPECT_TRUE(folder("bad_out") == before) << "the output folder changed: " << c;
+        EXPECT_TRUE(staging_left("bad_out").empty()) << "staging left behind: " << c;
+    }
+}
+
+// An error names what is wrong: the file, the field.
+TEST(BadInput, MessagesNameTheFileAndTheField) {
+    const std::string jpg = slurp(kData + "/left01.jpg");
+    write_file("name_cut.jpg", jpg.substr(0, jpg.size() / 2));
+    std::string err;
+    binofeat::test::run_program(kSim,
+                                "--quiet --out name_out --config " + kSource +
+                                    "/configs/paper.cfg --left name_cut.jpg --right " + kData +
+                                    "/right01.jpg",
+                                &err);
+    EXPECT_NE(std::string::npos, err.find("name_cut.jpg")) << err;
+    binofeat::test::run_program(
+        kSim, "--quiet --out name_out " + kSmall + "--frames 3 --vcd --vcd-frames 3", &err);
+    EXPECT_NE(std::string::npos, err.find("--vcd-frames")) << err;
+    EXPECT_NE(std::string::npos, err.find("3 frames")) << err;
+}
+
+TEST(Interruption, SigintStopsAtAFrameBoundaryWithAWholeSetMarkedInterrupted) {
+    std::system("rm -rf int_out");
+    const pid_t pid = start("--quiet " + kSmall + "--frames 20000 --out int_out", "int.log");
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    kill(pid, SIGINT);
+    EXPECT_EQ(130, wait_exit(pid));
+    const std::string log = slurp("int.log");
+    EXPECT_NE(std::string::npos, log.find("binofeat-sim: interrupted by SIGINT after ")) << log;
+    ASSERT_TRUE(exists("int_out/stats.json"));
+    const json js = json::parse(slurp("int_out/stats.json"));
+    EXPECT_EQ("interrupted", js["status"]);
+    const int done = js["frames_processed"].get<int>();
+    EXPECT_GT(done, 0);
+    EXPECT_LT(done, 20000);
+    expect_whole_set("int_out", "interrupted");
+    // Every frame done has its matches; what the CSV names beyond them were in flight.
+    const std::set<int> matched = csv_frames("int_out/matches.csv");
+    for (int k = 0; k < done; ++k) EXPECT_TRUE(matched.count(k)) << "frame " << k;
+    EXPECT_LE(*matched.rbegin(), done - 1 + js["frames_in_flight"].get<int>());
+    EXPECT_TRUE(staging_left("int_out").empty());
+}
+
+TEST(Interruption, SigtermIsExit143AndASecondSignalLeavesTheFolderAsItWas) {
+    std::system("rm -rf term_out");
+    pid_t pid = start("--quiet " + kSmall + "--frames 20000 --out term_out", "term.log");
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+    kill(pid, SIGTERM);
+    EXPECT_EQ(143, wait_exit(pid));
+    EXPECT_EQ("interrupted", json::parse(slurp("term_out/stats.json"))["status"]);
+
+    // The cycle-level twin is slow enough that the first signal's frame boundary is far off
+    // when the second one comes (two signals sent at once would be delivered as one).
+    earlier_run("twice_out");
+    const auto before = folder("twice_out");
+    pid = start("--quiet --config " + kSource +
+                    "/configs/paper.cfg --set soc.check_mode=true --frames 20000 --out twice_out",
+                "twice.log");
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+    kill(pid, SIGINT);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    kill(pid, SIGINT);
+    EXPECT_EQ(130, wait_exit(pid));
+    EXPECT_NE(std::string::npos, slurp("twice.log").find("the output folder is unchanged"));
+    EXPECT_TRUE(folder("twice_out") == before);
+    EXPECT_TRUE(staging_left("twice_out").empty());
+}
+
+// A signal at any moment of a short run (starting, simulating, writing, replacing the folder)
+// leaves either the earlier set or a whole new one: never a mix, never a staging folder.
+TEST(Interruption, ASignalAtAnyMomentLeavesTheOldSetOrAWholeNewOne) {
+    std::mt19937 rng(7);
+    int old_sets = 0, new_sets = 0;
+    for (int i = 0; i < 24; ++i) {
+        earlier_run("any_out");
+        const auto before = folder("any_out");
+        // The run takes about 0.4 s here: the signal falls anywhere in it, or just after.
+        const pid_t pid =
+            start("--quiet --config " + kSource + "/configs/paper.cfg --frames 3 --out any_out",
+                  "any.log");
+        std::this_thread::sleep_for(std::chrono::milliseconds(rng() % 600));
+        kill(pid, i % 2 ? SIGTERM : SIGINT);
+        if (i % 4 == 3) kill(pid, SIGINT);  // sometimes a second one at once
+        const int rc = wait_exit(pid);
+        EXPECT_TRUE(rc == 0 || rc == 130 || rc == 143) << rc;
+        const auto now = folder("any_out");
+        ASSERT_TRUE(now.count("notes.txt")) << "the user's file stays";
+        if (now == before) {
+            ++old_sets;
+        } else {
+            ++new_sets;
+            for (const char* f :
+                 {"stats.json", "config.cfg", "features.csv", "matches.csv", "ethernet.pcap"}) {
+                EXPECT_TRUE(!before.count(f) || before.at(f) != now.at(f))
+                    << "run " << i << ": " << f << " is the earlier run's beside a new set";
+            }
+            EXPECT_FALSE(now.count("trace.vcd")) << "an earlier run's trace beside a new set";
+            expect_whole_set("any_out", "run " + std::to_string(i));
+        }
+        EXPECT_TRUE(staging_left("any_out").empty());
+    }
+    std::printf("signals left %d old sets and %d whole new ones\n", old_sets, new_sets);
+}
+
+// The trace is written as the run goes: no block records a change after its time has been
+// written, in the regimes where blocks record late (intervals at the end of their work, a slow
+// matcher, a narrow port, the cycle-level twin, two extractors).
+TEST(Trace, NoChangeArrivesAfterItsTimeWasWritten) {
+    const std::string paper = "--config " + kSource + "/configs/paper.cfg --frames 6 ";
+    const std::vector<std::string> regimes = {
+        paper + "--vcd",
+        paper + "--set me.cores=1 --vcd --vcd-frames 2:3",
+        paper + "--set ddr.beat_bytes=1 --vcd --vcd-frames 1:4 --vcd-blocks ddr,rectifier",
+        kSmall + "--frames 6 --set soc.check_mode=true --vcd",
+        paper + "--set fe.count=2 --set camera.pclk_mhz=150 --vcd --vcd-frames 2",
+        paper + "--set rect.calib=" + kSource + "/configs/opencv_stereo_calib.yml --vcd " +
+            "--vcd-start 1000000 --vcd-end 2000000",
+    };
+    for (const std::string& r : regimes) {
+        std::system("rm -rf trace_out");
+        ASSERT_EQ(0, binofeat::test::run_program(kSim, "--quiet --out trace_out " + r)) << r;
+        const json js = json::parse(slurp("trace_out/stats.json"));
+        EXPECT_EQ(0, js["trace"]["late_changes"].get<int>()) << r;
+        EXPECT_GT(js["trace"]["changes"].get<int>(), 100) << r;
+        // Time stamps rise and stay in the window.
+        std::ifstream vcd("trace_out/trace.vcd");
+        long long last = -1;
+        bool rising = true;
+        const double ps = 1e6 / 100;  // 100 MHz
+        const double lo = js["trace"]["start_cycle"].get<double>() * ps,
+                     hi = js["trace"]["end_cycle"].is_null()
+                              ? 1e300
+                              : js["trace"]["end_cycle"].get<double>() * ps;
+        for (std::string l; std::getline(vcd, l);) {
+            if (l.empty() || l[0] != '#') continue;
+            const long long t = std::stoll(l.substr(1));
+            rising = rising && t > last && t >= lo - ps && t <= hi + ps;
+            last = t;
+        }
+        EXPECT_TRUE(rising) << r;
+    }
+}
