@@ -77,6 +77,9 @@ void on_signal(int sig) {
         _exit(128 + sig);
     }
     g_signal = sig;
+    const char msg[] = "binofeat-sim: stopping after the frame in progress (again: at once)\n";
+    const ssize_t n = write(STDERR_FILENO, msg, sizeof msg - 1);
+    (void)n;
 }
 
 void install_signal_handlers() {

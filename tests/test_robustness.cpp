@@ -237,16 +237,19 @@ TEST(Interruption, SigtermIsExit143AndASecondSignalLeavesTheFolderAsItWas) {
     EXPECT_EQ(143, wait_exit(pid));
     EXPECT_EQ("interrupted", json::parse(slurp("term_out/stats.json"))["status"]);
 
-    // The cycle-level twin is slow enough that the first signal's frame boundary is far off
-    // when the second one comes (two signals sent at once would be delivered as one).
+    // The cycle-level twin at 1024x768 takes about half a second a frame: the second signal comes
+    // once the first has been taken (two sent at once would be delivered as one) and long
+    // before the frame in progress ends.
     earlier_run("twice_out");
     const auto before = folder("twice_out");
     pid = start("--quiet --config " + kSource +
-                    "/configs/paper.cfg --set soc.check_mode=true --frames 20000 --out twice_out",
+                    "/configs/paper.cfg --set soc.check_mode=true --set soc.width=1024 "
+                    "--set soc.height=768 --frames 20000 --out twice_out",
                 "twice.log");
     std::this_thread::sleep_for(std::chrono::seconds(2));
     kill(pid, SIGINT);
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (int i = 0; i < 200 && slurp("twice.log").find("stopping after") == std::string::npos; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
     kill(pid, SIGINT);
     EXPECT_EQ(130, wait_exit(pid));
     EXPECT_NE(std::string::npos, slurp("twice.log").find("the output folder is unchanged"));
