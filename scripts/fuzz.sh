@@ -39,7 +39,7 @@ for t in "${targets[@]}"; do
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log.txt" | tail -1)
   speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$work/log.txt" | tail -1)
   files=$(find "$work/corpus" -type f | wc -l)
-  kb=$(du -sk "$work/corpus" | cut -f1)
+  kb=$(find "$work/corpus" -type f -printf '%s\n' | awk '{ s += $1 } END { printf "%.1f", s / 1024 }')
   result=ok
   if [ "$rc" -ne 0 ]; then
     result="FAILED (exit $rc; $work/log.txt, inputs in $work/crashes/)"
