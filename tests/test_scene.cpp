@@ -339,5 +339,23 @@ TEST(Scene, ApplyHomography) {
     EXPECT_EQ(oy, 7);
 }
 
+// The same scene on every build: a checksum (FNV-1a over the left and right pixels) of the
+// first generated frames at the simulator's default settings, checked in. A build that
+// contracts floating point into FMA, or a library that rounds differently, changes it (CI
+// runs this in the -march=native build and in the generic sanitizer build). After an intended
+// change to the generator, put the printed value here.
+TEST(Scene, SameFramesOnEveryBuild) {
+    SceneParams p;  // binofeat-sim's scene: the defaults with a gentle motion
+    p.motion_x = 0.01;
+    p.motion_z = 0.01;
+    std::uint64_t h = 1469598103934665603ull;
+    for (int n = 0; n < 3; ++n) {
+        const SceneFrame f = SceneGenerator(p).render(n);
+        for (const auto* img : {&f.left, &f.right})
+            for (std::uint8_t v : img->data) h = (h ^ v) * 1099511628211ull;
+    }
+    EXPECT_EQ(0x3d1e24442dcf2e53ull, h) << "checksum 0x" << std::hex << h;
+}
+
 }  // namespace
 }  // namespace binofeat
