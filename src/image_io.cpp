@@ -195,10 +195,11 @@ std::string size_text(std::uint64_t w, std::uint64_t h) {
 }
 
 // OpenCV 4.6's imdecode writes a decoder's exception to std::cerr itself ("imdecode_(''): can't
-// read header: ..."), past its logging; while one of these lives, that text is kept here.
+// read header: ..."), past its logging; while one of these lives, that text is kept here. One at
+// a time in the process (the stream buffer is global), so concurrent decodes take turns.
 class CerrCapture {
   public:
-    CerrCapture() : old_(std::cerr.rdbuf(text_.rdbuf())) {}
+    CerrCapture() : lock_(mutex()), old_(std::cerr.rdbuf(text_.rdbuf())) {}
     ~CerrCapture() { std::cerr.rdbuf(old_); }
     CerrCapture(const CerrCapture&) = delete;
     CerrCapture& operator=(const CerrCapture&) = delete;
@@ -217,6 +218,11 @@ class CerrCapture {
     }
 
   private:
+    static std::mutex& mutex() {
+        static std::mutex m;
+        return m;
+    }
+    std::lock_guard<std::mutex> lock_;
     std::ostringstream text_;
     std::streambuf* old_;
 };

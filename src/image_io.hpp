@@ -31,7 +31,8 @@ ImageU8 load_grey(const std::string& path);
 // refused (image_format), among them those Debian's OpenCV hands to GDCM (DICOM) or GDAL, which
 // abort the process or print on bad input. Images of more than max_pixels
 // pixels are refused (JPEG and PNG from their headers, before any pixel is decoded). Every
-// message is one line and names the file.
+// message is one line and names the file. Callable from several threads at once (the OpenCV step
+// runs one at a time).
 ImageU8 decode_grey(const std::uint8_t* data, std::size_t size, const std::string& name,
                     std::uint64_t max_pixels = kMaxImagePixels);
 

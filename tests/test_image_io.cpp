@@ -9,6 +9,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "capture.hpp"
@@ -288,6 +290,39 @@ TEST(LoadGrey, OtherFormatsAreRefused) {
     expect_rejected(read_bytes(std::string(BINOFEAT_SOURCE_DIR) +
                                "/tests/fuzz/regressions/image/crash_gdcm_assert.dcm"),
                     "gdcm.dcm", "cannot decode image");
+}
+
+// Decodes from several threads at once, among them ones whose OpenCV decoder writes to std::cerr
+// (taken over while it runs): every answer is the one a lone decode gives.
+TEST(LoadGrey, ThreadsDecodeAtOnce) {
+    std::vector<std::uint8_t> good;
+    cv::imencode(".bmp", colour_pattern(40, 30), good);
+    const std::vector<std::uint8_t> stub = {'B', 'M', 1, 2};
+    const ImageU8 expected = decode_grey(good.data(), good.size(), "good.bmp");
+    std::vector<std::thread> threads;
+    std::atomic<int> wrong{0};
+    const std::string err = stderr_of([&] {
+        for (int t = 0; t < 4; ++t) {
+            threads.emplace_back([&, t] {
+                for (int i = 0; i < 200; ++i) {
+                    if ((i + t) % 2 == 0) {
+                        if (decode_grey(good.data(), good.size(), "good.bmp").data != expected.data)
+                            ++wrong;
+                        continue;
+                    }
+                    try {
+                        decode_grey(stub.data(), stub.size(), "stub.bmp");
+                        ++wrong;
+                    } catch (const InputError& e) {
+                        if (std::string(e.what()).find("'stub.bmp'") == std::string::npos) ++wrong;
+                    }
+                }
+            });
+        }
+        for (auto& th : threads) th.join();
+    });
+    EXPECT_EQ(wrong.load(), 0);
+    EXPECT_EQ(err, "");
 }
 
 TEST(LoadGrey, OversizedImagesAreRefusedFromTheHeader) {
