@@ -50,6 +50,7 @@ find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
 find_package(JPEG REQUIRED)
 find_package(PNG REQUIRED)
+find_package(TBB REQUIRED)
 
 # The algorithm: plain C++, no SystemC, no OpenCV.
 add_library(binofeat_core STATIC
@@ -60,9 +61,9 @@ target_include_directories(binofeat_core PUBLIC src)
 # Files, calibration, generated scenes and the reference chain (OpenCV for I/O only).
 add_library(binofeat_io STATIC
   src/io.cpp src/image_io.cpp src/reference.cpp src/calibration.cpp src/scene.cpp
-  src/frame_source.cpp src/results.cpp)
+  src/frame_source.cpp src/frame_work.cpp src/results.cpp)
 # libjpeg and libpng directly too: image_io.cpp checks JPEG and PNG streams strictly.
-target_link_libraries(binofeat_io PUBLIC binofeat_core ${OpenCV_LIBS} PRIVATE JPEG::JPEG PNG::PNG)
+target_link_libraries(binofeat_io PUBLIC binofeat_core ${OpenCV_LIBS} PRIVATE JPEG::JPEG PNG::PNG TBB::tbb)
 target_include_directories(binofeat_io PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Hardware models without SystemC: the DDR3 device timing and the FPGA resource model.
@@ -121,6 +122,7 @@ binofeat_test(test_rectify LIBS binofeat_io LABELS fast)
 binofeat_test(test_scene LIBS binofeat_io LABELS fast)
 binofeat_test(test_ref_tool LIBS binofeat_io LABELS fast)
 binofeat_test(test_frame_source LIBS binofeat_io LABELS fast)
+binofeat_test(test_frame_work LIBS binofeat_io LABELS fast)
 binofeat_test(test_image_io LIBS binofeat_io PNG::PNG LABELS fast)
 
 if(BINOFEAT_BENCH)

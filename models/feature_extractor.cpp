@@ -48,6 +48,11 @@ void FeatureExtractor::stream(int l, StreamTransfer& t, sc_core::sc_time& delay)
         lane.stall.set(0);
         stats_.stall(basename(), "multi_buffer", sc_core::sc_time_stamp() - wait_from);
         lane.frame.set(static_cast<std::uint64_t>(t.frame));
+        const auto& frames = stats_.frames();
+        const auto k = static_cast<std::size_t>(t.frame);
+        lane.extractor.start_image(expected && k < frames.size() && frames[k].camera_frame >= 0
+                                       ? expected(t.camera, frames[k].camera_frame)
+                                       : nullptr);
     }
     const std::uint64_t first = pl_.now_edge();
     if (t.sof) lane.image_start = first;
@@ -77,6 +82,18 @@ void FeatureExtractor::stream(int l, StreamTransfer& t, sc_core::sc_time& delay)
         stats_.stage(basename(), t.frame, pl_.at(lane.image_start), pl_.at(end), t.camera);
     }
     if (!lane.out.empty()) lane.posted.notify(sc_core::SC_ZERO_TIME);
+}
+
+std::uint64_t FeatureExtractor::rows_expected() const {
+    std::uint64_t n = 0;
+    for (const auto& l : lanes_) n += l->extractor.rows_expected();
+    return n;
+}
+
+std::uint64_t FeatureExtractor::rows() const {
+    std::uint64_t n = 0;
+    for (const auto& l : lanes_) n += l->extractor.rows();
+    return n;
 }
 
 // The record write port: each key point goes to the next slot of its section at its cycle;

@@ -8,11 +8,19 @@
 // `fe.count = 2` instantiates the datapath twice (two lanes, left and right), each with its own
 // window buffers, input and output; `fe.count = 1` is the paper's single extractor, which
 // takes the left and then the right image.
+//
+// With `expected` set (binofeat-sim --threads N > 1), worker threads have already run the
+// Extractor on the frames as they should arrive (src/frame_work.hpp): while every row of an
+// image equals the expected one byte for byte, the lane takes that row's key points from there;
+// at the first row that differs (lost lines, an overwritten bank), it feeds its own Extractor
+// the rows before (they were the expected ones) and goes on as without. Either way the key points
+// are the Extractor's on the rows that arrived.
 #pragma once
 
 #include <tlm_utils/simple_initiator_socket.h>
 
 #include <deque>
+#include <functional>
 #include <memory>
 #include <systemc>
 #include <tlm>
@@ -23,6 +31,7 @@
 #include "common/tracer.hpp"
 #include "config.hpp"
 #include "extractor.hpp"
+#include "frame_work.hpp"
 #include "multi_buffer.hpp"
 
 namespace binofeat::model {
@@ -37,6 +46,11 @@ class FeatureExtractor : public sc_core::sc_module {
     FeatureExtractor(sc_core::sc_module_name name, const SocConfig& cfg, const Clock& pl,
                      MultiBuffer& mb, Stats& stats, Tracer& tracer);
     int lanes() const { return static_cast<int>(lanes_.size()); }
+    // What the worker threads expect camera c's camera frame n to give (nullptr: not known).
+    std::function<std::shared_ptr<const ExpectedImage>(int camera, int camera_frame)> expected;
+    // Rows whose key points came from the expected image, and all rows (simulator figures).
+    std::uint64_t rows_expected() const;
+    std::uint64_t rows() const;
 
   private:
     struct Out {
@@ -48,7 +62,7 @@ class FeatureExtractor : public sc_core::sc_module {
     struct Lane {
         Lane(int width, int height, const ExtractorParams& p) : extractor(width, height, p) {}
         std::unique_ptr<StreamTargetSocket<FeatureExtractor>> in;
-        Extractor extractor;
+        CheckedExtractor extractor;
         std::vector<std::uint8_t> row;
         std::vector<Feature> found;
         std::deque<Out> out;

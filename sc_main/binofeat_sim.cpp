@@ -21,6 +21,7 @@
 #include <optional>
 #include <sstream>
 #include <systemc>
+#include <thread>
 
 #include "baseline.hpp"
 #include "cli.hpp"
@@ -44,7 +45,8 @@ const char* kUsage =
     "                    [--left L... --right R... | --image I... | --video A [B]]\n"
     "                    [--vcd] [--vcd-start CYCLE] [--vcd-end CYCLE] [--vcd-frames A[:B]]\n"
     "                    [--vcd-blocks a,b,...]\n"
-    "                    [--baseline FILE] [--write-baseline FILE] [--accuracy] [--quiet]\n"
+    "                    [--baseline FILE] [--write-baseline FILE] [--accuracy] [--threads N]\n"
+    "                    [--quiet]\n"
     "       binofeat-sim [--config FILE] [--set key=value]... --list-params\n"
     "Without an input option the built-in generated stereo sequence is used. Image files and\n"
     "videos are processed once each, in order; --frames defaults to 10 for the generated\n"
@@ -53,7 +55,10 @@ const char* kUsage =
     "--out DIR/config.cfg repeats a run's parameters (--config DIR/config.cfg). --baseline FILE\n"
     "compares the run's figures with a stored baseline and prints what moved; --write-baseline\n"
     "FILE stores them (docs/baselines.md). --accuracy (generated sequence only) scores the\n"
-    "stereo and trace matches against the sequence's ground truth.\n"
+    "stereo and trace matches against the sequence's ground truth. --threads N (default: the\n"
+    "machine's cores) reads the frames and runs the extractor's algorithm on them ahead of the\n"
+    "simulation on N worker threads; --threads 1 does all of it on the simulation thread. The\n"
+    "outputs are the same either way.\n"
     "Exit status: 0 done, 2 bad input or configuration, 3 stopped by the watchdog (stats.json\n"
     "says why), 4 a figure moved outside its baseline's tolerance, 130/143 interrupted by\n"
     "SIGINT/SIGTERM at a frame boundary (the frames done are written; a second signal stops at\n"
@@ -104,6 +109,7 @@ struct Options {
     std::uint64_t vcd_start = 0, vcd_end = ~std::uint64_t{0};
     std::vector<std::string> vcd_blocks;
     int vcd_first_frame = -1, vcd_last_frame = -1;  // --vcd-frames A:B
+    int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
 
 void register_scene(ParamTable& t, SceneParams& s, int& seed) {
@@ -288,6 +294,8 @@ int sc_main(int argc, char** argv) {
             } else if (opt == "--vcd-blocks") {
                 std::stringstream ss(args.value(opt));
                 for (std::string b; std::getline(ss, b, ',');) o.vcd_blocks.push_back(b);
+            } else if (opt == "--threads") {
+                o.threads = static_cast<int>(whole_number(opt, args.value(opt), 1, 256));
             } else if (opt == "--quiet") {
                 o.quiet = true;
             } else if (opt == "--list-params") {
@@ -384,7 +392,7 @@ int sc_main(int argc, char** argv) {
 
         OutputSet out(o.out);
         ResultFiles results(out.staging());
-        Soc soc("soc", o.cfg, *source, length, tracer, results);
+        Soc soc("soc", o.cfg, *source, length, tracer, results, o.threads);
         if (const std::string bad = tracer.unknown_blocks(); !bad.empty())
             throw ParamError("--vcd-blocks: " + bad);
         std::optional<AccuracyCounter> accuracy;
@@ -488,7 +496,9 @@ int sc_main(int argc, char** argv) {
         js["simulator"] = {
             {"wall_seconds", wall},
             {"simulated_cycles_per_second", wall > 0 ? cycles / wall : 0.0},
-            {"frames_per_wall_second", wall > 0 ? soc.stats.frames_done() / wall : 0.0}};
+            {"frames_per_wall_second", wall > 0 ? soc.stats.frames_done() / wall : 0.0},
+            {"threads", o.threads},
+            {"extractor_rows_from_workers", soc.rows_expected_share()}};
         js["config"] = J::parse(table.to_json(0));
         {
             // The per-frame records and the DDR timeline are written one by one (a long run's

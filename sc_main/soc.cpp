@@ -13,7 +13,7 @@ constexpr int kAutoMinFrames = 8;
 }  // namespace
 
 Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source, RunLength length,
-         Tracer& tracer, ResultSink& results)
+         Tracer& tracer, ResultSink& results, int threads)
     : sc_module(name),
       stats(sc_core::sc_time(1e6 / cfg.pl_clock_mhz, sc_core::SC_PS)),
       cfg_(cfg),
@@ -37,6 +37,13 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
         maps_[0] = std::move(m.left);
         maps_[1] = std::move(m.right);
     }
+    if (threads > 1) {
+        const RectifyMap* maps[2] = {&maps_[0], &maps_[1]};
+        // The cycle-level twin extracts on its own: its workers only read ahead.
+        work_ =
+            std::make_unique<FrameWork>(source, maps, cfg.algo.extractor, !cfg.check_mode, threads);
+    }
+    FrameSource& frames = work_ ? work_->source() : source;
     address_map_.frame_bytes = static_cast<std::uint64_t>(cfg.width) * cfg.height;
     address_map_.banks = cfg.frame_buffers.banks;
     address_map_.result_bytes = static_cast<std::uint64_t>(cfg.dma.ring_bytes);
@@ -56,7 +63,7 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     for (int c = 0; c < cams; ++c) {
         const std::string side = c ? "R" : "L";
         camera[c] =
-            std::make_unique<Camera>(("camera_" + side).c_str(), c, cfg_, source, stats, tracer);
+            std::make_unique<Camera>(("camera_" + side).c_str(), c, cfg_, frames, stats, tracer);
         capture[c] = std::make_unique<Capture>(("capture_" + side).c_str(), c, cfg_, pl_,
                                                address_map_, *frame_buffers, stats, tracer);
         camera[c]->cam2cap.bind(capture[c]->cam2cap);
@@ -92,6 +99,11 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     } else {
         feature_extractor = std::make_unique<FeatureExtractor>("feature_extractor", cfg_, pl_,
                                                                *multi_buffer, stats, tracer);
+        if (work_) {
+            feature_extractor->expected = [this](int camera, int n) {
+                return work_->expected(camera, n);
+            };
+        }
     }
     tx_fifo = std::make_unique<TxFifo>("tx_fifo", cfg.me.tx_fifo_depth, stats, tracer);
     if (cfg.check_mode) {

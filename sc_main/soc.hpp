@@ -27,6 +27,7 @@
 #include "feature_extractor.hpp"
 #include "frame_buffers.hpp"
 #include "frame_source.hpp"
+#include "frame_work.hpp"
 #include "match_executor.hpp"
 #include "multi_buffer.hpp"
 #include "rectifier.hpp"
@@ -54,8 +55,10 @@ class ResultSink {
 
 class Soc : public sc_core::sc_module {
   public:
+    // `threads` > 1: that many worker threads read the frames ahead and run the extractor's
+    // algorithm on them ahead of the simulation (frame_work.hpp); the outputs do not change.
     Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source, RunLength length,
-        Tracer& tracer, ResultSink& results);
+        Tracer& tracer, ResultSink& results, int threads = 1);
 
     Stats stats;
     std::uint64_t ddr_bytes_read() const { return ddr->bytes_read(); }
@@ -67,6 +70,13 @@ class Soc : public sc_core::sc_module {
     // The blocks in pipeline order, as named in stats.json and the VCD.
     std::vector<std::string> blocks() const;
     Performance performance() const;
+    // The share of extractor rows whose key points the worker threads had found (0 without).
+    double rows_expected_share() const {
+        return feature_extractor && feature_extractor->rows()
+                   ? static_cast<double>(feature_extractor->rows_expected()) /
+                         static_cast<double>(feature_extractor->rows())
+                   : 0.0;
+    }
 
     // Writes the trace up to what can no longer change (called at every frame boundary and by
     // the caller at the end); with --vcd-frames it also finds the window as the frames run.
@@ -86,6 +96,7 @@ class Soc : public sc_core::sc_module {
     Clock pl_;
     AddressMap address_map_;
     RectifyMap maps_[2];
+    std::unique_ptr<FrameWork> work_;  // the worker threads, if any
     sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS>
         irq_;  // DMA sets it, a register write clears it
     int captures_enabled_ = 0;

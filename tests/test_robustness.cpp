@@ -331,3 +331,40 @@ TEST(Trace, NoChangeArrivesAfterItsTimeWasWritten) {
         EXPECT_TRUE(rising) << r;
     }
 }
+
+// Worker threads change nothing: --threads 1 and --threads 3 write the same features, matches
+// and packets in every regime (trigger and free-running cameras, a real calibration, two
+// extractors, monocular, image files, the cycle-level twin), and with more than one thread the
+// extractor takes the workers' key points for the rows that arrived as expected.
+TEST(Threads, OutputsAreTheSameWithAnyNumberOfThreads) {
+    const std::string paper = "--config " + kSource + "/configs/paper.cfg ";
+    const std::vector<std::string> regimes = {
+        paper + "--frames 5",
+        "--config " + kSource + "/configs/dvp60.cfg --frames 5",
+        paper + "--frames 4 --set fe.count=2 --set camera.pclk_mhz=150",
+        "--config " + kSource + "/configs/paper_mono.cfg --frames 5",
+        paper + "--left " + kData + "/left0[1-4].jpg --right " + kData + "/right0[1-4].jpg",
+        kSmall + "--frames 4 --set soc.check_mode=true",
+    };
+    for (const std::string& r : regimes) {
+        for (const char* t : {"1", "3"}) {
+            std::system(("rm -rf threads_" + std::string(t)).c_str());
+            ASSERT_EQ(0,
+                      binofeat::test::run_program(kSim, "--quiet --out threads_" + std::string(t) +
+                                                            " --threads " + t + " " + r))
+                << r;
+        }
+        for (const char* f : {"features.csv", "matches.csv", "ethernet.pcap"})
+            EXPECT_TRUE(slurp(std::string("threads_1/") + f) ==
+                        slurp(std::string("threads_3/") + f))
+                << r << ": " << f;
+        const json one = json::parse(slurp("threads_1/stats.json")),
+                   three = json::parse(slurp("threads_3/stats.json"));
+        EXPECT_EQ(one["fps"], three["fps"]) << r;
+        EXPECT_EQ(one["frames"], three["frames"]) << r;
+        EXPECT_EQ(0.0, one["simulator"]["extractor_rows_from_workers"].get<double>()) << r;
+        if (r.find("check_mode") == std::string::npos) {
+            EXPECT_GT(three["simulator"]["extractor_rows_from_workers"].get<double>(), 0.9) << r;
+        }
+    }
+}
