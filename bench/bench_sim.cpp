@@ -2,6 +2,8 @@
 // off), beside the reference tool alone on the same frames, in the same run. Each program runs
 // as a whole process (a SystemC kernel cannot be elaborated twice), `repetitions` times; the
 // medians and their ratio are printed. Input: opencv-doc's 14 stereo pairs (docs/benchmarks.md).
+// Then the built-in scene with one thread and with the machine's cores (--threads), interleaved,
+// against the silicon's 162.76 frames per second.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -76,5 +78,22 @@ int main(int argc, char** argv) {
     std::printf("binofeat-sim (median)     %.3f s  %.1f frames/s\n", ms, processed / ms);
     std::printf("binofeat-ref (median)     %.3f s  %.1f frames/s\n", mr, processed / mr);
     std::printf("sim / ref                 %.2f\n", ms / mr);
+
+    // The built-in scene: --threads 1 against the default (the cores), in turns.
+    const std::string scene = bin + "/binofeat-sim --quiet --config " + src +
+                              "/configs/paper.cfg --frames " + std::to_string(frames) +
+                              " --out bench_sim_scene";
+    std::vector<double> t1, tn;
+    for (int i = 0; i < reps; ++i) {
+        t1.push_back(seconds(scene + " --threads 1 >/dev/null 2>&1"));
+        tn.push_back(seconds(scene + " >/dev/null 2>&1"));
+    }
+    const double m1 = median(t1), mn = median(tn);
+    const double silicon = 162.76;
+    std::printf("scene, --threads 1        %.3f s  %.1f frames/s  (%.2f x the silicon)\n", m1,
+                frames / m1, frames / m1 / silicon);
+    std::printf("scene, --threads default  %.3f s  %.1f frames/s  (%.2f x the silicon)\n", mn,
+                frames / mn, frames / mn / silicon);
+    std::printf("threads speed-up          %.2f\n", m1 / mn);
     return 0;
 }
