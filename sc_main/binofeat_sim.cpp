@@ -3,16 +3,18 @@
 // matches.csv, ethernet.pcap (and trace.vcd) into --out DIR. Exit status: 0 the run finished,
 // 2 bad input or configuration (nothing written), 3 the watchdog stopped a run that could not
 // keep up or stalled (everything measured until then is written, with its status and reason),
-// 4 a figure moved outside its baseline, 130 / 143 interrupted by SIGINT / SIGTERM (the frames
-// done are written, status "interrupted"; a second signal leaves --out as it was). The output
-// folder is replaced as a whole when the run ends (output_set.hpp).
+// 4 a figure moved outside its baseline, 130 / 143 / 129 interrupted by SIGINT / SIGTERM /
+// SIGHUP (the frames done are written, status "interrupted"; a second signal leaves --out as it
+// was). The output folder is replaced as a whole when the run ends (output_set.hpp).
 #include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -60,39 +62,52 @@ const char* kUsage =
     "simulation on N worker threads; --threads 1 does all of it on the simulation thread. The\n"
     "outputs are the same either way.\n"
     "Exit status: 0 done, 2 bad input or configuration, 3 stopped by the watchdog (stats.json\n"
-    "says why), 4 a figure moved outside its baseline's tolerance, 130/143 interrupted by\n"
-    "SIGINT/SIGTERM at a frame boundary (the frames done are written; a second signal stops at\n"
-    "once and leaves --out as it was).\n";
+    "says why), 4 a figure moved outside its baseline's tolerance, 130/143/129 interrupted by\n"
+    "SIGINT/SIGTERM/SIGHUP at a frame boundary (the frames done are written; a second signal\n"
+    "stops at once and leaves --out as it was).\n";
 
 constexpr int kExitWatchdog = 3;
 constexpr int kExitBaseline = 4;
 
-// SIGINT / SIGTERM: the first asks the run to stop at the next frame boundary; a second one, or
-// any once the simulation is over (the files are being written), stops at once and leaves the
-// output folder as it was.
-volatile sig_atomic_t g_signal = 0;
-volatile sig_atomic_t g_at_once = 0;
+// SIGINT, SIGTERM, SIGHUP: the first asks the run to stop at the next frame boundary; a second
+// one, or any once the simulation is over (the files are being written), stops at once and
+// leaves the output folder as it was (or, once replaced, as this run wrote it). The signals are
+// blocked in every thread and taken by one of their own (sigwait), so none lands in a worker
+// thread or in the middle of replacing the output folder.
+std::atomic<int> g_signal{0};
+std::atomic<bool> g_at_once{false};
 
-void on_signal(int sig) {
-    if (g_signal != 0 || g_at_once != 0) {
-        OutputSet::remove_staging_from_signal();
-        const char msg[] = "binofeat-sim: interrupted; the output folder is unchanged\n";
-        const ssize_t n = write(STDERR_FILENO, msg, sizeof msg - 1);
-        (void)n;
-        _exit(128 + sig);
-    }
-    g_signal = sig;
-    const char msg[] = "binofeat-sim: stopping after the frame in progress (again: at once)\n";
-    const ssize_t n = write(STDERR_FILENO, msg, sizeof msg - 1);
-    (void)n;
+const char* signal_name(int sig) {
+    return sig == SIGTERM ? "SIGTERM" : sig == SIGHUP ? "SIGHUP" : "SIGINT";
 }
 
-void install_signal_handlers() {
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+void start_signal_thread() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &set, nullptr);  // every thread started from here inherits it
+    std::thread([set] {
+        while (true) {
+            int sig = 0;
+            if (sigwait(&set, &sig) != 0) continue;
+            if (g_signal == 0 && !g_at_once) {
+                g_signal = sig;
+                std::fprintf(stderr,
+                             "binofeat-sim: %s: stopping after the frame in progress (again: at "
+                             "once)\n",
+                             signal_name(sig));
+                continue;
+            }
+            const bool unchanged = OutputSet::abandon();
+            std::fprintf(stderr, "binofeat-sim: interrupted by %s; %s\n", signal_name(sig),
+                         unchanged ? "the output folder is unchanged"
+                                   : "the output folder holds this run's files");
+            std::fflush(stderr);
+            _exit(128 + sig);
+        }
+    }).detach();
 }
 
 struct Options {
@@ -236,7 +251,6 @@ class AccuracyCounter {
 
 int sc_main(int argc, char** argv) {
     const char* prog = "binofeat-sim";
-    install_signal_handlers();
     Options o;
     try {
         ParamTable table;
@@ -414,14 +428,23 @@ int sc_main(int argc, char** argv) {
             }
         }
         if (!o.quiet) std::fprintf(stderr, "\n");
-        g_at_once = 1;  // from here on a signal leaves the output folder as it was
+        g_at_once = true;  // from here on a signal leaves the output folder as it was
         soc.advance_trace(true);
         soc.stats.flush();
         results.finish();
-        if (o.vcd && !tracer.finish()) {
-            throw ParamError("--vcd-frames " + std::to_string(o.vcd_first_frame) + ":" +
-                             std::to_string(o.vcd_last_frame) + " is past the run, which ended " +
-                             "after " + std::to_string(soc.stats.frames().size()) + " frames");
+        // A trace window the run never reached: an error when the run ended as asked (nothing
+        // is written); a run the watchdog or a signal stopped still writes its set.
+        const bool trace_reached =
+            !o.vcd ||
+            (tracer.finish() && tracer.figures().start_ps <= sc_core::sc_time_stamp().value());
+        if (!trace_reached && soc.status == "ok") {
+            const std::string window = o.vcd_first_frame >= 0
+                                           ? "--vcd-frames " + std::to_string(o.vcd_first_frame) +
+                                                 ":" + std::to_string(o.vcd_last_frame)
+                                           : "--vcd-start " + std::to_string(o.vcd_start);
+            throw ParamError(window + " is past the run, which ended after " +
+                             std::to_string(soc.stats.frames_done()) + " frames (cycle " +
+                             std::to_string(soc.stats.cycles(sc_core::sc_time_stamp())) + ")");
         }
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -485,7 +508,8 @@ int sc_main(int argc, char** argv) {
         if (o.vcd) {
             const Tracer::Figures& t = tracer.figures();
             js["trace"] = {
-                {"start_cycle", soc.stats.cycles(t.start_ps)},
+                {"start_cycle", trace_reached ? J(soc.stats.cycles(t.start_ps))
+                                              : J()},           // the run stopped before the window
                 {"end_cycle", t.end_ps == Tracer::kNever ? J()  // no end: every change recorded
                                                          : J(soc.stats.cycles(t.end_ps))},
                 {"changes", t.changes_written},
@@ -518,6 +542,14 @@ int sc_main(int argc, char** argv) {
                                     "\n# Repeat the run with --config this file (and the same "
                                     "inputs and --frames).\n" +
                                     table.to_config());
+        // The baseline before the folder is replaced: a baseline that cannot be written fails
+        // the run (exit 2) with --out as it was.
+        if (!o.write_baseline.empty()) {
+            std::ofstream bf(o.write_baseline);
+            bf << baseline::make(baseline::Json::parse(js.dump()), command).dump(2) << "\n";
+            bf.close();
+            if (!bf) throw InputError("cannot write baseline '" + o.write_baseline + "'");
+        }
         out.commit();
 
         const bool ok = soc.status == "ok";
@@ -589,17 +621,13 @@ int sc_main(int argc, char** argv) {
         std::printf("%-28s %.2f s wall, %.2f frames/s, %.3g cycles/s\n", "simulator", wall,
                     soc.stats.frames_done() / wall, cycles / wall);
         std::printf("%-28s %s\n", "output", o.out.c_str());
+        if (!o.write_baseline.empty())
+            std::printf("%-28s %s\n", "baseline written", o.write_baseline.c_str());
         if (o.vcd) {
             const Tracer::Figures& t = tracer.figures();
             std::printf(
                 "%-28s %s/trace.vcd: %zu changes%s\n", "trace", o.out.c_str(), t.changes_written,
                 t.late_changes ? " (SOME CHANGES ARRIVED TOO LATE: see stats.json trace)" : "");
-        }
-        if (!o.write_baseline.empty()) {
-            std::ofstream bf(o.write_baseline);
-            bf << baseline::make(baseline::Json::parse(js.dump()), command).dump(2) << "\n";
-            if (!bf) throw InputError("cannot write baseline '" + o.write_baseline + "'");
-            std::printf("%-28s %s\n", "baseline written", o.write_baseline.c_str());
         }
         if (!o.baseline.empty()) {
             const auto rows = baseline::compare(stored, baseline::Json::parse(js.dump()));
@@ -615,9 +643,8 @@ int sc_main(int argc, char** argv) {
         }
         if (soc.status == "interrupted") {
             std::fprintf(stderr, "%s: interrupted by %s after %d frames; their figures are in %s\n",
-                         prog, g_signal == SIGTERM ? "SIGTERM" : "SIGINT", soc.stats.frames_done(),
-                         o.out.c_str());
-            return 128 + (g_signal == SIGTERM ? SIGTERM : SIGINT);
+                         prog, signal_name(g_signal), soc.stats.frames_done(), o.out.c_str());
+            return 128 + g_signal;
         }
         if (!ok) {
             std::fprintf(stderr, "%s: %s: %s (figures so far in %s/stats.json)\n", prog,
@@ -636,5 +663,6 @@ int sc_main(int argc, char** argv) {
 // program's own one-line messages).
 int main(int argc, char** argv) {
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
+    start_signal_thread();  // before any other thread exists
     return sc_core::sc_elab_and_sim(argc, argv);
 }

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 
 #include "io.hpp"
 
@@ -20,33 +21,23 @@ namespace binofeat {
 namespace fs = std::filesystem;
 
 namespace {
-// The live staging folder, as plain characters a signal handler may use.
-constexpr std::size_t kMaxFiles = 8;
-char g_staging[PATH_MAX];
-char g_files[kMaxFiles][PATH_MAX];
-volatile sig_atomic_t g_active = 0;
+// The live staging folder, for abandon(): the commit and the abandoning exclude each other.
+std::mutex g_mutex;
+std::string g_staging;
+bool g_active = false;
 
-void copy_path(char* dst, const std::string& src) {
-    const std::size_t n = std::min(src.size(), static_cast<std::size_t>(PATH_MAX - 1));
-    std::memcpy(dst, src.data(), n);
-    dst[n] = '\0';
-}
-
-// Signals held off while a block of code runs (the commit).
-class HoldSignals {
-  public:
-    HoldSignals() {
-        sigset_t s;
-        sigemptyset(&s);
-        sigaddset(&s, SIGINT);
-        sigaddset(&s, SIGTERM);
-        sigprocmask(SIG_BLOCK, &s, &old_);
+// Staging folders of runs that were killed (their process is gone), beside `target`.
+void clear_dead_staging(const fs::path& target) {
+    const std::string prefix = "." + target.filename().string() + ".binofeat-";
+    std::error_code ec;
+    for (const fs::directory_entry& e : fs::directory_iterator(target.parent_path(), ec)) {
+        const std::string name = e.path().filename().string();
+        if (name.rfind(prefix, 0) != 0) continue;
+        const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+        if (pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+            fs::remove_all(e.path(), ec);
     }
-    ~HoldSignals() { sigprocmask(SIG_SETMASK, &old_, nullptr); }
-
-  private:
-    sigset_t old_;
-};
+}
 }  // namespace
 
 const std::vector<std::string>& OutputSet::run_files() {
@@ -84,15 +75,14 @@ OutputSet::OutputSet(const std::string& out) : out_(out) {
     staging_ = (parent / ("." + target.filename().string() + ".binofeat-" +
                           std::to_string(static_cast<long>(getpid()))))
                    .string();
+    clear_dead_staging(target);
     fs::remove_all(staging_, ec);  // left by a killed run of the same process id
     if (mkdir(staging_.c_str(), 0777) != 0) {
         throw InputError("cannot create output directory '" + out + "': " + std::strerror(errno));
     }
-    copy_path(g_staging, staging_);
-    const auto& names = run_files();
-    for (std::size_t i = 0; i < names.size() && i < kMaxFiles; ++i)
-        copy_path(g_files[i], file(names[i]));
-    g_active = 1;
+    std::lock_guard<std::mutex> lk(g_mutex);
+    g_staging = staging_;
+    g_active = true;
 }
 
 OutputSet::~OutputSet() {
@@ -111,52 +101,63 @@ void OutputSet::write(const std::string& name, const std::string& content) const
 }
 
 void OutputSet::remove_staging() {
-    g_active = 0;
+    std::lock_guard<std::mutex> lk(g_mutex);
+    if (g_active && g_staging == staging_) g_active = false;
     std::error_code ec;
     fs::remove_all(staging_, ec);
 }
 
-void OutputSet::remove_staging_from_signal() {
-    if (!g_active) return;
-    for (std::size_t i = 0; i < kMaxFiles; ++i)
-        if (g_files[i][0] != '\0') unlink(g_files[i]);
-    rmdir(g_staging);
+bool OutputSet::abandon() {
+    std::lock_guard<std::mutex> lk(g_mutex);
+    if (!g_active) return g_staging.empty();  // nothing staged yet, or already committed
+    std::error_code ec;
+    fs::remove_all(g_staging, ec);
+    g_active = false;
+    return true;
 }
 
 void OutputSet::commit() {
-    HoldSignals hold;
+    std::lock_guard<std::mutex> lk(g_mutex);  // abandon() waits for the commit to end
     struct stat st {};
     if (stat(out_.c_str(), &st) != 0) {
         if (std::rename(staging_.c_str(), out_.c_str()) != 0)
             throw InputError("cannot write '" + out_ + "': " + std::strerror(errno));
         committed_ = true;
-        g_active = 0;
+        g_active = false;
         return;
     }
     // Swap the folders in one step where the file system can; otherwise move the old one
-    // aside first. Either way the old folder ends at `old`.
+    // aside first (and back if the new one cannot take its place). The old folder ends at `old`.
     std::string old = staging_;
     if (renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, out_.c_str(), RENAME_EXCHANGE) != 0) {
         old = staging_ + ".old";
-        if (std::rename(out_.c_str(), old.c_str()) != 0 ||
-            std::rename(staging_.c_str(), out_.c_str()) != 0) {
+        if (std::rename(out_.c_str(), old.c_str()) != 0)
             throw InputError("cannot replace '" + out_ + "': " + std::strerror(errno));
+        if (std::rename(staging_.c_str(), out_.c_str()) != 0) {
+            const int err = errno;
+            std::rename(old.c_str(), out_.c_str());
+            throw InputError("cannot replace '" + out_ + "': " + std::strerror(err));
         }
     }
     committed_ = true;
-    g_active = 0;
-    // What the earlier folder held besides a run's files goes back into the new one.
+    g_active = false;
+    // What the earlier folder held besides a run's files goes back into the new one; a run's
+    // files go. Anything that could not move stays where it is.
     const auto& ours = run_files();
     std::error_code ec;
     for (const fs::directory_entry& e : fs::directory_iterator(old, ec)) {
         const std::string name = e.path().filename().string();
-        if (std::find(ours.begin(), ours.end(), name) != ours.end()) continue;
-        if (name.rfind(".", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".tmp")
-            continue;  // an earlier version's temporary file
-        fs::rename(e.path(), fs::path(out_) / name, ec);
+        const bool run_file = std::find(ours.begin(), ours.end(), name) != ours.end() ||
+                              (name.rfind(".", 0) == 0 && name.size() > 4 &&
+                               name.substr(name.size() - 4) == ".tmp");  // an older temporary
+        std::error_code e2;
+        if (run_file) {
+            fs::remove(e.path(), e2);
+        } else {
+            fs::rename(e.path(), fs::path(out_) / name, e2);
+        }
     }
-    fs::remove_all(old, ec);
-    if (old != staging_) fs::remove_all(staging_, ec);
+    rmdir(old.c_str());
 }
 
 }  // namespace binofeat

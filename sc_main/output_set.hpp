@@ -29,12 +29,12 @@ class OutputSet {
     const std::string& out() const { return out_; }
     // Writes a whole file into the staging folder.
     void write(const std::string& name, const std::string& content) const;
-    // Puts the staging folder in --out's place (signals held off meanwhile).
+    // Puts the staging folder in --out's place.
     void commit();
 
-    // From a signal handler: removes the staging folder of the live OutputSet, with
-    // async-signal-safe calls only.
-    static void remove_staging_from_signal();
+    // For a stop at once (a second signal, from any thread): removes the live staging folder,
+    // after a commit in progress has ended. True if --out is as it was (nothing was committed).
+    static bool abandon();
 
   private:
     void remove_staging();

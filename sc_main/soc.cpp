@@ -251,8 +251,12 @@ void Soc::advance_trace(bool end) {
         if (!tracer_.window_started()) {
             if (registered(a) && stats.frame_span(a, a, s, e)) {
                 tracer_.window_start(s.value());
-            } else if (registered(a - 1) && stats.frame_span(a - 1, a - 1, s, e)) {
-                tracer_.window_floor(s.value());
+            } else {
+                // The latest frame registered before A bounds A's start: changes before its
+                // first stage can be folded into the initial values as the run goes on.
+                while (floor_scanned_ + 1 < a && registered(floor_scanned_ + 1)) ++floor_scanned_;
+                if (floor_scanned_ >= 0 && stats.frame_span(floor_scanned_, floor_scanned_, s, e))
+                    tracer_.window_floor(s.value());
             }
         }
         if (tracer_.window_started() && !tracer_.window_ended() && registered(b) &&

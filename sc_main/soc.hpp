@@ -107,6 +107,7 @@ class Soc : public sc_core::sc_module {
     // How far behind the simulation time a block may still record a change (docs/tracing.md).
     std::uint64_t trace_lag_ps_ = 0;
     std::size_t lag_scanned_ = 0;  // frames whose latency trace_lag_ps_ has seen
+    int floor_scanned_ = -1;       // the latest frame before --vcd-frames' first seen registered
     // Stands in for the right capture's registers in monocular mode: every access fails.
     std::unique_ptr<tlm_utils::simple_target_socket<Soc>> no_regs_;
     void no_regs(tlm::tlm_generic_payload& p, sc_core::sc_time&) {

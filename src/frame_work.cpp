@@ -17,7 +17,8 @@ CheckedExtractor::CheckedExtractor(int width, int height, const ExtractorParams&
     : extractor_(width, height, params), width_(width), height_(height) {}
 
 void CheckedExtractor::start_image(std::shared_ptr<const ExpectedImage> expected) {
-    const bool fits = expected && expected->rectified.width == width_ &&
+    // Only at an image's first row (an image cut short would leave the Extractor mid-image).
+    const bool fits = y_ == 0 && expected && expected->rectified.width == width_ &&
                       expected->rectified.height == height_ &&
                       expected->row_end.size() == static_cast<std::size_t>(height_);
     expected_ = fits ? std::move(expected) : nullptr;
@@ -78,12 +79,20 @@ FrameWork::~FrameWork() {
 
 void FrameWork::spawn_locked(std::function<void()> task) {
     ++running_;
-    pool_->arena.enqueue([this, task = std::move(task)] {
-        task();
-        std::lock_guard<std::mutex> lk(m_);
+    try {
+        pool_->arena.enqueue([this, task = std::move(task)] {
+            try {
+                task();
+            } catch (...) {  // the tasks catch their own; nothing may leave a worker
+            }
+            std::lock_guard<std::mutex> lk(m_);
+            --running_;
+            changed_.notify_all();
+        });
+    } catch (...) {
         --running_;
-        changed_.notify_all();
-    });
+        throw;
+    }
 }
 
 FrameWork::Entry FrameWork::fetch(int n) {
@@ -104,7 +113,12 @@ void FrameWork::schedule_locked() {
     const int n = next_++;
     if (entries_.count(n)) return schedule_locked();  // a camera read it itself
     reading_ = n;
-    spawn_locked([this, n] { read_task(n); });
+    try {
+        spawn_locked([this, n] { read_task(n); });
+    } catch (...) {
+        reading_ = -1;
+        ended_ = true;  // no reading ahead: the cameras read for themselves
+    }
 }
 
 void FrameWork::read_task(int n) {
@@ -132,8 +146,12 @@ void FrameWork::read_task(int n) {
         auto [it, inserted] = entries_.emplace(n, std::move(e));
         if (inserted && expect_ && !stop_) {
             for (int c = 0; c < inner_.cameras(); ++c) {
-                it->second.working[c] = true;
-                spawn_locked([this, n, c, img = it->second.image[c]] { expect_task(n, c, img); });
+                try {
+                    spawn_locked(
+                        [this, n, c, img = it->second.image[c]] { expect_task(n, c, img); });
+                    it->second.working[c] = true;
+                } catch (...) {  // no expected image: the extractor extracts
+                }
             }
         }
         evict_locked();

@@ -171,6 +171,8 @@ TEST(BadInput, EachIsOneLineAndLeavesTheOutputFolderAsItWas) {
         "--vcd --vcd-start 100 --vcd-end 50",
         "--vcd --vcd-blocks nope,ddr",
         kSmall + "--frames 4 --vcd --vcd-frames 5:6",
+        kSmall + "--frames 2 --vcd --vcd-start 900000000",
+        kSmall + "--frames 2 --write-baseline /proc/binofeat.json",
         paper + pair + "--vcd --vcd-frames 1",
         // the output folder itself
         "--out /proc/binofeat",
@@ -231,11 +233,22 @@ TEST(Interruption, SigintStopsAtAFrameBoundaryWithAWholeSetMarkedInterrupted) {
 
 TEST(Interruption, SigtermIsExit143AndASecondSignalLeavesTheFolderAsItWas) {
     std::system("rm -rf term_out");
-    pid_t pid = start("--quiet " + kSmall + "--frames 20000 --out term_out", "term.log");
+    // With a trace window the run never reaches: the set is still written, the trace marked.
+    pid_t pid = start(
+        "--quiet " + kSmall + "--frames 20000 --vcd --vcd-frames 15000 --out term_out", "term.log");
     std::this_thread::sleep_for(std::chrono::seconds(2));
     kill(pid, SIGTERM);
     EXPECT_EQ(143, wait_exit(pid));
+    const json term = json::parse(slurp("term_out/stats.json"));
+    EXPECT_EQ("interrupted", term["status"]);
+    EXPECT_TRUE(term["trace"]["start_cycle"].is_null());
+    // SIGHUP (the terminal went away) too.
+    pid = start("--quiet " + kSmall + "--frames 20000 --out term_out", "term.log");
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+    kill(pid, SIGHUP);
+    EXPECT_EQ(129, wait_exit(pid));
     EXPECT_EQ("interrupted", json::parse(slurp("term_out/stats.json"))["status"]);
+    EXPECT_TRUE(staging_left("term_out").empty());
 
     // The cycle-level twin at 1024x768 takes about half a second a frame: the second signal comes
     // once the first has been taken (two sent at once would be delivered as one) and long
@@ -307,6 +320,19 @@ TEST(Trace, NoChangeArrivesAfterItsTimeWasWritten) {
         paper + "--set rect.calib=" + kSource + "/configs/opencv_stereo_calib.yml --vcd " +
             "--vcd-start 1000000 --vcd-end 2000000",
     };
+    // A window late in the run costs what one early in it does: the changes before it are
+    // folded into the initial values as the frames before it pass.
+    std::size_t early = 0, late = 0;
+    for (const char* w : {"2", "14"}) {
+        std::system("rm -rf trace_out");
+        ASSERT_EQ(0, binofeat::test::run_program(kSim, "--quiet --out trace_out " + paper +
+                                                           "--frames 16 --vcd --vcd-frames " + w));
+        const json js = json::parse(slurp("trace_out/stats.json"));
+        (std::string(w) == "2" ? early : late) =
+            js["trace"]["peak_buffered_changes"].get<std::size_t>();
+    }
+    EXPECT_LT(static_cast<double>(late), 1.5 * static_cast<double>(early))
+        << "frame 2: " << early << " changes held at most, frame 14: " << late;
     for (const std::string& r : regimes) {
         std::system("rm -rf trace_out");
         ASSERT_EQ(0, binofeat::test::run_program(kSim, "--quiet --out trace_out " + r)) << r;

@@ -7,11 +7,13 @@ namespace binofeat::model {
 void Activity::add(std::uint64_t s, std::uint64_t e) {
     if (e <= s) return;
     if (last_activity_ps_ != nullptr) *last_activity_ps_ = std::max(*last_activity_ps_, e);
+    // What the closed intervals cover already does not count again (an interval recorded when
+    // its work has ended may reach back before the last one closed).
+    s = std::max(s, closed_end_);
+    if (e <= s) return;
     if (open_ && s < start_) {
         // An interval that began before the open one (engines or lanes that record when their
-        // work has ended): only what the closed intervals do not cover yet counts.
-        s = std::max(s, closed_end_);
-        if (e <= s) return;
+        // work has ended).
         if (e >= start_) {
             start_ = s;
             end_ = std::max(end_, e);

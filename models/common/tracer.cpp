@@ -169,7 +169,10 @@ void Tracer::write_header() {
 void Tracer::advance(std::uint64_t horizon) {
     if (!out_.is_open() || horizon <= written_to_) return;
     if (!dumped_) {
-        fold_below(floor_);
+        if (floor_ > folded_) {  // only when the floor has risen: the rest is above it
+            fold_below(floor_);
+            folded_ = floor_;
+        }
         // The initial values are final once nothing earlier than the window can arrive.
         if (lo_ == kNever || horizon <= lo_) return;
         write_header();

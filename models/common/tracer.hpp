@@ -107,6 +107,7 @@ class Tracer {
 
     // The window [lo_, hi_] (kNever: not known yet) and what is known before it starts.
     std::uint64_t floor_ = 0, lo_ = 0, hi_ = kNever;
+    std::uint64_t folded_ = 0;  // pending_ holds no change below this
     std::vector<Initial> initial_;
     std::vector<Change> pending_;   // recorded, not yet written: at or after floor_/lo_
     std::uint64_t written_to_ = 0;  // every change before this time has been written
