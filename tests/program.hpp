@@ -40,10 +40,19 @@ inline int run_program(const std::string& program, const std::string& args,
     const std::string errfile = "program_stderr_" + std::to_string(getpid()) + ".txt";
     const int rc = std::system((program + " " + args + " >/dev/null 2>" + errfile).c_str());
     if (err) {
+        // The program's lines; a sanitized build's runtime may add its own (SystemC's coroutine
+        // stacks make ASan warn when an exception is thrown after the simulation ran).
         std::ifstream in(errfile);
-        std::string rest;
-        std::getline(in, *err);
-        if (std::getline(in, rest)) *err += "\n(more lines) " + rest;
+        std::vector<std::string> own;
+        for (std::string l; std::getline(in, l);) {
+            const bool asan =
+                (l.rfind("==", 0) == 0 && l.find("ASan is ignoring") != std::string::npos) ||
+                l == "False positive error reports may follow" ||
+                l.rfind("For details see https://github.com/google/sanitizers", 0) == 0;
+            if (!asan) own.push_back(l);
+        }
+        *err = own.empty() ? "" : own[0];
+        if (own.size() > 1) *err += "\n(more lines) " + own[1];
     }
     return WEXITSTATUS(rc);
 }
