@@ -102,7 +102,10 @@ void OutputSet::write(const std::string& name, const std::string& content) const
 
 void OutputSet::remove_staging() {
     std::lock_guard<std::mutex> lk(g_mutex);
-    if (g_active && g_staging == staging_) g_active = false;
+    if (g_active && g_staging == staging_) {
+        g_active = false;
+        g_staging.clear();  // nothing was committed: a signal now leaves --out as it was
+    }
     std::error_code ec;
     fs::remove_all(staging_, ec);
 }
