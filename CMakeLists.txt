@@ -52,24 +52,35 @@ find_package(JPEG REQUIRED)
 find_package(PNG REQUIRED)
 find_package(TBB REQUIRED)
 
-# The algorithm: plain C++, no SystemC, no OpenCV.
+# src/ holds four layers, each including only those listed before it (tests/check_layers.cmake):
+# algorithm/ (the hardware's algorithm: plain C++, no SystemC, no OpenCV), scene/ (the
+# synthetic-scene generator), io/ (parameters, image and video sources, calibration, result files,
+# the reference chain) and eval/ (accuracy evaluation, cmake/eval.cmake).
 add_library(binofeat_core STATIC
-  src/params.cpp src/feature.cpp src/brief.cpp src/kernels.cpp src/extractor.cpp src/match.cpp
-  src/rectify.cpp)
+  src/algorithm/brief.cpp src/algorithm/kernels.cpp src/algorithm/extractor.cpp
+  src/algorithm/match.cpp src/algorithm/rectify.cpp)
 target_include_directories(binofeat_core PUBLIC src)
+
+# Described parameters (--set, config files) and the algorithm's own: no OpenCV.
+add_library(binofeat_params STATIC src/io/params.cpp src/io/algo_params.cpp)
+target_link_libraries(binofeat_params PUBLIC binofeat_core)
+
+add_library(binofeat_scene STATIC src/scene/scene.cpp)
+target_link_libraries(binofeat_scene PUBLIC binofeat_core ${OpenCV_LIBS})
+target_include_directories(binofeat_scene PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Files, calibration, generated scenes and the reference chain (OpenCV for I/O only).
 add_library(binofeat_io STATIC
-  src/io.cpp src/image_io.cpp src/reference.cpp src/calibration.cpp src/scene.cpp
-  src/frame_source.cpp src/frame_work.cpp src/results.cpp)
+  src/io/io.cpp src/io/image_io.cpp src/io/reference.cpp src/io/calibration.cpp
+  src/io/frame_source.cpp src/io/frame_work.cpp src/io/results.cpp)
 # libjpeg and libpng directly too: image_io.cpp checks JPEG and PNG streams strictly.
-target_link_libraries(binofeat_io PUBLIC binofeat_core ${OpenCV_LIBS} PRIVATE JPEG::JPEG PNG::PNG TBB::tbb)
+target_link_libraries(binofeat_io PUBLIC binofeat_params binofeat_scene ${OpenCV_LIBS} PRIVATE JPEG::JPEG PNG::PNG TBB::tbb)
 target_include_directories(binofeat_io PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Hardware models without SystemC: the DDR3 device timing and the FPGA resource model.
 add_library(binofeat_hw STATIC models/ddr3_device.cpp models/resources.cpp models/config.cpp)
 target_include_directories(binofeat_hw PUBLIC models src)
-target_link_libraries(binofeat_hw PUBLIC binofeat_core)
+target_link_libraries(binofeat_hw PUBLIC binofeat_params)
 
 # The fuzz targets: libFuzzer programs with BINOFEAT_FUZZ (which builds nothing else), their seed
 # corpora and regressions replayed as tests otherwise.
@@ -79,7 +90,7 @@ if(BINOFEAT_FUZZ)
 endif()
 
 add_library(binofeat_cli STATIC tools/cli.cpp tools/baseline.cpp)
-target_link_libraries(binofeat_cli PUBLIC binofeat_core)
+target_link_libraries(binofeat_cli PUBLIC binofeat_params)
 target_include_directories(binofeat_cli PUBLIC tools)
 
 add_executable(binofeat-ref tools/binofeat_ref.cpp)
@@ -117,6 +128,9 @@ function(binofeat_test name)
   set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
 endfunction()
 
+add_test(NAME check_layers COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}/src -P
+         ${CMAKE_SOURCE_DIR}/tests/check_layers.cmake)
+set_tests_properties(check_layers PROPERTIES LABELS fast)
 binofeat_test(test_algorithm LIBS binofeat_io LABELS fast)
 binofeat_test(test_rectify LIBS binofeat_io LABELS fast)
 binofeat_test(test_scene LIBS binofeat_io LABELS fast)

@@ -7,9 +7,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
-#include "extractor.hpp"
-#include "io.hpp"
-#include "match.hpp"
+#include "algorithm/extractor.hpp"
+#include "algorithm/match.hpp"
+#include "io/io.hpp"
 
 using namespace binofeat;
 

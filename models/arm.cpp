@@ -2,7 +2,7 @@
 
 #include "common/axi.hpp"
 #include "ddr.hpp"
-#include "results.hpp"
+#include "io/results.hpp"
 
 namespace binofeat::model {
 

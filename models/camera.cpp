@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "common/stream.hpp"
-#include "params.hpp"
+#include "io/params.hpp"
 
 namespace binofeat::model {
 

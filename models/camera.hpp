@@ -15,7 +15,7 @@
 #include "common/stream.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
-#include "frame_source.hpp"
+#include "io/frame_source.hpp"
 
 namespace binofeat::model {
 

@@ -1,7 +1,8 @@
 #include "config.hpp"
 
-#include "params.hpp"
-#include "results.hpp"
+#include "io/algo_params.hpp"
+#include "io/params.hpp"
+#include "io/results.hpp"
 
 namespace binofeat::model {
 

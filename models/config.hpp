@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "feature.hpp"
+#include "algorithm/feature.hpp"
 
 namespace binofeat {
 class ParamTable;

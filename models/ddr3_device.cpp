@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "params.hpp"
+#include "io/params.hpp"
 
 namespace binofeat::model {
 namespace {

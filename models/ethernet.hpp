@@ -14,7 +14,7 @@
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
-#include "results.hpp"
+#include "io/results.hpp"
 
 namespace binofeat::model {
 

@@ -10,7 +10,7 @@
 // takes the left and then the right image.
 //
 // With `expected` set (binofeat-sim --threads N > 1), worker threads have already run the
-// Extractor on the frames as they should arrive (src/frame_work.hpp): while every row of an
+// Extractor on the frames as they should arrive (src/io/frame_work.hpp): while every row of an
 // image equals the expected one byte for byte, the lane takes that row's key points from there;
 // at the first row that differs (lost lines, an overwritten bank), it feeds its own Extractor
 // the rows before (they were the expected ones) and goes on as without. Either way the key points
@@ -25,13 +25,13 @@
 #include <systemc>
 #include <tlm>
 
+#include "algorithm/extractor.hpp"
 #include "common/clock.hpp"
 #include "common/stats.hpp"
 #include "common/stream.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
-#include "extractor.hpp"
-#include "frame_work.hpp"
+#include "io/frame_work.hpp"
 #include "multi_buffer.hpp"
 
 namespace binofeat::model {

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "results.hpp"
+#include "io/results.hpp"
 
 namespace binofeat::model {
 

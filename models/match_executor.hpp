@@ -13,12 +13,12 @@
 #include <systemc>
 #include <tlm>
 
+#include "algorithm/match.hpp"
 #include "common/clock.hpp"
 #include "common/registers.hpp"
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
-#include "match.hpp"
 #include "multi_buffer.hpp"
 
 namespace binofeat::model {

@@ -23,7 +23,7 @@
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
-#include "io.hpp"
+#include "io/io.hpp"
 
 namespace binofeat::model {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "common/axi.hpp"
-#include "params.hpp"
+#include "io/params.hpp"
 
 namespace binofeat::model {
 

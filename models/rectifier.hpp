@@ -23,6 +23,7 @@
 #include <systemc>
 #include <tlm>
 
+#include "algorithm/rectify.hpp"
 #include "common/axi.hpp"
 #include "common/clock.hpp"
 #include "common/stats.hpp"
@@ -33,7 +34,6 @@
 #include "cycle/stream_wires.hpp"
 #include "ddr.hpp"
 #include "frame_buffers.hpp"
-#include "rectify.hpp"
 
 namespace binofeat::model {
 

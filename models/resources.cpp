@@ -6,7 +6,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "kernels.hpp"
+#include "algorithm/kernels.hpp"
 
 namespace binofeat::model {
 
@@ -159,7 +159,7 @@ Resources handshake() {
     return lut(kHandshakeLut) + ff(kHandshakeFf);
 }
 
-// Widths of the fixed-point Hessian core at one scale, sized as src/kernels.hpp computes: box
+// Widths of the fixed-point Hessian core at one scale, sized as src/algorithm/kernels.hpp computes: box
 // sums are integral words, products carry the full width of their operands (docs/resources.md).
 struct HessianWidths {
     int integral = 0;  // box-sum word

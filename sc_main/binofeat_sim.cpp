@@ -27,14 +27,14 @@
 
 #include "baseline.hpp"
 #include "cli.hpp"
-#include "eval.hpp"
-#include "io.hpp"
+#include "eval/eval.hpp"
+#include "io/io.hpp"
+#include "io/params.hpp"
+#include "io/results.hpp"
 #include "output_set.hpp"
-#include "params.hpp"
 #include "resources.hpp"
 #include "result_files.hpp"
-#include "results.hpp"
-#include "scene.hpp"
+#include "scene/scene.hpp"
 #include "soc.hpp"
 
 using namespace binofeat;

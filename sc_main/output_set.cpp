@@ -14,7 +14,7 @@
 #include <fstream>
 #include <mutex>
 
-#include "io.hpp"
+#include "io/io.hpp"
 
 namespace binofeat {
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "io.hpp"
-#include "results.hpp"
+#include "io/io.hpp"
+#include "io/results.hpp"
 #include "soc.hpp"
 
 namespace binofeat {

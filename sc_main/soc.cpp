@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "calibration.hpp"
-#include "params.hpp"
+#include "io/calibration.hpp"
+#include "io/params.hpp"
 
 namespace binofeat::model {
 

@@ -11,11 +11,12 @@
 #include <set>
 #include <sstream>
 
-#include "extractor.hpp"
-#include "io.hpp"
-#include "kernels.hpp"
-#include "match.hpp"
-#include "params.hpp"
+#include "algorithm/extractor.hpp"
+#include "algorithm/kernels.hpp"
+#include "algorithm/match.hpp"
+#include "io/algo_params.hpp"
+#include "io/io.hpp"
+#include "io/params.hpp"
 
 using namespace binofeat;
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "ddr3_device.hpp"
-#include "params.hpp"
+#include "io/params.hpp"
 
 namespace binofeat::model {
 namespace {

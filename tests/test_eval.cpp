@@ -11,9 +11,9 @@
 #include <set>
 #include <sstream>
 
-#include "eval.hpp"
-#include "eval_methods.hpp"
-#include "io.hpp"
+#include "eval/eval.hpp"
+#include "eval/eval_methods.hpp"
+#include "io/io.hpp"
 #include "program.hpp"
 
 using namespace binofeat;

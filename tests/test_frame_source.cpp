@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "capture.hpp"
-#include "frame_source.hpp"
-#include "io.hpp"
+#include "io/frame_source.hpp"
+#include "io/io.hpp"
 
 namespace binofeat {
 namespace {

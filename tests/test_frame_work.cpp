@@ -1,11 +1,11 @@
-// The work done ahead of the simulation (src/frame_work.hpp): the frames it reads are the
+// The work done ahead of the simulation (src/io/frame_work.hpp): the frames it reads are the
 // source's, what it expects is the Extractor's on the rectified frame, and the CheckedExtractor
 // gives the Extractor's output on the rows pushed whatever the expected image holds.
 #include <gtest/gtest.h>
 
-#include "calibration.hpp"
-#include "frame_work.hpp"
-#include "scene.hpp"
+#include "io/calibration.hpp"
+#include "io/frame_work.hpp"
+#include "scene/scene.hpp"
 
 namespace binofeat {
 namespace {

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "capture.hpp"
-#include "io.hpp"
+#include "io/io.hpp"
 
 namespace binofeat {
 namespace {

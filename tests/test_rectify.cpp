@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "calibration.hpp"
-#include "io.hpp"
-#include "rectify.hpp"
+#include "algorithm/rectify.hpp"
+#include "io/calibration.hpp"
+#include "io/io.hpp"
 
 namespace binofeat {
 namespace {

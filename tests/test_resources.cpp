@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "params.hpp"
+#include "io/params.hpp"
 #include "resources.hpp"
 
 namespace binofeat::model {

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 namespace binofeat {
 namespace {

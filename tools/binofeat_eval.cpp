@@ -9,8 +9,9 @@
 
 #include "cli.hpp"
 #include "eval_run.hpp"
-#include "io.hpp"
-#include "params.hpp"
+#include "io/algo_params.hpp"
+#include "io/io.hpp"
+#include "io/params.hpp"
 
 using namespace binofeat;
 

@@ -4,12 +4,13 @@
 #include <iostream>
 #include <sstream>
 
-#include "calibration.hpp"
+#include "algorithm/extractor.hpp"
 #include "cli.hpp"
-#include "extractor.hpp"
-#include "io.hpp"
-#include "params.hpp"
-#include "reference.hpp"
+#include "io/algo_params.hpp"
+#include "io/calibration.hpp"
+#include "io/io.hpp"
+#include "io/params.hpp"
+#include "io/reference.hpp"
 
 using namespace binofeat;
 

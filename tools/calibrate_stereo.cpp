@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "calibration.hpp"
-#include "rectify.hpp"
+#include "algorithm/rectify.hpp"
+#include "io/calibration.hpp"
 
 namespace {
 

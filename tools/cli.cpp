@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "params.hpp"
+#include "io/params.hpp"
 
 namespace binofeat::cli {
 

@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include "eval.hpp"
-#include "eval_methods.hpp"
+#include "eval/eval.hpp"
+#include "eval/eval_methods.hpp"
 
 namespace binofeat::eval {
 

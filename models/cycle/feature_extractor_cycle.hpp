@@ -14,13 +14,13 @@
 #include <memory>
 #include <systemc>
 
+#include "algorithm/extractor.hpp"
 #include "common/clock.hpp"
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
 #include "cycle/clock_tick.hpp"
 #include "cycle/stream_wires.hpp"
-#include "extractor.hpp"
 #include "multi_buffer.hpp"
 
 namespace binofeat::model {

@@ -18,13 +18,13 @@
 #include <systemc>
 #include <vector>
 
+#include "algorithm/match.hpp"
 #include "common/clock.hpp"
 #include "common/registers.hpp"
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "config.hpp"
 #include "cycle/clock_tick.hpp"
-#include "match.hpp"
 #include "match_executor.hpp"
 #include "multi_buffer.hpp"
 

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "calibration.hpp"
-#include "io.hpp"
+#include "io/calibration.hpp"
+#include "io/io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace binofeat;

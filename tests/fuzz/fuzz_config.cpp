@@ -8,7 +8,7 @@
 
 #include "config.hpp"
 #include "fuzz_scratch.hpp"
-#include "params.hpp"
+#include "io/params.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace binofeat;

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "io.hpp"
+#include "io/io.hpp"
 
 namespace {
 constexpr std::uint64_t kFuzzMaxPixels = 2048 * 2048;

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "fuzz_scratch.hpp"
-#include "results.hpp"
+#include "io/results.hpp"
 
 namespace {
 

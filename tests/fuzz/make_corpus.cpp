@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "calibration.hpp"
-#include "results.hpp"
+#include "io/calibration.hpp"
+#include "io/results.hpp"
 
 namespace {
 

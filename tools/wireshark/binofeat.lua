@@ -1,5 +1,5 @@
 -- binofeat.lua: a Wireshark/tshark dissector for the UDP payload the BinoFeat SoC sends to
--- the PC (src/results.hpp, src/results.cpp; bytes in docs/formats.md, "ethernet.pcap").
+-- the PC (src/io/results.hpp, src/io/results.cpp; bytes in docs/formats.md, "ethernet.pcap").
 --
 -- Registered on UDP port 40001 (kUdpDstPort; the source port is 40000). The port is a
 -- preference (Edit > Preferences > Protocols > BINOFEAT, tshark -o binofeat.udp_port:N); or

@@ -1,0 +1,269 @@
+#include "algorithm/extractor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "algorithm/kernels.hpp"
+
+namespace binofeat {
+
+namespace {
+
+constexpr int kIntegralRows = kMaxFilterSide + 1;     // the 52-row integral window
+constexpr int kDetMargin = (kMaxFilterSide - 1) / 2;  // det(H) exists 25 pixels from the edge
+
+// det(H) of one row at one scale, for x in [x0, x1). Fixed and float differ only here.
+struct FixedDet {
+    using Value = std::int64_t;
+    FixedConstants k;
+    explicit FixedDet(const ExtractorParams& p) : k(fixed_constants(p)) {}
+    Value threshold() const { return k.threshold_q; }
+    double to_response(Value v) const {
+        return std::ldexp(static_cast<double>(v), -k.det_frac_bits);
+    }
+    Value det(const RawResponse& r, int scale) const { return fixed_det(r, scale, k); }
+};
+
+struct FloatDet {
+    using Value = double;
+    double omega, thr;
+    explicit FloatDet(const ExtractorParams& p) : omega(p.omega), thr(p.threshold) {}
+    Value threshold() const { return thr; }
+    double to_response(Value v) const { return v; }
+    Value det(const RawResponse& r, int scale) const { return float_det(r, scale, omega); }
+};
+
+}  // namespace
+
+struct Extractor::Impl {
+    virtual ~Impl() = default;
+    virtual void push_row(const std::uint8_t* row, std::vector<Feature>& out) = 0;
+};
+
+namespace {
+
+template <typename Policy>
+class ExtractorImpl final : public Extractor::Impl {
+    using Value = typename Policy::Value;
+
+  public:
+    ExtractorImpl(int w, int h, const ExtractorParams& p, const BriefPattern& pattern)
+        : w_(w), h_(h), policy_(p), pattern_(pattern), mask_(integral_mask(p.fx.integral_bits)) {
+        integral_.assign(static_cast<std::size_t>(kIntegralRows) * (w + 1), 0u);
+        det_.assign(static_cast<std::size_t>(kScales) * 3 * w, Value{});
+        smooth_.assign(static_cast<std::size_t>(kBriefWindow) * w, 0u);
+        for (int s = 0; s < kScales; ++s) geom_[s] = hessian_geometry(s);
+        reset();
+    }
+
+    void push_row(const std::uint8_t* row, std::vector<Feature>& out) override {
+        const int y = rows_++;
+        integrate(row, y);
+        const int yd = y - kDetMargin;  // det row completed by integral row y + 1
+        if (yd >= kDetMargin && yd < h_ - kDetMargin) compute_det_row(yd);
+        const int yn = yd - 1;  // NMS row: det rows yn - 1 .. yn + 1 are present
+        if (yn >= kBorder && yn < h_ - kBorder) suppress(yn);
+        const int ys = y - kSmoothRadius;  // smoothed row completed by integral row y + 1
+        if (ys >= kSmoothRadius && ys < h_ - kSmoothRadius) smooth_row(ys);
+        const int yk = y - kDescribeReach;  // key points whose 49x49 window is now complete
+        while (pending_head_ < pending_.size() && pending_[pending_head_].y == yk) {
+            Feature f = pending_[pending_head_++];
+            f.descriptor = describe(f.x, f.y);
+            out.push_back(f);
+        }
+        if (rows_ == h_) reset();
+    }
+
+  private:
+    void reset() {
+        rows_ = 0;
+        pending_.clear();
+        pending_head_ = 0;
+        std::fill(integral_.begin(), integral_.begin() + (w_ + 1), 0u);  // integral row 0
+    }
+
+    std::uint32_t* irow(int j) {
+        return integral_.data() + static_cast<std::size_t>(j % kIntegralRows) * (w_ + 1);
+    }
+    Value* drow(int scale, int y) {
+        return det_.data() + (static_cast<std::size_t>(scale) * 3 + y % 3) * w_;
+    }
+    std::uint16_t* srow(int y) {
+        return smooth_.data() + static_cast<std::size_t>(y % kBriefWindow) * w_;
+    }
+
+    // Integrator: integral row y + 1 from integral row y and image row y.
+    void integrate(const std::uint8_t* row, int y) {
+        const std::uint32_t* above = irow(y);
+        std::uint32_t* dst = irow(y + 1);
+        std::uint32_t run = 0;
+        dst[0] = 0;
+        for (int x = 0; x < w_; ++x) {
+            run += row[x];
+            dst[x + 1] = (above[x + 1] + run) & mask_;
+        }
+    }
+
+    // A Hessian core: det(H) of row y at every scale.
+    void compute_det_row(int y) {
+        const int x0 = kDetMargin, x1 = w_ - kDetMargin;
+        for (int s = 0; s < kScales; ++s) {
+            const HessianGeometry& g = geom_[s];
+            Value* out = drow(s, y);
+            const std::uint32_t* xx_t = irow(y + g.dxx_all.y0);
+            const std::uint32_t* xx_b = irow(y + g.dxx_all.y1);
+            const std::uint32_t* yy_t = irow(y + g.dyy_all.y0);
+            const std::uint32_t* yy_b = irow(y + g.dyy_all.y1);
+            const std::uint32_t* yy_mt = irow(y + g.dyy_mid.y0);
+            const std::uint32_t* yy_mb = irow(y + g.dyy_mid.y1);
+            const std::uint32_t* a_t = irow(y + g.dxy[0].y0);
+            const std::uint32_t* a_b = irow(y + g.dxy[0].y1);
+            const std::uint32_t* b_t = irow(y + g.dxy[1].y0);
+            const std::uint32_t* b_b = irow(y + g.dxy[1].y1);
+            const Box& xa = g.dxy[0];
+            const Box& xb = g.dxy[1];
+            for (int x = x0; x < x1; ++x) {
+                RawResponse r;
+                r.dxx = static_cast<std::int32_t>(
+                            box_sum(xx_t, xx_b, x + g.dxx_all.x0, x + g.dxx_all.x1, mask_)) -
+                        3 * static_cast<std::int32_t>(
+                                box_sum(xx_t, xx_b, x + g.dxx_mid.x0, x + g.dxx_mid.x1, mask_));
+                r.dyy = static_cast<std::int32_t>(
+                            box_sum(yy_t, yy_b, x + g.dyy_all.x0, x + g.dyy_all.x1, mask_)) -
+                        3 * static_cast<std::int32_t>(
+                                box_sum(yy_mt, yy_mb, x + g.dyy_mid.x0, x + g.dyy_mid.x1, mask_));
+                // dxy[0] = (xa, ya), dxy[1] = (xb, yb), dxy[2] = (xb, ya), dxy[3] = (xa, yb)
+                r.dxy = static_cast<std::int32_t>(box_sum(a_t, a_b, x + xa.x0, x + xa.x1, mask_)) +
+                        static_cast<std::int32_t>(box_sum(b_t, b_b, x + xb.x0, x + xb.x1, mask_)) -
+                        static_cast<std::int32_t>(box_sum(a_t, a_b, x + xb.x0, x + xb.x1, mask_)) -
+                        static_cast<std::int32_t>(box_sum(b_t, b_b, x + xa.x0, x + xa.x1, mask_));
+                out[x] = policy_.det(r, s);
+            }
+        }
+    }
+
+    // Non-maximum suppression over 3x3x3 and the threshold, at the scales with two neighbours.
+    // A pixel that is a maximum at several scales keeps the one with the largest det(H).
+    void suppress(int y) {
+        const Value thr = policy_.threshold();
+        for (int x = kBorder; x < w_ - kBorder; ++x) {
+            int best_scale = -1;
+            Value best{};
+            for (int s = 1; s < kScales - 1; ++s) {
+                const Value v = drow(s, y)[x];
+                if (!(v > thr) || (best_scale >= 0 && !(v > best))) continue;
+                if (is_local_max(v, s, x, y)) {
+                    best_scale = s;
+                    best = v;
+                }
+            }
+            if (best_scale >= 0) {
+                Feature f;
+                f.x = x;
+                f.y = y;
+                f.scale = best_scale;
+                f.response = policy_.to_response(best);
+                pending_.push_back(f);
+            }
+        }
+    }
+
+    bool is_local_max(Value v, int s, int x, int y) {
+        for (int ds = -1; ds <= 1; ++ds) {
+            for (int dy = -1; dy <= 1; ++dy) {
+                const Value* r = drow(s + ds, y + dy);
+                for (int dx = -1; dx <= 1; ++dx) {
+                    if ((ds | dy | dx) == 0) continue;
+                    if (!(v > r[x + dx])) return false;
+                }
+            }
+        }
+        return true;
+    }
+
+    // Averaging filter: the 9x9 box sum of row y.
+    void smooth_row(int y) {
+        const std::uint32_t* top = irow(y - kSmoothRadius);
+        const std::uint32_t* bottom = irow(y + kSmoothRadius + 1);
+        std::uint16_t* out = srow(y);
+        for (int x = kSmoothRadius; x < w_ - kSmoothRadius; ++x) {
+            out[x] = static_cast<std::uint16_t>(
+                box_sum(top, bottom, x - kSmoothRadius, x + kSmoothRadius + 1, mask_));
+        }
+    }
+
+    // The 128 compare modules on the 49x49 window of smoothed values.
+    Descriptor describe(int x, int y) {
+        Descriptor d;
+        for (int i = 0; i < kBriefPairs; ++i) {
+            const BriefPair& p = pattern_[i];
+            if (srow(y + p.y1)[x + p.x1] > srow(y + p.y2)[x + p.x2]) d.set_bit(i);
+        }
+        return d;
+    }
+
+    int w_, h_;
+    Policy policy_;
+    BriefPattern pattern_;
+    std::uint32_t mask_;
+    HessianGeometry geom_[kScales];
+    std::vector<std::uint32_t> integral_;
+    std::vector<Value> det_;
+    std::vector<std::uint16_t> smooth_;
+    std::vector<Feature> pending_;  // the key-point flag FIFO
+    std::size_t pending_head_ = 0;
+    int rows_ = 0;
+};
+
+}  // namespace
+
+Extractor::Extractor(int width, int height, const ExtractorParams& params,
+                     const BriefPattern& pattern)
+    : width_(width), height_(height) {
+    if (params.datapath == Datapath::Fixed) {
+        impl_ = std::make_unique<ExtractorImpl<FixedDet>>(width, height, params, pattern);
+    } else {
+        impl_ = std::make_unique<ExtractorImpl<FloatDet>>(width, height, params, pattern);
+    }
+}
+
+Extractor::~Extractor() = default;
+
+void Extractor::push_row(const std::uint8_t* row, std::vector<Feature>& out) {
+    impl_->push_row(row, out);
+}
+
+std::vector<Feature> extract(const ImageU8& img, const ExtractorParams& params,
+                             const BriefPattern& pattern) {
+    Extractor ex(img.width, img.height, params, pattern);
+    std::vector<Feature> out;
+    for (int y = 0; y < img.height; ++y) ex.push_row(img.row(y), out);
+    return out;
+}
+
+Descriptor describe_direct(const ImageU8& img, int x, int y, const BriefPattern& pattern) {
+    auto sample = [&](int sx, int sy) {
+        std::uint32_t sum = 0;
+        for (int j = -kSmoothRadius; j <= kSmoothRadius; ++j) {
+            for (int i = -kSmoothRadius; i <= kSmoothRadius; ++i) sum += img.at(sx + i, sy + j);
+        }
+        return sum;
+    };
+    Descriptor d;
+    for (int i = 0; i < kBriefPairs; ++i) {
+        const BriefPair& p = pattern[i];
+        if (sample(x + p.x1, y + p.y1) > sample(x + p.x2, y + p.y2)) d.set_bit(i);
+    }
+    return d;
+}
+
+std::size_t apply_record_cap(std::vector<Feature>& features, int capacity) {
+    const std::size_t cap = static_cast<std::size_t>(std::max(capacity, 0));
+    if (features.size() <= cap) return 0;
+    const std::size_t dropped = features.size() - cap;
+    features.resize(cap);
+    return dropped;
+}
+
+}  // namespace binofeat

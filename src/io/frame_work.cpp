@@ -1,0 +1,239 @@
+#include "io/frame_work.hpp"
+
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <algorithm>
+#include <cstring>
+
+namespace binofeat {
+
+namespace {
+constexpr int kKeepBehind = 8;  // frames kept behind the latest one asked for
+constexpr std::size_t kServed = 4;
+}  // namespace
+
+CheckedExtractor::CheckedExtractor(int width, int height, const ExtractorParams& params)
+    : extractor_(width, height, params), width_(width), height_(height) {}
+
+void CheckedExtractor::start_image(std::shared_ptr<const ExpectedImage> expected) {
+    // Only at an image's first row (an image cut short would leave the Extractor mid-image).
+    const bool fits = y_ == 0 && expected && expected->rectified.width == width_ &&
+                      expected->rectified.height == height_ &&
+                      expected->row_end.size() == static_cast<std::size_t>(height_);
+    expected_ = fits ? std::move(expected) : nullptr;
+}
+
+void CheckedExtractor::push_row(const std::uint8_t* row, std::vector<Feature>& out) {
+    const int y = y_;
+    y_ = y_ + 1 == height_ ? 0 : y_ + 1;
+    ++rows_;
+    const ExpectedImage* x = expected_.get();
+    if (x != nullptr &&
+        std::memcmp(row, x->rectified.row(y), static_cast<std::size_t>(width_)) == 0) {
+        const std::uint32_t from = y ? x->row_end[static_cast<std::size_t>(y) - 1] : 0,
+                            to = x->row_end[static_cast<std::size_t>(y)];
+        out.insert(out.end(), x->features.begin() + from, x->features.begin() + to);
+        ++rows_expected_;
+    } else {
+        if (x != nullptr) {
+            // The first row that differs: the Extractor catches up on the rows before.
+            discard_.clear();
+            for (int r = 0; r < y; ++r) extractor_.push_row(x->rectified.row(r), discard_);
+            expected_.reset();
+        }
+        extractor_.push_row(row, out);
+    }
+    if (y_ == 0) expected_.reset();
+}
+
+struct FrameWork::Pool {
+    explicit Pool(int workers)
+        : limit(oneapi::tbb::global_control::max_allowed_parallelism,
+                static_cast<std::size_t>(workers) + 1),
+          arena(workers, 0) {}
+    // oneTBB allows the cores minus one workers unless told: the simulation thread is not one.
+    oneapi::tbb::global_control limit;
+    oneapi::tbb::task_arena arena;  // workers only: the simulation thread does not join
+};
+
+FrameWork::FrameWork(FrameSource& inner, const RectifyMap* const maps[2],
+                     const ExtractorParams& params, bool expect, int workers, int lookahead)
+    : inner_(inner),
+      maps_{maps[0], maps[1]},
+      params_(params),
+      expect_(expect),
+      lookahead_(std::max(lookahead, 1)),
+      source_(*this),
+      pool_(std::make_unique<Pool>(std::max(workers, 1))) {
+    for (int c = 0; c < 2; ++c) identity_[c] = maps_[c] == nullptr || maps_[c]->is_identity();
+    std::lock_guard<std::mutex> lk(m_);
+    schedule_locked();
+}
+
+FrameWork::~FrameWork() {
+    std::unique_lock<std::mutex> lk(m_);
+    stop_ = true;
+    changed_.wait(lk, [this] { return running_ == 0; });
+}
+
+void FrameWork::spawn_locked(std::function<void()> task) {
+    ++running_;
+    try {
+        pool_->arena.enqueue([this, task = std::move(task)] {
+            try {
+                task();
+            } catch (...) {  // the tasks catch their own; nothing may leave a worker
+            }
+            std::lock_guard<std::mutex> lk(m_);
+            --running_;
+            changed_.notify_all();
+        });
+    } catch (...) {
+        --running_;
+        throw;
+    }
+}
+
+FrameWork::Entry FrameWork::fetch(int n) {
+    std::lock_guard<std::mutex> lk(inner_mutex_);
+    Entry e;
+    for (int c = 0; c < inner_.cameras(); ++c)
+        e.image[c] = std::make_shared<const ImageU8>(inner_.frame(c, n));
+    return e;
+}
+
+bool FrameWork::Source::has_frame(int n) {
+    std::lock_guard<std::mutex> lk(w_.inner_mutex_);
+    return w_.inner_.has_frame(n);
+}
+
+void FrameWork::schedule_locked() {
+    if (stop_ || ended_ || reading_ >= 0 || next_ > asked_ + lookahead_) return;
+    const int n = next_++;
+    if (entries_.count(n)) return schedule_locked();  // a camera read it itself
+    reading_ = n;
+    try {
+        spawn_locked([this, n] { read_task(n); });
+    } catch (...) {
+        reading_ = -1;
+        ended_ = true;  // no reading ahead: the cameras read for themselves
+    }
+}
+
+void FrameWork::read_task(int n) {
+    Entry e;
+    bool ok = true;
+    try {
+        bool held = true;
+        {
+            std::lock_guard<std::mutex> lk(inner_mutex_);
+            held = inner_.has_frame(n);
+        }
+        if (held) {
+            e = fetch(n);
+        } else {
+            ok = false;  // past the input's end: nothing to read ahead
+        }
+    } catch (...) {
+        ok = false;  // the camera's own read meets the error and reports it
+    }
+    std::lock_guard<std::mutex> lk(m_);
+    reading_ = -1;
+    if (!ok) {
+        ended_ = true;
+    } else {
+        auto [it, inserted] = entries_.emplace(n, std::move(e));
+        if (inserted && expect_ && !stop_) {
+            for (int c = 0; c < inner_.cameras(); ++c) {
+                try {
+                    spawn_locked(
+                        [this, n, c, img = it->second.image[c]] { expect_task(n, c, img); });
+                    it->second.working[c] = true;
+                } catch (...) {  // no expected image: the extractor extracts
+                }
+            }
+        }
+        evict_locked();
+    }
+    schedule_locked();
+    changed_.notify_all();
+}
+
+void FrameWork::expect_task(int n, int camera, std::shared_ptr<const ImageU8> image) {
+    std::shared_ptr<ExpectedImage> x;
+    try {
+        x = std::make_shared<ExpectedImage>();
+        x->rectified = identity_[camera] ? *image : remap(*image, *maps_[camera]);
+        Extractor extractor(image->width, image->height, params_);
+        x->row_end.reserve(static_cast<std::size_t>(image->height));
+        for (int y = 0; y < image->height; ++y) {
+            extractor.push_row(x->rectified.row(y), x->features);
+            x->row_end.push_back(static_cast<std::uint32_t>(x->features.size()));
+        }
+    } catch (...) {
+        x.reset();  // the extractor works it out itself
+    }
+    std::lock_guard<std::mutex> lk(m_);
+    const auto it = entries_.find(n);
+    if (it != entries_.end()) {
+        it->second.expected[camera] = std::move(x);
+        it->second.working[camera] = false;
+    }
+    changed_.notify_all();
+}
+
+void FrameWork::evict_locked() {
+    for (auto it = entries_.begin(); it != entries_.end();) {
+        const Entry& e = it->second;
+        const bool served = std::find(served_.begin(), served_.end(), it->first) != served_.end();
+        if (it->first < asked_ - kKeepBehind && !served && !e.working[0] && !e.working[1]) {
+            it = entries_.erase(it);
+        } else {
+            ++it;
+        }
+    }
+}
+
+const ImageU8& FrameWork::frame(int camera, int n) {
+    std::unique_lock<std::mutex> lk(m_);
+    if (n > asked_) {
+        asked_ = n;
+        schedule_locked();
+    }
+    auto serve = [&](const Entry& e) -> const ImageU8& {
+        if (std::find(served_.begin(), served_.end(), n) == served_.end()) {
+            served_.push_back(n);
+            if (served_.size() > kServed) served_.erase(served_.begin());
+        }
+        evict_locked();
+        return *e.image[camera];
+    };
+    while (true) {
+        const auto it = entries_.find(n);
+        if (it != entries_.end() && it->second.image[camera]) return serve(it->second);
+        // The read ahead will get there: wait for it.
+        const bool coming = !stop_ && !ended_ && (reading_ == n || n >= next_);
+        if (!coming) break;
+        changed_.wait(lk);
+    }
+    // Not read ahead (behind the window, or the reading stopped): read it here. An input
+    // error goes to the caller as from the source itself.
+    lk.unlock();
+    Entry e = fetch(n);
+    lk.lock();
+    const auto it = entries_.emplace(n, std::move(e)).first;
+    return serve(it->second);
+}
+
+std::shared_ptr<const ExpectedImage> FrameWork::expected(int camera, int n) {
+    std::unique_lock<std::mutex> lk(m_);
+    changed_.wait(lk, [&] {
+        const auto it = entries_.find(n);
+        return it == entries_.end() || !it->second.working[camera];
+    });
+    const auto it = entries_.find(n);
+    return it == entries_.end() ? nullptr : it->second.expected[camera];
+}
+
+}  // namespace binofeat
