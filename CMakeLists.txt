@@ -60,6 +60,10 @@ add_library(binofeat_core STATIC
   src/algorithm/brief.cpp src/algorithm/kernels.cpp src/algorithm/extractor.cpp
   src/algorithm/match.cpp src/algorithm/rectify.cpp)
 target_include_directories(binofeat_core PUBLIC src)
+# Highway (header-only here: static dispatch to the target the build compiles for).
+pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy)
+target_link_libraries(binofeat_core PRIVATE PkgConfig::HWY)
+target_compile_definitions(binofeat_core PRIVATE HWY_COMPILE_ONLY_STATIC=1)
 
 # Described parameters (--set, config files) and the algorithm's own: no OpenCV.
 add_library(binofeat_params STATIC src/io/params.cpp src/io/algo_params.cpp)

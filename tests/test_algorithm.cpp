@@ -341,3 +341,50 @@ TEST(Params, BadValuesAreRejectedWithTheirName) {
     EXPECT_THROW(validate(p, 56, 480), ParamError);
     EXPECT_NO_THROW(validate(p, 57, 57));
 }
+
+// The vector kernels (rows at a time, Highway) against the one-pixel-at-a-time reference: the same
+// key points, descriptors and responses, emitted after the same rows, for every datapath and a
+// spread of thresholds, integral widths and image sizes (odd widths exercise the vector tails).
+TEST(Extractor, VectorKernelsEqualTheReferenceRowByRow) {
+    std::mt19937 rng(7);
+    auto noise = [&](int w, int h, int blur) {
+        ImageU8 img(w, h);
+        std::uniform_int_distribution<int> u(0, 255);
+        for (auto& p : img.data) p = static_cast<std::uint8_t>(u(rng));
+        if (blur > 0) {
+            cv::Mat m = as_mat(img);
+            cv::GaussianBlur(m.clone(), m, cv::Size(0, 0), blur);
+        }
+        return img;
+    };
+    std::vector<ImageU8> images = {left01(), load_grey(kData + "/aloeL.jpg"), noise(57, 61, 0),
+                                   noise(203, 117, 2), noise(130, 90, 1), ImageU8(80, 70, 128)};
+    std::size_t total = 0;
+    for (const Datapath dp : {Datapath::Fixed, Datapath::Float}) {
+        for (const double threshold : {150.0, 1.0, 4000.0}) {
+            for (const int bits : {28, 21, 32}) {
+                ExtractorParams p;
+                p.datapath = dp;
+                p.threshold = threshold;
+                p.fx.integral_bits = bits;
+                for (const ImageU8& img : images) {
+                    Extractor ref(img.width, img.height, p, default_brief_pattern(),
+                                  Extractor::Kernels::Reference);
+                    Extractor vec(img.width, img.height, p, default_brief_pattern(),
+                                  Extractor::Kernels::Vector);
+                    for (int pass = 0; pass < 2; ++pass) {  // a second image through the same
+                        for (int y = 0; y < img.height; ++y) {
+                            std::vector<Feature> a, b;
+                            ref.push_row(img.row(y), a);
+                            vec.push_row(img.row(y), b);
+                            ASSERT_EQ(a, b) << img.width << "x" << img.height << " row " << y
+                                            << " threshold " << threshold << " bits " << bits;
+                            total += a.size();
+                        }
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_GT(total, 10000u);  // the comparison saw key points, not empty rows
+}

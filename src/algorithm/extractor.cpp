@@ -6,6 +6,10 @@
 
 #include "algorithm/kernels.hpp"
 
+// Highway: the NMS's comparisons many pixels at a time, on the target the build is compiled for
+// (AVX-512 in the native build, SSE2 in the generic one; both give the same bits).
+#include <hwy/highway.h>
+
 namespace binofeat {
 
 namespace {
@@ -43,7 +47,13 @@ struct Extractor::Impl {
 
 namespace {
 
-template <typename Policy>
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Kernels::Reference computes one pixel at a time, as written in kernels.hpp; Kernels::Vector
+// computes rows: the box sums from column differences of two integral rows (the same sums modulo
+// 2^32, hence the same masked box), laid out so the compiler vectorises them, and the NMS with
+// Highway. Both give the same bits (tests/test_algorithm.cpp compares them).
+template <typename Policy, bool kVector>
 class ExtractorImpl final : public Extractor::Impl {
     using Value = typename Policy::Value;
 
@@ -53,6 +63,16 @@ class ExtractorImpl final : public Extractor::Impl {
         integral_.assign(static_cast<std::size_t>(kIntegralRows) * (w + 1), 0u);
         det_.assign(static_cast<std::size_t>(kScales) * 3 * w, Value{});
         smooth_.assign(static_cast<std::size_t>(kBriefWindow) * w, 0u);
+        if (kVector) {
+            columns_.assign(static_cast<std::size_t>(kColumnRows) * (w + 1), 0u);
+            flags_.assign(static_cast<std::size_t>(w), 0u);
+            smooth_.assign(static_cast<std::size_t>(2 * kBriefWindow) * w, 0u);
+            for (int i = 0; i < kBriefPairs; ++i) {
+                const BriefPair& q = pattern_[i];
+                offsets_[i][0] = static_cast<std::ptrdiff_t>(q.y1) * w + q.x1;
+                offsets_[i][1] = static_cast<std::ptrdiff_t>(q.y2) * w + q.x2;
+            }
+        }
         for (int s = 0; s < kScales; ++s) geom_[s] = hessian_geometry(s);
         reset();
     }
@@ -61,15 +81,30 @@ class ExtractorImpl final : public Extractor::Impl {
         const int y = rows_++;
         integrate(row, y);
         const int yd = y - kDetMargin;  // det row completed by integral row y + 1
-        if (yd >= kDetMargin && yd < h_ - kDetMargin) compute_det_row(yd);
+        if (yd >= kDetMargin && yd < h_ - kDetMargin) {
+            if (kVector) {
+                compute_det_row_vector(yd);
+            } else {
+                compute_det_row(yd);
+            }
+        }
         const int yn = yd - 1;  // NMS row: det rows yn - 1 .. yn + 1 are present
-        if (yn >= kBorder && yn < h_ - kBorder) suppress(yn);
+        if (yn >= kBorder && yn < h_ - kBorder) {
+            if (kVector) {
+                suppress_vector(yn);
+            } else {
+                suppress(yn);
+            }
+        }
         const int ys = y - kSmoothRadius;  // smoothed row completed by integral row y + 1
-        if (ys >= kSmoothRadius && ys < h_ - kSmoothRadius) smooth_row(ys);
+        if (ys >= kSmoothRadius && ys < h_ - kSmoothRadius) {
+            smooth_row(ys);
+            if (kVector) mirror_smooth_row(ys);
+        }
         const int yk = y - kDescribeReach;  // key points whose 49x49 window is now complete
         while (pending_head_ < pending_.size() && pending_[pending_head_].y == yk) {
             Feature f = pending_[pending_head_++];
-            f.descriptor = describe(f.x, f.y);
+            f.descriptor = kVector ? describe_vector(f.x, f.y) : describe(f.x, f.y);
             out.push_back(f);
         }
         if (rows_ == h_) reset();
@@ -182,6 +217,130 @@ class ExtractorImpl final : public Extractor::Impl {
         return true;
     }
 
+    // compute_det_row with whole rows: per scale, the difference of the two integral rows of each
+    // box pair (bottom - top, modulo 2^32), from which a box is the masked difference of two
+    // columns, exactly box_sum's (bottom[x1] - bottom[x0] - top[x1] + top[x0]) & mask.
+    void compute_det_row_vector(int y) {
+        const int x0 = kDetMargin, x1 = w_ - kDetMargin;
+        const std::size_t n = static_cast<std::size_t>(w_) + 1;
+        const std::uint32_t mask = mask_;
+        for (int s = 0; s < kScales; ++s) {
+            const HessianGeometry& g = geom_[s];
+            std::uint32_t* __restrict cxx = columns_.data();
+            std::uint32_t* __restrict cyy = cxx + n;
+            std::uint32_t* __restrict cym = cyy + n;
+            std::uint32_t* __restrict ca = cym + n;
+            std::uint32_t* __restrict cb = ca + n;
+            column_difference(irow(y + g.dxx_all.y0), irow(y + g.dxx_all.y1), cxx, n);
+            column_difference(irow(y + g.dyy_all.y0), irow(y + g.dyy_all.y1), cyy, n);
+            column_difference(irow(y + g.dyy_mid.y0), irow(y + g.dyy_mid.y1), cym, n);
+            column_difference(irow(y + g.dxy[0].y0), irow(y + g.dxy[0].y1), ca, n);
+            column_difference(irow(y + g.dxy[1].y0), irow(y + g.dxy[1].y1), cb, n);
+            const int xa0 = g.dxx_all.x0, xa1 = g.dxx_all.x1;
+            const int xm0 = g.dxx_mid.x0, xm1 = g.dxx_mid.x1;
+            const int ya0 = g.dyy_all.x0, ya1 = g.dyy_all.x1;
+            const int ym0 = g.dyy_mid.x0, ym1 = g.dyy_mid.x1;
+            const int pa0 = g.dxy[0].x0, pa1 = g.dxy[0].x1;
+            const int pb0 = g.dxy[1].x0, pb1 = g.dxy[1].x1;
+            Value* __restrict out = drow(s, y);
+            for (int x = x0; x < x1; ++x) {
+                const auto box = [&](const std::uint32_t* c, int b0, int b1) {
+                    return static_cast<std::int32_t>((c[x + b1] - c[x + b0]) & mask);
+                };
+                RawResponse r;
+                r.dxx = box(cxx, xa0, xa1) - 3 * box(cxx, xm0, xm1);
+                r.dyy = box(cyy, ya0, ya1) - 3 * box(cym, ym0, ym1);
+                // dxy[0] = (xa, ya), dxy[1] = (xb, yb), dxy[2] = (xb, ya), dxy[3] = (xa, yb)
+                r.dxy =
+                    box(ca, pa0, pa1) + box(cb, pb0, pb1) - box(ca, pb0, pb1) - box(cb, pa0, pa1);
+                out[x] = policy_.det(r, s);
+            }
+        }
+    }
+
+    static void column_difference(const std::uint32_t* __restrict top,
+                                  const std::uint32_t* __restrict bottom,
+                                  std::uint32_t* __restrict out, std::size_t n) {
+        for (std::size_t i = 0; i < n; ++i) out[i] = bottom[i] - top[i];
+    }
+
+    // suppress with whole rows: a block of pixels at a time is tested against the threshold and
+    // then, while any lane is left, against its 26 neighbours; the pixels that remain are flagged
+    // by scale, and the flags resolved in raster order as suppress() does.
+    void suppress_vector(int y) {
+        using D = hn::ScalableTag<Value>;
+        const D d;
+        const int lanes = static_cast<int>(hn::Lanes(d));
+        const int x_begin = kBorder, x_end = w_ - kBorder;
+        const auto thr = hn::Set(d, policy_.threshold());
+        bool any = false;
+        const Value* rows[kScales][3];
+        for (int s = 0; s < kScales; ++s) {
+            for (int dy = -1; dy <= 1; ++dy) rows[s][dy + 1] = drow(s, y + dy);
+        }
+        int x = x_begin;
+        for (; x + lanes <= x_end; x += lanes) {
+            // The threshold at every scale first: most blocks end here.
+            auto above = hn::Gt(hn::LoadU(d, rows[1][1] + x), thr);
+            for (int s = 2; s < kScales - 1; ++s) {
+                above = hn::Or(above, hn::Gt(hn::LoadU(d, rows[s][1] + x), thr));
+            }
+            if (hn::AllFalse(d, above)) continue;
+            for (int s = 1; s < kScales - 1; ++s) {
+                const auto v = hn::LoadU(d, rows[s][1] + x);
+                auto m = hn::Gt(v, thr);
+                for (int ds = -1; ds <= 1 && !hn::AllFalse(d, m); ++ds) {
+                    for (int dy = 0; dy < 3; ++dy) {
+                        const Value* r = rows[s + ds][dy] + x;
+                        if (ds != 0 || dy != 1) m = hn::And(m, hn::Gt(v, hn::LoadU(d, r)));
+                        m = hn::And(m, hn::Gt(v, hn::LoadU(d, r - 1)));
+                        m = hn::And(m, hn::Gt(v, hn::LoadU(d, r + 1)));
+                    }
+                }
+                if (hn::AllFalse(d, m)) continue;
+                std::uint8_t bits[16] = {};
+                hn::StoreMaskBits(d, m, bits);
+                for (int i = 0; i < lanes; ++i) {
+                    if ((bits[i / 8] >> (i % 8)) & 1u) {
+                        flags_[static_cast<std::size_t>(x + i)] |= std::uint8_t(1u << s);
+                    }
+                }
+                any = true;
+            }
+        }
+        for (; x < x_end; ++x) {
+            for (int s = 1; s < kScales - 1; ++s) {
+                const Value v = rows[s][1][x];
+                if (v > policy_.threshold() && is_local_max(v, s, x, y)) {
+                    flags_[static_cast<std::size_t>(x)] |= std::uint8_t(1u << s);
+                    any = true;
+                }
+            }
+        }
+        if (!any) return;
+        for (int x = x_begin; x < x_end; ++x) {
+            const unsigned flags = flags_[static_cast<std::size_t>(x)];
+            if (flags == 0) continue;
+            flags_[static_cast<std::size_t>(x)] = 0;
+            int best_scale = -1;
+            Value best{};
+            for (int s = 1; s < kScales - 1; ++s) {
+                if (!((flags >> s) & 1u)) continue;
+                const Value v = drow(s, y)[x];
+                if (best_scale < 0 || v > best) {
+                    best_scale = s;
+                    best = v;
+                }
+            }
+            Feature f;
+            f.x = x;
+            f.y = y;
+            f.scale = best_scale;
+            f.response = policy_.to_response(best);
+            pending_.push_back(f);
+        }
+    }
+
     // Averaging filter: the 9x9 box sum of row y.
     void smooth_row(int y) {
         const std::uint32_t* top = irow(y - kSmoothRadius);
@@ -203,6 +362,31 @@ class ExtractorImpl final : public Extractor::Impl {
         return d;
     }
 
+    // Vector: smoothed row y also sits in slot y % N + N of the ring, so the N rows of a window
+    // are contiguous whatever row the ring starts at, and each pair is two fixed offsets.
+    void mirror_smooth_row(int y) {
+        std::uint16_t* row = srow(y);
+        std::copy(row, row + w_, row + static_cast<std::size_t>(kBriefWindow) * w_);
+    }
+
+    Descriptor describe_vector(int x, int y) {
+        const std::size_t first = static_cast<std::size_t>((y - kBriefRadius) % kBriefWindow);
+        const std::uint16_t* centre =
+            smooth_.data() + (first + kBriefRadius) * static_cast<std::size_t>(w_) + x;
+        std::uint64_t half[2] = {0, 0};
+        for (int h = 0; h < 2; ++h) {
+            std::uint64_t bits = 0;
+            for (int i = 64 * h; i < 64 * h + 64; ++i) {
+                bits = (bits << 1) | (centre[offsets_[i][0]] > centre[offsets_[i][1]] ? 1u : 0u);
+            }
+            half[h] = bits;
+        }
+        Descriptor d;
+        d.hi = half[0];
+        d.lo = half[1];
+        return d;
+    }
+
     int w_, h_;
     Policy policy_;
     BriefPattern pattern_;
@@ -211,21 +395,33 @@ class ExtractorImpl final : public Extractor::Impl {
     std::vector<std::uint32_t> integral_;
     std::vector<Value> det_;
     std::vector<std::uint16_t> smooth_;
-    std::vector<Feature> pending_;  // the key-point flag FIFO
+    static constexpr int kColumnRows = 5;
+    std::vector<std::uint32_t> columns_;  // Vector: the column differences of one scale
+    std::vector<std::uint8_t> flags_;     // Vector: bit s set where scale s is a local maximum
+    std::ptrdiff_t offsets_[kBriefPairs][2] = {};  // Vector: each pair's two samples
+    std::vector<Feature> pending_;                 // the key-point flag FIFO
     std::size_t pending_head_ = 0;
     int rows_ = 0;
 };
 
 }  // namespace
 
-Extractor::Extractor(int width, int height, const ExtractorParams& params,
-                     const BriefPattern& pattern)
-    : width_(width), height_(height) {
+namespace {
+template <bool kVector>
+std::unique_ptr<Extractor::Impl> make_impl(int width, int height, const ExtractorParams& params,
+                                           const BriefPattern& pattern) {
     if (params.datapath == Datapath::Fixed) {
-        impl_ = std::make_unique<ExtractorImpl<FixedDet>>(width, height, params, pattern);
-    } else {
-        impl_ = std::make_unique<ExtractorImpl<FloatDet>>(width, height, params, pattern);
+        return std::make_unique<ExtractorImpl<FixedDet, kVector>>(width, height, params, pattern);
     }
+    return std::make_unique<ExtractorImpl<FloatDet, kVector>>(width, height, params, pattern);
+}
+}  // namespace
+
+Extractor::Extractor(int width, int height, const ExtractorParams& params,
+                     const BriefPattern& pattern, Kernels kernels)
+    : width_(width), height_(height) {
+    impl_ = kernels == Kernels::Vector ? make_impl<true>(width, height, params, pattern)
+                                       : make_impl<false>(width, height, params, pattern);
 }
 
 Extractor::~Extractor() = default;
@@ -235,8 +431,8 @@ void Extractor::push_row(const std::uint8_t* row, std::vector<Feature>& out) {
 }
 
 std::vector<Feature> extract(const ImageU8& img, const ExtractorParams& params,
-                             const BriefPattern& pattern) {
-    Extractor ex(img.width, img.height, params, pattern);
+                             const BriefPattern& pattern, Extractor::Kernels kernels) {
+    Extractor ex(img.width, img.height, params, pattern, kernels);
     std::vector<Feature> out;
     for (int y = 0; y < img.height; ++y) ex.push_row(img.row(y), out);
     return out;

@@ -17,8 +17,13 @@ namespace binofeat {
 
 class Extractor {
   public:
+    // Reference: one pixel at a time, as kernels.hpp writes it (the readable definition).
+    // Vector: rows at a time with the vector units; the same bits, several times faster.
+    enum class Kernels { Reference, Vector };
+
     Extractor(int width, int height, const ExtractorParams& params,
-              const BriefPattern& pattern = default_brief_pattern());
+              const BriefPattern& pattern = default_brief_pattern(),
+              Kernels kernels = Kernels::Vector);
     ~Extractor();
     Extractor(const Extractor&) = delete;
     Extractor& operator=(const Extractor&) = delete;
@@ -44,7 +49,8 @@ class Extractor {
 
 // Every key point of one image, in raster order (no record cap).
 std::vector<Feature> extract(const ImageU8& img, const ExtractorParams& params,
-                             const BriefPattern& pattern = default_brief_pattern());
+                             const BriefPattern& pattern = default_brief_pattern(),
+                             Extractor::Kernels kernels = Extractor::Kernels::Vector);
 
 // BRIEF descriptor of (x, y) computed directly from the image: the 9x9 box sums around each
 // sample. Independent of the Extractor's line buffers; tests use it to recompute descriptors.
