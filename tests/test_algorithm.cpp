@@ -388,3 +388,37 @@ TEST(Extractor, VectorKernelsEqualTheReferenceRowByRow) {
     }
     EXPECT_GT(total, 10000u);  // the comparison saw key points, not empty rows
 }
+
+// offer_all() against offer() one candidate at a time: the same best index (the first minimum),
+// distances and second-smallest distance, with many ties, a lone candidate and none.
+TEST(Match, OfferAllEqualsOfferingOneAtATime) {
+    std::mt19937_64 rng(3);
+    for (const std::size_t n : {0u, 1u, 2u, 7u, 64u, 333u}) {
+        for (const int pool : {2, 5, 1000}) {
+            std::vector<Descriptor> kinds(static_cast<std::size_t>(pool));
+            for (auto& k : kinds) k = {rng(), rng()};
+            std::vector<Feature> candidates(n);
+            for (std::size_t j = 0; j < n; ++j) {
+                candidates[j].descriptor = kinds[rng() % kinds.size()];
+                candidates[j].x = static_cast<int>(j);
+                candidates[j].y = static_cast<int>(rng() % 480);
+            }
+            const CandidateTable table(candidates);
+            for (int q = 0; q < 20; ++q) {
+                Feature query;
+                query.descriptor = q % 2 ? kinds[rng() % kinds.size()] : Descriptor{rng(), rng()};
+                MatchCore one, all;
+                one.load(query);
+                for (const Feature& c : candidates) one.offer(c);
+                all.load(query);
+                all.offer_all(table);
+                ASSERT_EQ(one.has_best(), all.has_best());
+                EXPECT_EQ(one.best_index(), all.best_index()) << n << " " << pool;
+                EXPECT_EQ(one.best_distance(), all.best_distance());
+                EXPECT_EQ(one.second_distance(), all.second_distance());
+                EXPECT_EQ(one.best_x(), all.best_x());
+                EXPECT_EQ(one.best_y(), all.best_y());
+            }
+        }
+    }
+}

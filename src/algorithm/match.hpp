@@ -14,6 +14,21 @@ namespace binofeat {
 enum class MatchKind { Stereo, Trace };
 const char* to_string(MatchKind k);
 
+// The candidates of a match pass laid out for offer_all(): descriptor halves and coordinates in
+// arrays of their own, so that distances are computed many candidates at a time.
+class CandidateTable {
+  public:
+    CandidateTable() = default;
+    explicit CandidateTable(const std::vector<Feature>& candidates);
+    std::size_t size() const { return hi_.size(); }
+
+  private:
+    friend class MatchCore;
+    std::vector<std::uint64_t> hi_, lo_;
+    std::vector<int> x_, y_;
+    mutable std::vector<std::uint32_t> distances_;  // scratch of offer_all()
+};
+
 // One Match Core (Figure 7): A holds the query; candidates B arrive in stream order, and the
 // Hamming distance register is replaced only by a strictly smaller distance, so among equal
 // distances the earliest candidate wins. A second register keeps the second-smallest distance
@@ -40,6 +55,10 @@ class MatchCore {
         }
         ++seen_;
     }
+    // offer() of every candidate of `table` in order, right after load(): the same registers,
+    // computed a block of candidates at a time (the distances, then their first minimum and the
+    // second-smallest distance).
+    void offer_all(const CandidateTable& table);
     bool has_best() const { return best_ >= 0; }
     int best_index() const { return best_; }
     int best_distance() const { return best_distance_; }
