@@ -69,7 +69,9 @@ target_compile_definitions(binofeat_core PRIVATE HWY_COMPILE_ONLY_STATIC=1)
 add_library(binofeat_params STATIC src/io/params.cpp src/io/algo_params.cpp)
 target_link_libraries(binofeat_params PUBLIC binofeat_core)
 
-add_library(binofeat_scene STATIC src/scene/scene.cpp)
+add_library(binofeat_scene STATIC
+  src/scene/scene.cpp src/scene/layout.cpp src/scene/texture.cpp src/scene/render.cpp
+  src/scene/ground_truth.cpp)
 target_link_libraries(binofeat_scene PUBLIC binofeat_core ${OpenCV_LIBS})
 target_include_directories(binofeat_scene PUBLIC ${OpenCV_INCLUDE_DIRS})
 
