@@ -72,15 +72,26 @@ target_link_libraries(binofeat_params PUBLIC binofeat_core)
 add_library(binofeat_scene STATIC
   src/scene/scene.cpp src/scene/layout.cpp src/scene/texture.cpp src/scene/render.cpp
   src/scene/ground_truth.cpp)
-target_link_libraries(binofeat_scene PUBLIC binofeat_core ${OpenCV_LIBS})
+target_link_libraries(binofeat_scene PUBLIC binofeat_core opencv_core opencv_imgproc
+                      PRIVATE JPEG::JPEG)
 target_include_directories(binofeat_scene PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Files, calibration, generated scenes and the reference chain (OpenCV for I/O only).
 add_library(binofeat_io STATIC
-  src/io/io.cpp src/io/image_io.cpp src/io/reference.cpp src/io/calibration.cpp
+  src/io/io.cpp src/io/image_io.cpp src/io/media.cpp src/io/reference.cpp src/io/calibration.cpp
   src/io/frame_source.cpp src/io/frame_work.cpp src/io/results.cpp)
+# OpenCV's image decoders and video reader, loaded when first needed (src/io/media.hpp), beside
+# the programs.
+add_library(binofeat_media MODULE src/io/media_plugin.cpp)
+target_include_directories(binofeat_media PRIVATE src ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(binofeat_media PRIVATE opencv_core opencv_imgproc opencv_imgcodecs
+                      opencv_videoio)
+set_target_properties(binofeat_media PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
+add_dependencies(binofeat_io binofeat_media)
 # libjpeg and libpng directly too: image_io.cpp checks JPEG and PNG streams strictly.
-target_link_libraries(binofeat_io PUBLIC binofeat_params binofeat_scene ${OpenCV_LIBS} PRIVATE JPEG::JPEG PNG::PNG TBB::tbb)
+target_link_libraries(binofeat_io PUBLIC binofeat_params binofeat_scene opencv_core opencv_imgproc
+                      opencv_calib3d PRIVATE JPEG::JPEG PNG::PNG TBB::tbb ${CMAKE_DL_LIBS})
 target_include_directories(binofeat_io PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Hardware models without SystemC: the DDR3 device timing and the FPGA resource model.
@@ -113,7 +124,7 @@ target_compile_definitions(binofeat-explore PRIVATE BINOFEAT_SOURCE_DIR="${CMAKE
 set_target_properties(binofeat-explore PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_executable(calibrate-stereo tools/calibrate_stereo.cpp)
-target_link_libraries(calibrate-stereo PRIVATE binofeat_io)
+target_link_libraries(calibrate-stereo PRIVATE binofeat_io ${OpenCV_LIBS})
 
 enable_testing()
 include(GoogleTest)
@@ -122,7 +133,7 @@ set(BINOFEAT_DATA /usr/share/doc/opencv-doc/examples/data)
 function(binofeat_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "LIBS;LABELS" ${ARGN})
   add_executable(${name} tests/${name}.cpp)
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main Threads::Threads)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} ${OpenCV_LIBS} GTest::gtest_main Threads::Threads)
   target_include_directories(${name} PRIVATE tests)
   target_compile_definitions(${name} PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}"
                              BINOFEAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -148,7 +159,7 @@ binofeat_test(test_image_io LIBS binofeat_io PNG::PNG LABELS fast)
 if(BINOFEAT_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(bench_algorithm bench/bench_algorithm.cpp)
-  target_link_libraries(bench_algorithm PRIVATE binofeat_io benchmark::benchmark)
+  target_link_libraries(bench_algorithm PRIVATE binofeat_io ${OpenCV_LIBS} benchmark::benchmark)
   target_compile_definitions(bench_algorithm PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}")
 endif()
 

@@ -1,7 +1,7 @@
 # binofeat-eval (issue 4): the accuracy metrics and methods (library), the evaluation program and
 # its test. docs/evaluation.md describes the protocol and the files.
 add_library(binofeat_eval STATIC src/eval/eval.cpp src/eval/eval_methods.cpp)
-target_link_libraries(binofeat_eval PUBLIC binofeat_io)
+target_link_libraries(binofeat_eval PUBLIC binofeat_io ${OpenCV_LIBS})
 
 add_executable(binofeat-eval tools/binofeat_eval.cpp tools/eval_run.cpp tools/eval_report.cpp)
 target_link_libraries(binofeat-eval PRIVATE binofeat_eval binofeat_cli)

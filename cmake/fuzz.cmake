@@ -29,6 +29,6 @@ endforeach()
 # Remakes the seed corpora (see tests/fuzz/make_corpus.cpp); not built by default.
 if(NOT BINOFEAT_FUZZ)
   add_executable(make_fuzz_corpus EXCLUDE_FROM_ALL tests/fuzz/make_corpus.cpp)
-  target_link_libraries(make_fuzz_corpus PRIVATE binofeat_io PNG::PNG)
+  target_link_libraries(make_fuzz_corpus PRIVATE binofeat_io ${OpenCV_LIBS} PNG::PNG)
   target_compile_definitions(make_fuzz_corpus PRIVATE BINOFEAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()

@@ -209,6 +209,25 @@ TEST(BadInput, MessagesNameTheFileAndTheField) {
     EXPECT_NE(std::string::npos, err.find("3 frames")) << err;
 }
 
+// The image and video plugin (src/io/media.hpp) is loaded only to read files: a copy of the
+// program without it runs the built-in scene, and names the plugin, in one line, for files.
+TEST(BadInput, AMissingMediaPluginIsOneLineAndTheSceneNeedsNone) {
+    ASSERT_EQ(0, std::system("rm -rf lonely && mkdir lonely && cp " BINOFEAT_BINARY_DIR
+                             "/binofeat-sim lonely/"));
+    EXPECT_EQ(0, binofeat::test::run_program(
+                     "lonely/binofeat-sim", "--quiet --out lonely/scene " + kSmall + "--frames 2"));
+    std::string err;
+    const int rc = binofeat::test::run_program("lonely/binofeat-sim",
+                                               "--quiet --out lonely/files --left " + kData +
+                                                   "/left01.jpg --right " + kData + "/right01.jpg",
+                                               &err);
+    EXPECT_EQ(2, rc);
+    EXPECT_EQ(0u, err.find("binofeat-sim: error: ")) << err;
+    EXPECT_NE(std::string::npos, err.find("libbinofeat_media.so")) << err;
+    EXPECT_EQ(std::string::npos, err.find("(more lines)")) << err;
+    EXPECT_FALSE(binofeat::test::exists("lonely/files"));
+}
+
 TEST(Interruption, SigintStopsAtAFrameBoundaryWithAWholeSetMarkedInterrupted) {
     std::system("rm -rf int_out");
     const pid_t pid = start("--quiet " + kSmall + "--frames 20000 --out int_out", "int.log");

@@ -11,14 +11,11 @@
 #include <limits>
 #include <list>
 #include <map>
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
-#include <opencv2/videoio/registry.hpp>
 #include <stdexcept>
 #include <utility>
 
 #include "io/io.hpp"
+#include "io/media.hpp"
 
 namespace binofeat {
 namespace {
@@ -184,55 +181,34 @@ class VideoStream {
         if (access(path_.c_str(), R_OK) != 0) {
             throw InputError("cannot read video '" + path_ + "': " + std::strerror(errno));
         }
-        cap_.release();
-        bool ok = false;
-        try {
-            const int backend =
-                cv::videoio_registry::hasBackend(cv::CAP_FFMPEG) ? cv::CAP_FFMPEG : cv::CAP_ANY;
-            ok = cap_.open(path_, backend) && cap_.isOpened();
-        } catch (const cv::Exception&) {
-            ok = false;
-        }
-        if (!ok) throw InputError("cannot open video '" + path_ + "'");
+        if (!decoder_) decoder_ = media().video();
+        if (!decoder_->open(path_)) throw InputError("cannot open video '" + path_ + "'");
         next_ = 0;
     }
 
     // Decodes the next frame as grey; false at the end of the video.
     bool read(ImageU8& out) {
-        bool ok = false;
-        try {
-            ok = cap_.read(frame_);
-        } catch (const cv::Exception&) {
-            throw InputError("cannot decode frame " + std::to_string(next_) + " of video '" +
-                             path_ + "'");
+        int channels = 0;
+        switch (decoder_->read(out, channels)) {
+            case VideoDecoder::Read::frame:
+                ++next_;
+                return true;
+            case VideoDecoder::Read::end:
+                return false;
+            case VideoDecoder::Read::error:
+                throw InputError("cannot decode frame " + std::to_string(next_) + " of video '" +
+                                 path_ + "'");
+            case VideoDecoder::Read::not_8_bit:
+                throw InputError("video '" + path_ + "' does not have 8-bit samples");
+            case VideoDecoder::Read::channels:
+                break;
         }
-        if (!ok || frame_.empty()) return false;
-        if (frame_.depth() != CV_8U) {
-            throw InputError("video '" + path_ + "' does not have 8-bit samples");
-        }
-        const cv::Mat* grey = &frame_;
-        if (frame_.channels() == 3) {
-            cv::cvtColor(frame_, grey_, cv::COLOR_BGR2GRAY);
-            grey = &grey_;
-        } else if (frame_.channels() == 4) {
-            cv::cvtColor(frame_, grey_, cv::COLOR_BGRA2GRAY);
-            grey = &grey_;
-        } else if (frame_.channels() != 1) {
-            throw InputError("video '" + path_ + "' has " + std::to_string(frame_.channels()) +
-                             " channels");
-        }
-        out = ImageU8(grey->cols, grey->rows);
-        for (int y = 0; y < grey->rows; ++y)
-            std::memcpy(out.row(y), grey->ptr<std::uint8_t>(y),
-                        static_cast<std::size_t>(grey->cols));
-        ++next_;
-        return true;
+        throw InputError("video '" + path_ + "' has " + std::to_string(channels) + " channels");
     }
 
   private:
     std::string path_;
-    cv::VideoCapture cap_;
-    cv::Mat frame_, grey_;
+    std::unique_ptr<VideoDecoder> decoder_;
     int next_ = 0;
 };
 

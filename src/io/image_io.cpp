@@ -19,10 +19,10 @@
 #include <mutex>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "io/io.hpp"
+#include "io/media.hpp"
 
 namespace binofeat {
 namespace {
@@ -289,26 +289,24 @@ ImageU8 decode_grey(const std::uint8_t* data, std::size_t size, const std::strin
     }
     if (check.verdict == Verdict::too_large) too_large(name, check.width, check.height, max_pixels);
 
-    cv::Mat m;
+    ImageU8 img;
     std::string reason;
-    try {
+    bool not_8_bit = false;
+    bool ok = false;
+    {
+        const Media& codecs = media();
         const CerrCapture capture;
-        const cv::Mat buffer(1, static_cast<int>(size), CV_8U, const_cast<std::uint8_t*>(data));
-        m = cv::imdecode(buffer, cv::IMREAD_GRAYSCALE);
-        reason = capture.reason();
-    } catch (const cv::Exception& e) {
-        reason = one_line(e.err);
+        ok = codecs.decode_grey(data, size, img, reason, not_8_bit);
+        reason = reason.empty() ? capture.reason() : one_line(reason);
     }
-    if (m.empty()) {
+    if (!ok && not_8_bit) throw InputError("image '" + name + "' did not decode to 8-bit grey");
+    if (!ok) {
         throw InputError("cannot decode image '" + name + "'" +
                          (reason.empty() ? "" : ": " + reason));
     }
-    if (m.type() != CV_8UC1) throw InputError("image '" + name + "' did not decode to 8-bit grey");
-    const auto w = static_cast<std::uint64_t>(m.cols), h = static_cast<std::uint64_t>(m.rows);
+    const auto w = static_cast<std::uint64_t>(img.width),
+               h = static_cast<std::uint64_t>(img.height);
     if (w * h > max_pixels) too_large(name, w, h, max_pixels);
-    ImageU8 img(m.cols, m.rows);
-    for (int y = 0; y < m.rows; ++y)
-        std::memcpy(img.row(y), m.ptr<std::uint8_t>(y), static_cast<std::size_t>(m.cols));
     return img;
 }
 

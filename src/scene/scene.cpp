@@ -4,14 +4,18 @@
 // casting in render.cpp and the ground truth in ground_truth.cpp.
 #include "scene/scene.hpp"
 
+#include <jpeglib.h>
+
 #include <algorithm>
 #include <cmath>
+#include <csetjmp>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
@@ -27,15 +31,83 @@ namespace {
 constexpr double kMaxDisparity = 128.0;
 constexpr int kMaxFrames = 1000000;
 
+// The JPEG degradation with libjpeg itself, as OpenCV's imencode(".jpg", IMWRITE_JPEG_QUALITY) and
+// imdecode(IMREAD_GRAYSCALE) call it for a grey image (the library's defaults, baseline
+// quantisation tables scaled to `quality`), so the pixels are the same without loading OpenCV's
+// codecs. libjpeg reports errors by longjmp: no object with a destructor lives between setjmp and
+// the library's calls.
+struct JpegError {
+    jpeg_error_mgr manager;
+    std::jmp_buf jump;
+};
+
+[[noreturn]] void jpeg_fail(j_common_ptr info) {
+    std::longjmp(reinterpret_cast<JpegError*>(info->err)->jump, 1);
+}
+
+// Returns false if libjpeg failed; `buffer` (malloc'ed by libjpeg) is freed by the caller.
+bool jpeg_encode(const ImageU8& img, int quality, unsigned char** buffer, unsigned long* size) {
+    jpeg_compress_struct info;
+    JpegError error;
+    info.err = jpeg_std_error(&error.manager);
+    error.manager.error_exit = jpeg_fail;
+    if (setjmp(error.jump)) {
+        jpeg_destroy_compress(&info);
+        return false;
+    }
+    jpeg_create_compress(&info);
+    jpeg_mem_dest(&info, buffer, size);
+    info.image_width = static_cast<JDIMENSION>(img.width);
+    info.image_height = static_cast<JDIMENSION>(img.height);
+    info.input_components = 1;
+    info.in_color_space = JCS_GRAYSCALE;
+    jpeg_set_defaults(&info);
+    jpeg_set_quality(&info, quality, TRUE);
+    jpeg_start_compress(&info, TRUE);
+    while (info.next_scanline < info.image_height) {
+        JSAMPROW row = const_cast<JSAMPROW>(img.row(static_cast<int>(info.next_scanline)));
+        jpeg_write_scanlines(&info, &row, 1);
+    }
+    jpeg_finish_compress(&info);
+    jpeg_destroy_compress(&info);
+    return true;
+}
+
+bool jpeg_decode(const unsigned char* buffer, unsigned long size, ImageU8& img) {
+    jpeg_decompress_struct info;
+    JpegError error;
+    info.err = jpeg_std_error(&error.manager);
+    error.manager.error_exit = jpeg_fail;
+    if (setjmp(error.jump)) {
+        jpeg_destroy_decompress(&info);
+        return false;
+    }
+    jpeg_create_decompress(&info);
+    jpeg_mem_src(&info, buffer, size);
+    jpeg_read_header(&info, TRUE);
+    info.out_color_space = JCS_GRAYSCALE;
+    jpeg_start_decompress(&info);
+    if (info.output_width != static_cast<JDIMENSION>(img.width) ||
+        info.output_height != static_cast<JDIMENSION>(img.height) || info.output_components != 1) {
+        jpeg_destroy_decompress(&info);
+        return false;
+    }
+    while (info.output_scanline < info.output_height) {
+        JSAMPROW row = img.row(static_cast<int>(info.output_scanline));
+        jpeg_read_scanlines(&info, &row, 1);
+    }
+    jpeg_finish_decompress(&info);
+    jpeg_destroy_decompress(&info);
+    return true;
+}
+
 void jpeg_round_trip(ImageU8& img, int quality) {
-    cv::Mat m(img.height, img.width, CV_8U, img.data.data());
-    std::vector<std::uint8_t> buf;
-    cv::imencode(".jpg", m, buf, {cv::IMWRITE_JPEG_QUALITY, quality});
-    cv::Mat dec = cv::imdecode(buf, cv::IMREAD_GRAYSCALE);
-    if (dec.rows != img.height || dec.cols != img.width || dec.type() != CV_8U)
-        throw std::runtime_error("scene: JPEG round trip failed");
-    for (int y = 0; y < img.height; ++y)
-        std::copy(dec.ptr<std::uint8_t>(y), dec.ptr<std::uint8_t>(y) + img.width, img.row(y));
+    unsigned char* buffer = nullptr;
+    unsigned long size = 0;
+    bool ok = jpeg_encode(img, quality, &buffer, &size);
+    ok = ok && jpeg_decode(buffer, size, img);
+    std::free(buffer);
+    if (!ok) throw std::runtime_error("scene: JPEG round trip failed");
 }
 
 // Brightness, blur, noise and quantisation, in that order, for views that need the whole float
