@@ -73,7 +73,7 @@ add_library(binofeat_scene STATIC
   src/scene/scene.cpp src/scene/layout.cpp src/scene/texture.cpp src/scene/render.cpp
   src/scene/ground_truth.cpp)
 target_link_libraries(binofeat_scene PUBLIC binofeat_core opencv_core opencv_imgproc
-                      PRIVATE JPEG::JPEG)
+                      PRIVATE JPEG::JPEG TBB::tbb)
 target_include_directories(binofeat_scene PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Files, calibration, generated scenes and the reference chain (OpenCV for I/O only).

@@ -111,6 +111,7 @@ FramePlan SceneGenerator::Impl::plan(const SceneParams& p, const std::vector<Cam
     out.grids.resize(planes.size());
     std::lock_guard<std::mutex> lock(cache.mutex);
     cache.begin_frame();
+    std::vector<TileCache::Request> requests;
     for (int i = 0; i < static_cast<int>(planes.size()); ++i) {
         const SurfacePlane& pl = planes[i];
         Grid& g = out.grids[i];
@@ -153,12 +154,14 @@ FramePlan SceneGenerator::Impl::plan(const SceneParams& p, const std::vector<Cam
         g.vmax = g.ntv * static_cast<double>(kTile) - 1e-6;
         g.tiles.resize(static_cast<std::size_t>(g.ntu) * g.ntv);
         for (int b = 0; b < g.ntv; ++b) {
-            for (int a = 0; a < g.ntu; ++a) {
-                TilePtr tile = cache.get(i, pl, tu0 + a, tv0 + b);
-                g.tiles[static_cast<std::size_t>(b) * g.ntu + a] = tile->data();
-                out.keep.push_back(std::move(tile));
-            }
+            for (int a = 0; a < g.ntu; ++a) requests.push_back({i, &pl, tu0 + a, tv0 + b});
         }
+    }
+    // The tiles of every grid at once, so that those missing are generated side by side.
+    out.keep = cache.get_all(requests);
+    std::size_t k = 0;
+    for (Grid& g : out.grids) {
+        for (const float*& tile : g.tiles) tile = out.keep[k++]->data();
     }
     cache.trim();
     return out;

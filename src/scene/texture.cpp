@@ -3,6 +3,9 @@
 // without tiles, evaluating each sample's four texels directly (far minified views).
 #include "scene/texture.hpp"
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -176,6 +179,44 @@ TilePtr TileCache::get(int index, const SurfacePlane& pl, std::int64_t a, std::i
     }
     e.stamp = clock_;
     return e.tile;
+}
+
+std::vector<TilePtr> TileCache::get_all(const std::vector<Request>& requests) {
+    std::vector<TilePtr> out(requests.size());
+    std::vector<std::size_t> missing;
+    for (std::size_t k = 0; k < requests.size(); ++k) {
+        const Request& r = requests[k];
+        Entry& e = tiles_[TileKey{r.index, r.a, r.b}];
+        e.stamp = clock_;
+        if (e.tile) {
+            out[k] = e.tile;
+        } else {
+            missing.push_back(k);
+        }
+    }
+    // Isolated: while this thread waits for the tiles it takes no other task of its arena, which
+    // could be a render of the same generator waiting for the mutex this caller holds.
+    tbb::this_task_arena::isolate([&] {
+        tbb::parallel_for(std::size_t{0}, missing.size(), [&](std::size_t m) {
+            const Request& r = requests[missing[m]];
+            auto tile = std::make_shared<Tile>(static_cast<std::size_t>(kStride) * kStride);
+            TexelScratch scratch;
+            std::vector<Shape> shapes;
+            generate_texels(
+                *r.plane, r.a * kTile, r.b * kTile, kStride, kStride, tile->data(), kStride,
+                [&](std::int64_t ci, std::int64_t cj) -> const std::vector<Shape>& {
+                    shapes = cell_shapes(r.plane->salt, ci, cj);
+                    return shapes;
+                },
+                scratch);
+            out[missing[m]] = std::move(tile);
+        });
+    });
+    for (const std::size_t k : missing) {
+        const Request& r = requests[k];
+        tiles_[TileKey{r.index, r.a, r.b}].tile = out[k];
+    }
+    return out;
 }
 
 void TileCache::trim() {

@@ -77,6 +77,15 @@ class TileCache {
 
     TilePtr get(int index, const SurfacePlane& pl, std::int64_t a, std::int64_t b);
 
+    // get() of each request, in order; the tiles not in the cache are generated in parallel
+    // (oneTBB). A tile is a function of its key alone, so the bytes do not depend on the threads.
+    struct Request {
+        int index;
+        const SurfacePlane* plane;
+        std::int64_t a, b;
+    };
+    std::vector<TilePtr> get_all(const std::vector<Request>& requests);
+
     void trim();
 
   private:
