@@ -195,7 +195,7 @@ add_test(NAME test_tlm COMMAND test_tlm)
 set_tests_properties(test_tlm PROPERTIES TIMEOUT 120 LABELS fast)
 
 add_executable(binofeat-sim sc_main/binofeat_sim.cpp sc_main/result_files.cpp sc_main/output_set.cpp)
-target_link_libraries(binofeat-sim PRIVATE binofeat_models binofeat_cli binofeat_eval)
+target_link_libraries(binofeat-sim PRIVATE binofeat_models binofeat_cli binofeat_eval TBB::tbb)
 set_target_properties(binofeat-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 binofeat_test(test_soc LIBS binofeat_io LABELS system TIMEOUT 900)
 binofeat_test(test_check_mode LIBS binofeat_io LABELS system TIMEOUT 900)

@@ -7,6 +7,7 @@
 // SIGHUP (the frames done are written, status "interrupted"; a second signal leaves --out as it
 // was). The output folder is replaced as a whole when the run ends (output_set.hpp).
 #include <signal.h>
+#include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -356,6 +357,9 @@ int sc_main(int argc, char** argv) {
             throw ParamError("--left needs --right (or use --image)");
         if (o.videos.size() > 2)
             throw ParamError("--video takes one (monocular) or two (left right) files");
+        // --threads 1: no thread but this one, in the scene generator's parallel loops too.
+        std::optional<tbb::global_control> one_thread;
+        if (o.threads == 1) one_thread.emplace(tbb::global_control::max_allowed_parallelism, 1);
         std::unique_ptr<FrameSource> source;
         if (!o.images.empty()) {
             source = make_file_source(o.images, {});

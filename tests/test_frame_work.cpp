@@ -54,7 +54,7 @@ TEST(FrameWork, ExpectsTheExtractorOnTheRectifiedFrame) {
                 const auto x = work.expected(c, n);
                 ASSERT_TRUE(x) << n;
                 const ImageU8 rect = remap(check->frame(c, n), *m[c]);
-                EXPECT_EQ(rect.data, x->rectified.data);
+                EXPECT_EQ(rect.data, x->rectified->data);
                 const std::vector<Feature> want = extract(rect, p);
                 EXPECT_TRUE(want == x->features);
                 EXPECT_EQ(want.size(), x->row_end.back());
@@ -80,7 +80,7 @@ std::vector<Feature> checked(const ImageU8& img, std::shared_ptr<const ExpectedI
 
 std::shared_ptr<ExpectedImage> expect(const ImageU8& img) {
     auto x = std::make_shared<ExpectedImage>();
-    x->rectified = img;
+    x->rectified = std::make_shared<const ImageU8>(img);
     Extractor ex(img.width, img.height, ExtractorParams{});
     for (int y = 0; y < img.height; ++y) {
         ex.push_row(img.row(y), x->features);

@@ -18,8 +18,9 @@ CheckedExtractor::CheckedExtractor(int width, int height, const ExtractorParams&
 
 void CheckedExtractor::start_image(std::shared_ptr<const ExpectedImage> expected) {
     // Only at an image's first row (an image cut short would leave the Extractor mid-image).
-    const bool fits = y_ == 0 && expected && expected->rectified.width == width_ &&
-                      expected->rectified.height == height_ &&
+    const bool fits = y_ == 0 && expected && expected->rectified &&
+                      expected->rectified->width == width_ &&
+                      expected->rectified->height == height_ &&
                       expected->row_end.size() == static_cast<std::size_t>(height_);
     expected_ = fits ? std::move(expected) : nullptr;
 }
@@ -30,7 +31,7 @@ void CheckedExtractor::push_row(const std::uint8_t* row, std::vector<Feature>& o
     ++rows_;
     const ExpectedImage* x = expected_.get();
     if (x != nullptr &&
-        std::memcmp(row, x->rectified.row(y), static_cast<std::size_t>(width_)) == 0) {
+        std::memcmp(row, x->rectified->row(y), static_cast<std::size_t>(width_)) == 0) {
         const std::uint32_t from = y ? x->row_end[static_cast<std::size_t>(y) - 1] : 0,
                             to = x->row_end[static_cast<std::size_t>(y)];
         out.insert(out.end(), x->features.begin() + from, x->features.begin() + to);
@@ -39,7 +40,7 @@ void CheckedExtractor::push_row(const std::uint8_t* row, std::vector<Feature>& o
         if (x != nullptr) {
             // The first row that differs: the Extractor catches up on the rows before.
             discard_.clear();
-            for (int r = 0; r < y; ++r) extractor_.push_row(x->rectified.row(r), discard_);
+            for (int r = 0; r < y; ++r) extractor_.push_row(x->rectified->row(r), discard_);
             expected_.reset();
         }
         extractor_.push_row(row, out);
@@ -164,11 +165,13 @@ void FrameWork::expect_task(int n, int camera, std::shared_ptr<const ImageU8> im
     std::shared_ptr<ExpectedImage> x;
     try {
         x = std::make_shared<ExpectedImage>();
-        x->rectified = identity_[camera] ? *image : remap(*image, *maps_[camera]);
+        x->rectified = identity_[camera]
+                           ? image
+                           : std::make_shared<const ImageU8>(remap(*image, *maps_[camera]));
         Extractor extractor(image->width, image->height, params_);
         x->row_end.reserve(static_cast<std::size_t>(image->height));
         for (int y = 0; y < image->height; ++y) {
-            extractor.push_row(x->rectified.row(y), x->features);
+            extractor.push_row(x->rectified->row(y), x->features);
             x->row_end.push_back(static_cast<std::uint32_t>(x->features.size()));
         }
     } catch (...) {

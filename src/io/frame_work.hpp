@@ -26,7 +26,8 @@ namespace binofeat {
 // One camera frame as the extractor should see it: rectified, with the key points each row
 // completes (the Extractor's output for row y is features[row_end[y - 1], row_end[y]) ).
 struct ExpectedImage {
-    ImageU8 rectified;
+    // The camera's own image where its rectification is the identity (no copy).
+    std::shared_ptr<const ImageU8> rectified;
     std::vector<Feature> features;
     std::vector<std::uint32_t> row_end;
 };

@@ -70,18 +70,39 @@ void sample_tiles(const Grid& g, const Affine& u, const Affine& v, int b, int e,
         const auto fv = static_cast<float>(vv - iv);
         const float* const* tile_row = tiles + (iv >> kTileBits) * ntu;
         const int offset = (iv & (kTile - 1)) * kStride;
-        auto texel = [&](int iu) {
-            return tile_row[iu >> kTileBits] + offset + (iu & (kTile - 1));
-        };
-        for (int x = b; x < e; ++x) {
-            if ((x & 7) == 0) {
-                const float* ahead = texel(static_cast<int>(clamp_u(u.at(x + kAhead))));
-                __builtin_prefetch(ahead);
-                __builtin_prefetch(ahead + kStride);
+        // Loops the compiler vectorises, each operation as the scalar code does it, so the bits
+        // are the same: the texel coordinate of every pixel, then the pixels of each run that
+        // stays in one tile (u is affine in x, so the runs are contiguous), from that tile.
+        thread_local std::vector<int> column;
+        thread_local std::vector<float> fraction;
+        const std::size_t n = static_cast<std::size_t>(e - b);
+        if (column.size() < n) {
+            column.resize(n);
+            fraction.resize(n);
+        }
+        int* __restrict iu = column.data();
+        float* __restrict fu = fraction.data();
+        for (int k = 0; k < e - b; ++k) {
+            const double uu = clamp_u(u.at(b + k));
+            const int i = static_cast<int>(uu);
+            iu[k] = i;
+            fu[k] = static_cast<float>(uu - i);
+        }
+        float* __restrict out = row + b;
+        for (int k = 0; k < e - b;) {
+            const int tile = iu[k] >> kTileBits;
+            int end = k + 1;
+            while (end < e - b && (iu[end] >> kTileBits) == tile) ++end;
+            const float* __restrict top = tile_row[tile] + offset;
+            const float* __restrict bottom = top + kStride;
+            int j = k;
+            for (; j < end; ++j) {
+                const int t = iu[j] & (kTile - 1);
+                const float upper = top[t] + fu[j] * (top[t + 1] - top[t]);
+                const float lower = bottom[t] + fu[j] * (bottom[t + 1] - bottom[t]);
+                out[j] = upper + fv * (lower - upper);
             }
-            const double uu = clamp_u(u.at(x));
-            const int iu = static_cast<int>(uu);
-            row[x] = bilerp(texel(iu), kStride, static_cast<float>(uu - iu), fv);
+            k = end;
         }
         return;
     }

@@ -5,6 +5,8 @@
 #include "scene/scene.hpp"
 
 #include <jpeglib.h>
+#include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -225,23 +227,26 @@ SceneFrame SceneGenerator::render(int frame, bool with_ground_truth) const {
         gt.prev_y = &out.prev_y;
     }
     GroundTruth* truth = with_ground_truth ? &gt : nullptr;
-    if (p.blur_sigma > 0 || p.noise_sigma > 0) {
-        Plane<float> lf(w, h), rf(w, h);
-        render_view(planes, plan, left, w, h, {&lf, nullptr, 0.0f}, truth);
-        render_view(planes, plan, right, w, h, {&rf, nullptr, 0.0f}, nullptr);
-        out.left = degrade(lf, p, frame, 0);
-        out.right = degrade(rf, p, frame, 1);
-    } else {
-        const auto offset = static_cast<float>(frame * p.brightness_step);
-        out.left = ImageU8(w, h);
-        out.right = ImageU8(w, h);
-        render_view(planes, plan, left, w, h, {nullptr, &out.left, offset}, truth);
-        render_view(planes, plan, right, w, h, {nullptr, &out.right, offset}, nullptr);
-    }
-    if (p.jpeg_quality > 0) {
-        jpeg_round_trip(out.left, p.jpeg_quality);
-        jpeg_round_trip(out.right, p.jpeg_quality);
-    }
+    // The two views side by side (oneTBB; isolated, so that a waiting thread takes no other task
+    // of its arena): each writes only its own image, so the bytes do not depend on the threads.
+    auto view = [&](int v) {
+        const Camera& cam = v == 0 ? left : right;
+        ImageU8& image = v == 0 ? out.left : out.right;
+        GroundTruth* view_truth = v == 0 ? truth : nullptr;
+        if (p.blur_sigma > 0 || p.noise_sigma > 0) {
+            Plane<float> f(w, h);
+            render_view(planes, plan, cam, w, h, {&f, nullptr, 0.0f}, view_truth);
+            image = degrade(f, p, frame, v);
+        } else {
+            image = ImageU8(w, h);
+            render_view(planes, plan, cam, w, h,
+                        {nullptr, &image, static_cast<float>(frame * p.brightness_step)},
+                        view_truth);
+        }
+        if (p.jpeg_quality > 0) jpeg_round_trip(image, p.jpeg_quality);
+    };
+    tbb::this_task_arena::isolate(
+        [&] { tbb::parallel_invoke([&] { view(0); }, [&] { view(1); }); });
     return out;
 }
 
