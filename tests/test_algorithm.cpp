@@ -362,11 +362,16 @@ TEST(Extractor, VectorKernelsEqualTheReferenceRowByRow) {
     std::size_t total = 0;
     for (const Datapath dp : {Datapath::Fixed, Datapath::Float}) {
         for (const double threshold : {150.0, 1.0, 4000.0}) {
-            for (const int bits : {28, 21, 32}) {
+            for (const int bits : {28, 21, 32, 0}) {
                 ExtractorParams p;
                 p.datapath = dp;
                 p.threshold = threshold;
                 p.fx.integral_bits = bits;
+                if (bits == 0) {  // the widest format the parameters allow
+                    p.fx = {32, 30, 12, 16};
+                    p.omega = 2.0;
+                    p.threshold = threshold * 50;
+                }
                 for (const ImageU8& img : images) {
                     Extractor ref(img.width, img.height, p, default_brief_pattern(),
                                   Extractor::Kernels::Reference);

@@ -27,6 +27,39 @@ struct FixedDet {
         return std::ldexp(static_cast<double>(v), -k.det_frac_bits);
     }
     Value det(const RawResponse& r, int scale) const { return fixed_det(r, scale, k); }
+
+    // fixed_det with the normalised responses narrowed to 32 bits, so that every product is a
+    // 32 x 32 -> 64-bit multiply (the vector units have those; 64 x 64 is slower). The same
+    // value wherever `narrow` holds: every intermediate then fits its narrower type.
+    bool narrow = narrow_fits(k);
+    Value det_narrow(const RawResponse& r, int scale) const {
+        const auto inv = static_cast<std::int32_t>(k.inv_area[scale]);
+        const auto norm = [&](std::int32_t v) {
+            return static_cast<std::int32_t>(
+                round_shift(static_cast<std::int64_t>(v) * inv, k.norm_shift));
+        };
+        const std::int32_t xx = norm(r.dxx), yy = norm(r.dyy), xy = norm(r.dxy);
+        const auto wxy = static_cast<std::int32_t>(round_shift(
+            static_cast<std::int64_t>(xy) * static_cast<std::int32_t>(k.omega_q), k.omega_shift));
+        return static_cast<std::int64_t>(xx) * yy -
+               static_cast<std::int64_t>(wxy) * static_cast<std::int64_t>(wxy);
+    }
+
+    static bool narrow_fits(const FixedConstants& k) {
+        constexpr std::int64_t kMax32 = 0x7fffffff;
+        // |Dxx|, |Dyy|, |Dxy| <= 2 * 255 * L^2 at any scale (each weight sum is at most 2 L^2).
+        constexpr std::int64_t raw = 2 * 255 * kMaxFilterSide * kMaxFilterSide;
+        if (k.omega_q < 0 || k.omega_q > kMax32 || k.norm_shift < 0 || k.norm_shift > 40 ||
+            k.omega_shift < 0 || k.omega_shift > 40)
+            return false;
+        std::int64_t response = 0;
+        for (int s = 0; s < kScales; ++s) {
+            if (k.inv_area[s] < 0 || k.inv_area[s] > kMax32) return false;
+            response = std::max(response, round_shift(raw * k.inv_area[s], k.norm_shift) + 1);
+        }
+        if (response > kMax32 || response > (std::int64_t{1} << 62) / (k.omega_q + 1)) return false;
+        return round_shift(response * k.omega_q, k.omega_shift) + 1 <= kMax32;
+    }
 };
 
 struct FloatDet {
@@ -36,6 +69,8 @@ struct FloatDet {
     Value threshold() const { return thr; }
     double to_response(Value v) const { return v; }
     Value det(const RawResponse& r, int scale) const { return float_det(r, scale, omega); }
+    bool narrow = false;
+    Value det_narrow(const RawResponse& r, int scale) const { return det(r, scale); }
 };
 
 }  // namespace
@@ -50,9 +85,8 @@ namespace {
 namespace hn = hwy::HWY_NAMESPACE;
 
 // Kernels::Reference computes one pixel at a time, as written in kernels.hpp; Kernels::Vector
-// computes rows: the box sums from column differences of two integral rows (the same sums modulo
-// 2^32, hence the same masked box), laid out so the compiler vectorises them, and the NMS with
-// Highway. Both give the same bits (tests/test_algorithm.cpp compares them).
+// computes rows: det(H) in loops the compiler vectorises, the NMS with Highway and BRIEF from
+// fixed offsets. Both give the same bits (tests/test_algorithm.cpp compares them).
 template <typename Policy, bool kVector>
 class ExtractorImpl final : public Extractor::Impl {
     using Value = typename Policy::Value;
@@ -64,7 +98,6 @@ class ExtractorImpl final : public Extractor::Impl {
         det_.assign(static_cast<std::size_t>(kScales) * 3 * w, Value{});
         smooth_.assign(static_cast<std::size_t>(kBriefWindow) * w, 0u);
         if (kVector) {
-            columns_.assign(static_cast<std::size_t>(kColumnRows) * (w + 1), 0u);
             flags_.assign(static_cast<std::size_t>(w), 0u);
             smooth_.assign(static_cast<std::size_t>(2 * kBriefWindow) * w, 0u);
             for (int i = 0; i < kBriefPairs; ++i) {
@@ -217,25 +250,23 @@ class ExtractorImpl final : public Extractor::Impl {
         return true;
     }
 
-    // compute_det_row with whole rows: per scale, the difference of the two integral rows of each
-    // box pair (bottom - top, modulo 2^32), from which a box is the masked difference of two
-    // columns, exactly box_sum's (bottom[x1] - bottom[x0] - top[x1] + top[x0]) & mask.
+    // compute_det_row as loops the compiler vectorises: the box sums a row at a time, and det(H)
+    // with 32 x 32 -> 64-bit products where the format allows (FixedDet::det_narrow).
     void compute_det_row_vector(int y) {
         const int x0 = kDetMargin, x1 = w_ - kDetMargin;
-        const std::size_t n = static_cast<std::size_t>(w_) + 1;
         const std::uint32_t mask = mask_;
         for (int s = 0; s < kScales; ++s) {
             const HessianGeometry& g = geom_[s];
-            std::uint32_t* __restrict cxx = columns_.data();
-            std::uint32_t* __restrict cyy = cxx + n;
-            std::uint32_t* __restrict cym = cyy + n;
-            std::uint32_t* __restrict ca = cym + n;
-            std::uint32_t* __restrict cb = ca + n;
-            column_difference(irow(y + g.dxx_all.y0), irow(y + g.dxx_all.y1), cxx, n);
-            column_difference(irow(y + g.dyy_all.y0), irow(y + g.dyy_all.y1), cyy, n);
-            column_difference(irow(y + g.dyy_mid.y0), irow(y + g.dyy_mid.y1), cym, n);
-            column_difference(irow(y + g.dxy[0].y0), irow(y + g.dxy[0].y1), ca, n);
-            column_difference(irow(y + g.dxy[1].y0), irow(y + g.dxy[1].y1), cb, n);
+            const std::uint32_t* __restrict xx_t = irow(y + g.dxx_all.y0);
+            const std::uint32_t* __restrict xx_b = irow(y + g.dxx_all.y1);
+            const std::uint32_t* __restrict yy_t = irow(y + g.dyy_all.y0);
+            const std::uint32_t* __restrict yy_b = irow(y + g.dyy_all.y1);
+            const std::uint32_t* __restrict ym_t = irow(y + g.dyy_mid.y0);
+            const std::uint32_t* __restrict ym_b = irow(y + g.dyy_mid.y1);
+            const std::uint32_t* __restrict a_t = irow(y + g.dxy[0].y0);
+            const std::uint32_t* __restrict a_b = irow(y + g.dxy[0].y1);
+            const std::uint32_t* __restrict b_t = irow(y + g.dxy[1].y0);
+            const std::uint32_t* __restrict b_b = irow(y + g.dxy[1].y1);
             const int xa0 = g.dxx_all.x0, xa1 = g.dxx_all.x1;
             const int xm0 = g.dxx_mid.x0, xm1 = g.dxx_mid.x1;
             const int ya0 = g.dyy_all.x0, ya1 = g.dyy_all.x1;
@@ -243,25 +274,28 @@ class ExtractorImpl final : public Extractor::Impl {
             const int pa0 = g.dxy[0].x0, pa1 = g.dxy[0].x1;
             const int pb0 = g.dxy[1].x0, pb1 = g.dxy[1].x1;
             Value* __restrict out = drow(s, y);
-            for (int x = x0; x < x1; ++x) {
-                const auto box = [&](const std::uint32_t* c, int b0, int b1) {
-                    return static_cast<std::int32_t>((c[x + b1] - c[x + b0]) & mask);
-                };
-                RawResponse r;
-                r.dxx = box(cxx, xa0, xa1) - 3 * box(cxx, xm0, xm1);
-                r.dyy = box(cyy, ya0, ya1) - 3 * box(cym, ym0, ym1);
-                // dxy[0] = (xa, ya), dxy[1] = (xb, yb), dxy[2] = (xb, ya), dxy[3] = (xa, yb)
-                r.dxy =
-                    box(ca, pa0, pa1) + box(cb, pb0, pb1) - box(ca, pb0, pb1) - box(cb, pa0, pa1);
-                out[x] = policy_.det(r, s);
+            const auto row = [&](auto det) {
+                for (int x = x0; x < x1; ++x) {
+                    const auto box = [&](const std::uint32_t* t, const std::uint32_t* b, int b0,
+                                         int b1) {
+                        return static_cast<std::int32_t>(
+                            (b[x + b1] - b[x + b0] - t[x + b1] + t[x + b0]) & mask);
+                    };
+                    RawResponse r;
+                    r.dxx = box(xx_t, xx_b, xa0, xa1) - 3 * box(xx_t, xx_b, xm0, xm1);
+                    r.dyy = box(yy_t, yy_b, ya0, ya1) - 3 * box(ym_t, ym_b, ym0, ym1);
+                    // dxy[0] = (xa, ya), dxy[1] = (xb, yb), dxy[2] = (xb, ya), dxy[3] = (xa, yb)
+                    r.dxy = box(a_t, a_b, pa0, pa1) + box(b_t, b_b, pb0, pb1) -
+                            box(a_t, a_b, pb0, pb1) - box(b_t, b_b, pa0, pa1);
+                    out[x] = det(r);
+                }
+            };
+            if (policy_.narrow) {
+                row([&](const RawResponse& r) { return policy_.det_narrow(r, s); });
+            } else {
+                row([&](const RawResponse& r) { return policy_.det(r, s); });
             }
         }
-    }
-
-    static void column_difference(const std::uint32_t* __restrict top,
-                                  const std::uint32_t* __restrict bottom,
-                                  std::uint32_t* __restrict out, std::size_t n) {
-        for (std::size_t i = 0; i < n; ++i) out[i] = bottom[i] - top[i];
     }
 
     // suppress with whole rows: a block of pixels at a time is tested against the threshold and
@@ -395,9 +429,7 @@ class ExtractorImpl final : public Extractor::Impl {
     std::vector<std::uint32_t> integral_;
     std::vector<Value> det_;
     std::vector<std::uint16_t> smooth_;
-    static constexpr int kColumnRows = 5;
-    std::vector<std::uint32_t> columns_;  // Vector: the column differences of one scale
-    std::vector<std::uint8_t> flags_;     // Vector: bit s set where scale s is a local maximum
+    std::vector<std::uint8_t> flags_;  // Vector: bit s set where scale s is a local maximum
     std::ptrdiff_t offsets_[kBriefPairs][2] = {};  // Vector: each pair's two samples
     std::vector<Feature> pending_;                 // the key-point flag FIFO
     std::size_t pending_head_ = 0;
