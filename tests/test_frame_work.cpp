@@ -64,6 +64,32 @@ TEST(FrameWork, ExpectsTheExtractorOnTheRectifiedFrame) {
     }
 }
 
+// A sequence that repeats (its period known) is read and extracted once per distinct frame: the
+// second visit of a frame serves the first visit's image and expected key points, which are
+// the source's and the Extractor's.
+TEST(FrameWork, ARepeatingSequenceIsWorkedOnOncePerDistinctFrame) {
+    auto inner = make_scene_source(scene(160, 120), 2);
+    auto check = make_scene_source(scene(160, 120), 2);
+    const int period = inner->period();
+    ASSERT_GT(period, 4);
+    ASSERT_EQ(period, SceneGenerator::max_frames(scene(160, 120)));
+    FrameWork work(*inner, kNoMaps, ExtractorParams{}, true, 2);
+    std::shared_ptr<const ExpectedImage> first[2];
+    for (int n = 0; n < period + 3; ++n) {
+        for (int c = 0; c < 2; ++c) {
+            const ImageU8& img = work.source().frame(c, n);
+            ASSERT_EQ(check->frame(c, n).data, img.data) << n;
+            const auto x = work.expected(c, n);
+            ASSERT_TRUE(x) << n;
+            EXPECT_TRUE(extract(img, ExtractorParams{}) == x->features) << n;
+            if (n == 1) first[c] = x;
+            if (n == period + 1) {
+                EXPECT_EQ(first[c], x) << "frame 1 again, camera " << c;
+            }
+        }
+    }
+}
+
 // The features the CheckedExtractor gives for `img` when told to expect `x`.
 std::vector<Feature> checked(const ImageU8& img, std::shared_ptr<const ExpectedImage> x,
                              std::uint64_t* from_expected = nullptr) {

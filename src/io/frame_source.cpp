@@ -61,6 +61,7 @@ class SceneSource final : public FrameSource {
     }
 
     bool has_frame(int n) override { return n >= 0; }
+    int period() override { return gen_.params().frames; }
 
     std::string describe() const override {
         return "scene " + size_text(width(), height()) + " seed " +
@@ -132,6 +133,7 @@ class FileSource final : public FrameSource {
     bool has_frame(int n) override {
         return n >= 0 && static_cast<std::size_t>(n) < images_[0].size();
     }
+    int period() override { return static_cast<int>(images_[0].size()); }
 
     std::string describe() const override { return describe_; }
 
@@ -247,6 +249,7 @@ class VideoSource final : public FrameSource {
         resolve(n);
         return length_ == 0 || n < length_;
     }
+    int period() override { return length_; }
 
     std::string describe() const override {
         std::string s = "video " + base_name(streams_[0]->path());

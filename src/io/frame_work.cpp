@@ -109,6 +109,11 @@ bool FrameWork::Source::has_frame(int n) {
     return w_.inner_.has_frame(n);
 }
 
+int FrameWork::Source::period() {
+    std::lock_guard<std::mutex> lk(w_.inner_mutex_);
+    return w_.inner_.period();
+}
+
 void FrameWork::schedule_locked() {
     if (stop_ || ended_ || reading_ >= 0 || next_ > asked_ + lookahead_) return;
     const int n = next_++;
@@ -125,16 +130,28 @@ void FrameWork::schedule_locked() {
 void FrameWork::read_task(int n) {
     Entry e;
     bool ok = true;
+    int key = -1;  // n % period, if the sequence repeats
+    bool seen = false;
     try {
         bool held = true;
         {
             std::lock_guard<std::mutex> lk(inner_mutex_);
             held = inner_.has_frame(n);
+            const int period = held ? inner_.period() : 0;
+            if (period > 0) key = n % period;
         }
-        if (held) {
-            e = fetch(n);
-        } else {
+        if (key >= 0) {
+            std::lock_guard<std::mutex> lk(m_);
+            const auto it = memo_.find(key);
+            if (it != memo_.end()) {
+                e = it->second;
+                seen = true;
+            }
+        }
+        if (!held) {
             ok = false;  // past the input's end: nothing to read ahead
+        } else if (!seen) {
+            e = fetch(n);
         }
     } catch (...) {
         ok = false;  // the camera's own read meets the error and reports it
@@ -144,12 +161,22 @@ void FrameWork::read_task(int n) {
     if (!ok) {
         ended_ = true;
     } else {
+        const int cameras = inner_.cameras();
+        if (key >= 0 && !seen) {
+            std::size_t bytes = 0;
+            for (int c = 0; c < cameras; ++c) bytes += e.image[c]->data.size();
+            if (memo_bytes_ + bytes <= kMemoBytes && memo_.emplace(key, e).second)
+                memo_bytes_ += bytes;
+        }
+        for (int c = 0; c < cameras; ++c) e.working[c] = false;
         auto [it, inserted] = entries_.emplace(n, std::move(e));
         if (inserted && expect_ && !stop_) {
-            for (int c = 0; c < inner_.cameras(); ++c) {
+            for (int c = 0; c < cameras; ++c) {
+                if (it->second.expected[c]) continue;  // known from the frame's earlier visit
                 try {
-                    spawn_locked(
-                        [this, n, c, img = it->second.image[c]] { expect_task(n, c, img); });
+                    spawn_locked([this, n, key, c, img = it->second.image[c]] {
+                        expect_task(n, key, c, img);
+                    });
                     it->second.working[c] = true;
                 } catch (...) {  // no expected image: the extractor extracts
                 }
@@ -161,7 +188,7 @@ void FrameWork::read_task(int n) {
     changed_.notify_all();
 }
 
-void FrameWork::expect_task(int n, int camera, std::shared_ptr<const ImageU8> image) {
+void FrameWork::expect_task(int n, int key, int camera, std::shared_ptr<const ImageU8> image) {
     std::shared_ptr<ExpectedImage> x;
     try {
         x = std::make_shared<ExpectedImage>();
@@ -178,6 +205,9 @@ void FrameWork::expect_task(int n, int camera, std::shared_ptr<const ImageU8> im
         x.reset();  // the extractor works it out itself
     }
     std::lock_guard<std::mutex> lk(m_);
+    const auto memo = memo_.find(key);
+    if (x && memo != memo_.end() && memo->second.image[camera] == image)
+        memo->second.expected[camera] = x;
     const auto it = entries_.find(n);
     if (it != entries_.end()) {
         it->second.expected[camera] = std::move(x);

@@ -63,6 +63,7 @@ class FrameWork {
     // `expect` false they only read the frames.
     FrameWork(FrameSource& inner, const RectifyMap* const maps[2], const ExtractorParams& params,
               bool expect, int workers, int lookahead = 4);
+    static constexpr std::size_t kMemoBytes = std::size_t{256} << 20;
     ~FrameWork();
     FrameWork(const FrameWork&) = delete;
     FrameWork& operator=(const FrameWork&) = delete;
@@ -82,6 +83,7 @@ class FrameWork {
         int cameras() const override { return w_.inner_.cameras(); }
         const ImageU8& frame(int camera, int n) override { return w_.frame(camera, n); }
         bool has_frame(int n) override;
+        int period() override;
         std::string describe() const override { return w_.inner_.describe(); }
 
       private:
@@ -100,7 +102,7 @@ class FrameWork {
     // Starts reading the next frame if the lookahead allows and no read is running.
     void schedule_locked();
     void read_task(int n);
-    void expect_task(int n, int camera, std::shared_ptr<const ImageU8> image);
+    void expect_task(int n, int key, int camera, std::shared_ptr<const ImageU8> image);
     void evict_locked();
     void spawn_locked(std::function<void()> task);
 
@@ -116,6 +118,11 @@ class FrameWork {
     std::mutex m_;            // the rest
     std::condition_variable changed_;
     std::map<int, Entry> entries_;
+    // The frames of a sequence that repeats (FrameSource::period), by n % period, with what is
+    // expected of them: a frame seen before is neither read nor extracted again. Up to
+    // kMemoBytes of images.
+    std::map<int, Entry> memo_;
+    std::size_t memo_bytes_ = 0;
     std::vector<int> served_;  // the last frames frame() returned: kept (FrameSource's promise)
     int asked_ = -1;           // the latest frame a camera asked for
     int next_ = 0;             // the next frame to read ahead
