@@ -6,8 +6,10 @@
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <random>
 #include <sstream>
 
+#include "io/io.hpp"
 #include "program.hpp"
 
 using namespace std::string_literals;
@@ -25,6 +27,53 @@ int run(const std::string& args, std::string* err = nullptr) {
 }
 
 }  // namespace
+
+// The CSV rows are printf's: "%d,%c,%d,%d,%d,%.9g,%s" with the descriptor's hex, and
+// "%d,%s,%d,%d,%d,%d,%d", for responses of every magnitude and sign.
+TEST(ResultFiles, CsvRowsArePrintfs) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> mantissa(-10, 10);
+    std::uniform_int_distribution<int> exponent(-40, 40), coordinate(-5, 1100);
+    binofeat::ImageFeatures img;
+    img.frame = 65535;
+    img.camera = 'R';
+    for (int i = 0; i < 2000; ++i) {
+        binofeat::Feature f;
+        f.x = coordinate(rng);
+        f.y = coordinate(rng);
+        f.scale = i % 8;
+        f.response =
+            i % 10 == 0 ? static_cast<double>(i) : std::ldexp(mantissa(rng), exponent(rng));
+        f.descriptor = {rng(), i % 3 ? rng() : 0};
+        img.features.push_back(f);
+    }
+    img.features[1].response = 0.0;
+    img.features[2].response = 1e300;
+    std::string got, want;
+    binofeat::append_features_csv(got, img);
+    char buf[200];
+    for (const auto& f : img.features) {
+        std::snprintf(buf, sizeof buf, "%d,%c,%d,%d,%d,%.9g,%s\n", img.frame, img.camera, f.x, f.y,
+                      f.scale, f.response, f.descriptor.hex().c_str());
+        want += buf;
+    }
+    EXPECT_EQ(want, got);
+    std::vector<binofeat::Match> matches;
+    for (int i = 0; i < 500; ++i) {
+        matches.push_back(
+            {i * 131 - 7, i % 2 ? binofeat::MatchKind::Trace : binofeat::MatchKind::Stereo, i,
+             coordinate(rng), coordinate(rng), coordinate(rng), coordinate(rng), i % 129});
+    }
+    got.clear();
+    want.clear();
+    binofeat::append_matches_csv(got, matches);
+    for (const auto& m : matches) {
+        std::snprintf(buf, sizeof buf, "%d,%s,%d,%d,%d,%d,%d\n", m.frame, to_string(m.kind), m.x0,
+                      m.y0, m.x1, m.y1, m.distance);
+        want += buf;
+    }
+    EXPECT_EQ(want, got);
+}
 
 TEST(RefTool, WritesTheThreeFilesForAStereoPair) {
     std::system("rm -rf ref_pair");

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -65,21 +66,62 @@ void OutputDir::write(const std::string& name, const std::string& content) const
 const char* const kFeaturesCsvHeader = "frame,camera,x,y,scale,response,descriptor\n";
 const char* const kMatchesCsvHeader = "frame,kind,x0,y0,x1,y1,distance\n";
 
-void append_features_csv(std::string& s, const ImageFeatures& img) {
+namespace {
+
+// The rows below are printf's "%d", "%c", "%s" and "%.9g" (std::to_chars with a precision is
+// specified as printf in the C locale), without its format parsing.
+struct Row {
     char buf[160];
-    for (const auto& f : img.features) {
-        std::snprintf(buf, sizeof buf, "%d,%c,%d,%d,%d,%.9g,%s\n", img.frame, img.camera, f.x, f.y,
-                      f.scale, f.response, f.descriptor.hex().c_str());
-        s += buf;
+    char* p = buf;
+    void integer(int v) { p = std::to_chars(p, buf + sizeof buf, v).ptr; }
+    void character(char c) { *p++ = c; }
+    void text(const char* t) {
+        while (*t) *p++ = *t++;
+    }
+    void general9(double v) {
+        p = std::to_chars(p, buf + sizeof buf, v, std::chars_format::general, 9).ptr;
+    }
+    void hex(const Descriptor& d) {
+        static const char digits[] = "0123456789abcdef";
+        for (int i = 15; i >= 0; --i) *p++ = digits[(d.hi >> (4 * i)) & 0xF];
+        for (int i = 15; i >= 0; --i) *p++ = digits[(d.lo >> (4 * i)) & 0xF];
+    }
+    void append_to(std::string& s) { s.append(buf, static_cast<std::size_t>(p - buf)); }
+};
+
+}  // namespace
+
+void append_features_csv(std::string& s, const ImageFeatures& img) {
+    for (const auto& f : img.features) {  // "%d,%c,%d,%d,%d,%.9g,%s\n"
+        Row r;
+        r.integer(img.frame);
+        r.character(',');
+        r.character(img.camera);
+        for (const int v : {f.x, f.y, f.scale}) {
+            r.character(',');
+            r.integer(v);
+        }
+        r.character(',');
+        r.general9(f.response);
+        r.character(',');
+        r.hex(f.descriptor);
+        r.character('\n');
+        r.append_to(s);
     }
 }
 
 void append_matches_csv(std::string& s, const std::vector<Match>& matches) {
-    char buf[96];
-    for (const auto& m : matches) {
-        std::snprintf(buf, sizeof buf, "%d,%s,%d,%d,%d,%d,%d\n", m.frame, to_string(m.kind), m.x0,
-                      m.y0, m.x1, m.y1, m.distance);
-        s += buf;
+    for (const auto& m : matches) {  // "%d,%s,%d,%d,%d,%d,%d\n"
+        Row r;
+        r.integer(m.frame);
+        r.character(',');
+        r.text(to_string(m.kind));
+        for (const int v : {m.x0, m.y0, m.x1, m.y1, m.distance}) {
+            r.character(',');
+            r.integer(v);
+        }
+        r.character('\n');
+        r.append_to(s);
     }
 }
 
