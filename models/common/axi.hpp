@@ -63,10 +63,49 @@ struct Phases {
 
 // One transaction (an AXI burst or an AXI-Lite access). A target that does not report its data
 // phase is taken to end it with the response. A failed response is reported as an error.
+// Payloads for transact_phases, reused: constructing one allocates its extension array, which
+// a model making ten thousand bursts a frame would otherwise do for each. Every field a
+// transaction uses is set anew; the processes of one kernel share the pool (one OS thread).
+class PayloadPool {
+  public:
+    class Lease {
+      public:
+        explicit Lease(PayloadPool& pool) : pool_(pool), p_(pool.take()) {}
+        ~Lease() { pool_.free_.push_back(p_); }
+        Lease(const Lease&) = delete;
+        Lease& operator=(const Lease&) = delete;
+        tlm::tlm_generic_payload& operator*() const { return *p_; }
+
+      private:
+        PayloadPool& pool_;
+        tlm::tlm_generic_payload* p_;
+    };
+    static PayloadPool& instance() {
+        static PayloadPool pool;
+        return pool;
+    }
+    ~PayloadPool() {
+        for (auto* p : free_) delete p;
+    }
+
+  private:
+    tlm::tlm_generic_payload* take() {
+        if (free_.empty()) return new tlm::tlm_generic_payload;
+        tlm::tlm_generic_payload* p = free_.back();
+        free_.pop_back();
+        return p;
+    }
+    std::vector<tlm::tlm_generic_payload*> free_;
+};
+
 template <typename Socket>
 Phases transact_phases(Socket& socket, tlm::tlm_command cmd, std::uint64_t address,
                        std::uint8_t* data, unsigned length, const AxiMaster* master = nullptr) {
-    tlm::tlm_generic_payload p;
+    const PayloadPool::Lease lease(PayloadPool::instance());
+    tlm::tlm_generic_payload& p = *lease;
+    p.set_gp_option(tlm::TLM_MIN_PAYLOAD);
+    p.set_dmi_allowed(false);
+    p.set_byte_enable_length(0);
     p.set_command(cmd);
     p.set_address(address);
     p.set_data_ptr(data);
