@@ -92,6 +92,9 @@ void MatchExecutor::run() {
                                    rp = read_section(mb2me, mb_, secs.rp);
         const bool do_stereo = cfg_.binocular();
         const bool do_trace = secs.rp >= 0;
+        // The candidate streams laid out for MatchCore::offer_all (the same registers as offering
+        // them one by one, computed many candidates at a time).
+        const CandidateTable left(rl), right(rr), previous(rp);
         std::uint64_t cycle = pl_.now_edge();
         pl_.wait_until(cycle);
         const sc_core::sc_time start = sc_core::sc_time_stamp();
@@ -113,8 +116,7 @@ void MatchExecutor::run() {
             cycle += static_cast<std::uint64_t>(g);
             pl_.wait_until(cycle);
             state(Fsm::Running);
-            for (int j = 0; j < g; ++j)
-                for (const Feature& c : rl) stereo[j].offer(c);
+            for (int j = 0; j < g; ++j) stereo[j].offer_all(left);
             cycle += rl.size() + static_cast<std::uint64_t>(cfg_.me.core_latency);
             pl_.wait_until(cycle);
             state(Fsm::Transport);
@@ -144,12 +146,8 @@ void MatchExecutor::run() {
             // Every core sees its candidates in stream order, one per cycle; the cores are
             // independent, so each runs through its stream in turn.
             for (int j = 0; j < g; ++j) {
-                if (do_trace) {
-                    for (const Feature& c : rp) trace[j].offer(c);
-                }
-                if (do_stereo) {
-                    for (const Feature& c : rr) stereo[j].offer(c);
-                }
+                if (do_trace) trace[j].offer_all(previous);
+                if (do_stereo) stereo[j].offer_all(right);
             }
             cycle += candidates;
             cycle += static_cast<std::uint64_t>(cfg_.me.core_latency);
