@@ -2,8 +2,9 @@
 // off), beside the reference tool alone on the same frames, in the same run. Each program runs
 // as a whole process (a SystemC kernel cannot be elaborated twice), `repetitions` times; the
 // medians and their ratio are printed. Input: opencv-doc's 14 stereo pairs (docs/benchmarks.md).
-// Then the built-in scene with one thread and with the machine's cores (--threads), interleaved,
-// against the silicon's 162.76 frames per second.
+// Then the built-in scene with one thread, with the machine's cores (--threads) and in the check
+// mode, and, given a second build folder, that build's default on the same frames: interleaved,
+// against the silicon's 162.76 frames per second and against that baseline.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
     const std::string src = argc > 2 ? argv[2] : "..";
     const int frames = argc > 3 ? std::atoi(argv[3]) : 50;
     const int reps = argc > 4 ? std::atoi(argv[4]) : 5;
+    const std::string baseline = argc > 5 ? argv[5] : "";
     const std::string data = "/usr/share/doc/opencv-doc/examples/data";
     const int pairs[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14};
     // The pairs repeated until there are `frames` of them (each input is processed once).
@@ -79,21 +81,33 @@ int main(int argc, char** argv) {
     std::printf("binofeat-ref (median)     %.3f s  %.1f frames/s\n", mr, processed / mr);
     std::printf("sim / ref                 %.2f\n", ms / mr);
 
-    // The built-in scene: --threads 1 against the default (the cores), in turns.
-    const std::string scene = bin + "/binofeat-sim --quiet --config " + src +
-                              "/configs/paper.cfg --frames " + std::to_string(frames) +
-                              " --out bench_sim_scene";
-    std::vector<double> t1, tn;
+    // The built-in scene: --threads 1, the default (the cores), the check mode and the baseline
+    // build's default, in turns.
+    const std::string args = " --quiet --config " + src + "/configs/paper.cfg --frames " +
+                             std::to_string(frames) + " --out bench_sim_scene";
+    const std::string scene = bin + "/binofeat-sim" + args;
+    std::vector<double> t1, tn, tc, tb;
     for (int i = 0; i < reps; ++i) {
         t1.push_back(seconds(scene + " --threads 1 >/dev/null 2>&1"));
         tn.push_back(seconds(scene + " >/dev/null 2>&1"));
+        tc.push_back(seconds(scene + " --set soc.check_mode=true >/dev/null 2>&1"));
+        if (!baseline.empty())
+            tb.push_back(seconds(baseline + "/binofeat-sim" + args + " >/dev/null 2>&1"));
     }
-    const double m1 = median(t1), mn = median(tn);
     const double silicon = 162.76;
-    std::printf("scene, --threads 1        %.3f s  %.1f frames/s  (%.2f x the silicon)\n", m1,
-                frames / m1, frames / m1 / silicon);
-    std::printf("scene, --threads default  %.3f s  %.1f frames/s  (%.2f x the silicon)\n", mn,
-                frames / mn, frames / mn / silicon);
+    const auto line = [&](const char* what, double t) {
+        std::printf("%-26s%.3f s  %.1f frames/s  (%.2f x the silicon)\n", what, t, frames / t,
+                    frames / t / silicon);
+    };
+    const double m1 = median(t1), mn = median(tn);
+    line("scene, --threads 1", m1);
+    line("scene, --threads default", mn);
+    line("scene, check mode", median(tc));
     std::printf("threads speed-up          %.2f\n", m1 / mn);
+    if (!baseline.empty()) {
+        const double mb = median(tb);
+        line("scene, baseline build", mb);
+        std::printf("speed-up on the baseline  %.2f\n", mb / mn);
+    }
     return 0;
 }
