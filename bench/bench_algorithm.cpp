@@ -32,6 +32,16 @@ void BM_ExtractFixed(benchmark::State& state) {
 }
 BENCHMARK(BM_ExtractFixed)->Unit(benchmark::kMillisecond);
 
+// The one-pixel-at-a-time reference kernels (Extractor::Kernels::Reference), for the ratio.
+void BM_ExtractFixedReference(benchmark::State& state) {
+    ExtractorParams p;
+    for (auto _ : state) {
+        auto f = extract(image(), p, default_brief_pattern(), Extractor::Kernels::Reference);
+        benchmark::DoNotOptimize(f.data());
+    }
+}
+BENCHMARK(BM_ExtractFixedReference)->Unit(benchmark::kMillisecond);
+
 void BM_ExtractFloat(benchmark::State& state) {
     ExtractorParams p;
     p.datapath = Datapath::Float;
@@ -67,6 +77,9 @@ void BM_Match1024x1024(benchmark::State& state) {
         auto m = match_all(a, b, MatchKind::Trace, 0, p);
         benchmark::DoNotOptimize(m.data());
     }
+    state.counters["ns_per_pair"] = benchmark::Counter(
+        static_cast<double>(a.size() * b.size()),
+        benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Match1024x1024)->Unit(benchmark::kMillisecond);
 
