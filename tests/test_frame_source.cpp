@@ -176,6 +176,23 @@ TEST(FileSource, StereoPairsLoop) {
     EXPECT_THROW(s->frame(2, 0), std::out_of_range);
 }
 
+// Frames listed more than once share a key (FrameSource::frame_key), and only those: a pair is
+// the same pair only if both its files are.
+TEST(FileSource, RepeatedPairsShareAKey) {
+    const std::string l1 = data("left01.jpg"), l2 = data("left02.jpg");
+    const std::string r1 = data("right01.jpg"), r2 = data("right02.jpg");
+    auto s = make_file_source({l1, l2, l1, l1}, {r1, r2, r1, r2});
+    EXPECT_EQ(0, s->frame_key(0));
+    EXPECT_EQ(1, s->frame_key(1));
+    EXPECT_EQ(0, s->frame_key(2));  // the same two files as pair 0
+    EXPECT_EQ(3, s->frame_key(3));  // left01 with right02: a pair of its own
+    EXPECT_EQ(1, s->frame_key(5));  // the sequence loops
+    EXPECT_EQ(s->frame(0, 2).data, s->frame(0, 0).data);
+    EXPECT_EQ(s->frame(1, 2).data, s->frame(1, 0).data);
+    auto mono = make_file_source({l1, l2, l1}, {});
+    EXPECT_EQ(0, mono->frame_key(2));
+}
+
 TEST(FileSource, Monocular) {
     auto s = make_file_source({data("left01.jpg")}, {});
     EXPECT_EQ(s->cameras(), 1);

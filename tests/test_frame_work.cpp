@@ -70,9 +70,10 @@ TEST(FrameWork, ExpectsTheExtractorOnTheRectifiedFrame) {
 TEST(FrameWork, ARepeatingSequenceIsWorkedOnOncePerDistinctFrame) {
     auto inner = make_scene_source(scene(160, 120), 2);
     auto check = make_scene_source(scene(160, 120), 2);
-    const int period = inner->period();
+    const int period = SceneGenerator::max_frames(scene(160, 120));
     ASSERT_GT(period, 4);
-    ASSERT_EQ(period, SceneGenerator::max_frames(scene(160, 120)));
+    EXPECT_EQ(1, inner->frame_key(period + 1));
+    EXPECT_EQ(-1, inner->frame_key(-1));
     FrameWork work(*inner, kNoMaps, ExtractorParams{}, true, 2);
     std::shared_ptr<const ExpectedImage> first[2];
     for (int n = 0; n < period + 3; ++n) {

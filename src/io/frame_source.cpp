@@ -1,6 +1,7 @@
 #include "io/frame_source.hpp"
 
 #include <sys/stat.h>
+#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <list>
 #include <map>
@@ -61,7 +63,7 @@ class SceneSource final : public FrameSource {
     }
 
     bool has_frame(int n) override { return n >= 0; }
-    int period() override { return gen_.params().frames; }
+    int frame_key(int n) override { return n < 0 ? -1 : n % gen_.params().frames; }
 
     std::string describe() const override {
         return "scene " + size_text(width(), height()) + " seed " +
@@ -98,15 +100,40 @@ class FileSource final : public FrameSource {
                              std::to_string(right.size()) + " right image" +
                              (right.size() > 1 ? "s" : ""));
         }
+        // Each distinct file is decoded once, the files side by side (oneTBB); a failure is
+        // reported for the first file in order that fails, as reading them in turn would.
+        std::map<std::string, std::size_t> index;
+        std::vector<std::string> distinct;
+        for (const auto* names : {&left, &right}) {
+            for (const std::string& name : *names) {
+                if (index.emplace(name, distinct.size()).second) distinct.push_back(name);
+            }
+        }
+        std::vector<ImageU8> decoded(distinct.size());
+        std::vector<std::exception_ptr> failed(distinct.size());
+        tbb::parallel_for(std::size_t{0}, distinct.size(), [&](std::size_t i) {
+            try {
+                decoded[i] = load_grey(distinct[i]);
+            } catch (...) {
+                failed[i] = std::current_exception();
+            }
+        });
         for (int c = 0; c < (right.empty() ? 1 : 2); ++c) {
             for (const std::string& name : c == 0 ? left : right) {
-                ImageU8 img = load_grey(name);
+                const std::size_t i = index.at(name);
+                if (failed[i]) std::rethrow_exception(failed[i]);
+                const ImageU8& img = decoded[i];
                 if (!images_[0].empty() && (img.width != width() || img.height != height())) {
                     throw InputError("image '" + name + "' is " + size_text(img.width, img.height) +
                                      ", but '" + left[0] + "' is " + size_text(width(), height()));
                 }
-                images_[c].push_back(std::move(img));
+                images_[c].push_back(img);
             }
+        }
+        std::map<std::pair<std::string, std::string>, int> first_of;
+        for (std::size_t i = 0; i < left.size(); ++i) {
+            const auto names = std::make_pair(left[i], right.empty() ? std::string() : right[i]);
+            keys_.push_back(first_of.emplace(names, static_cast<int>(i)).first->second);
         }
         auto first = [](const std::vector<std::string>& names) {
             return base_name(names[0]) + (names.size() > 1 ? ".." : "");
@@ -133,12 +160,15 @@ class FileSource final : public FrameSource {
     bool has_frame(int n) override {
         return n >= 0 && static_cast<std::size_t>(n) < images_[0].size();
     }
-    int period() override { return static_cast<int>(images_[0].size()); }
+    int frame_key(int n) override {
+        return n < 0 ? -1 : keys_[static_cast<std::size_t>(n) % keys_.size()];
+    }
 
     std::string describe() const override { return describe_; }
 
   private:
     std::vector<ImageU8> images_[2];
+    std::vector<int> keys_;  // per pair: the first pair of the same files
     std::string describe_;
 };
 
@@ -249,7 +279,7 @@ class VideoSource final : public FrameSource {
         resolve(n);
         return length_ == 0 || n < length_;
     }
-    int period() override { return length_; }
+    int frame_key(int n) override { return n >= 0 && length_ > 0 ? n % length_ : -1; }
 
     std::string describe() const override {
         std::string s = "video " + base_name(streams_[0]->path());

@@ -27,9 +27,10 @@ class FrameSource {
     // Whether the input holds a frame n of its own (n below its length), so that a camera that
     // shows each input once knows where the input ends. A generated scene never ends.
     virtual bool has_frame(int n) = 0;
-    // The sequence's length where it is known: frame n is then the same image as frame
-    // n % period(). 0 while it is not known.
-    virtual int period() { return 0; }
+    // A name for frame n's images where the source knows which frames repeat: two frames with
+    // the same key (>= 0) have the same images (a scene's frame n % length, a file pair listed
+    // twice, a video's frame once its length is known). -1: not known. Ask after has_frame(n).
+    virtual int frame_key(int /*n*/) { return -1; }
     // One line, e.g. "scene 640x480 seed 1", "files left01.jpg.. (14)", "video vtest.avi".
     virtual std::string describe() const = 0;
 };

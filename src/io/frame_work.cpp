@@ -109,9 +109,9 @@ bool FrameWork::Source::has_frame(int n) {
     return w_.inner_.has_frame(n);
 }
 
-int FrameWork::Source::period() {
+int FrameWork::Source::frame_key(int n) {
     std::lock_guard<std::mutex> lk(w_.inner_mutex_);
-    return w_.inner_.period();
+    return w_.inner_.frame_key(n);
 }
 
 void FrameWork::schedule_locked() {
@@ -130,15 +130,14 @@ void FrameWork::schedule_locked() {
 void FrameWork::read_task(int n) {
     Entry e;
     bool ok = true;
-    int key = -1;  // n % period, if the sequence repeats
+    int key = -1;  // the source's name for the frame's images, if it has one
     bool seen = false;
     try {
         bool held = true;
         {
             std::lock_guard<std::mutex> lk(inner_mutex_);
             held = inner_.has_frame(n);
-            const int period = held ? inner_.period() : 0;
-            if (period > 0) key = n % period;
+            if (held) key = inner_.frame_key(n);
         }
         if (key >= 0) {
             std::lock_guard<std::mutex> lk(m_);

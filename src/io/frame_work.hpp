@@ -83,7 +83,7 @@ class FrameWork {
         int cameras() const override { return w_.inner_.cameras(); }
         const ImageU8& frame(int camera, int n) override { return w_.frame(camera, n); }
         bool has_frame(int n) override;
-        int period() override;
+        int frame_key(int n) override;
         std::string describe() const override { return w_.inner_.describe(); }
 
       private:
@@ -118,9 +118,9 @@ class FrameWork {
     std::mutex m_;            // the rest
     std::condition_variable changed_;
     std::map<int, Entry> entries_;
-    // The frames of a sequence that repeats (FrameSource::period), by n % period, with what is
-    // expected of them: a frame seen before is neither read nor extracted again. Up to
-    // kMemoBytes of images.
+    // The frames the source says repeat (FrameSource::frame_key), by key, with what is expected
+    // of them: a frame seen before is neither read nor extracted again. Up to kMemoBytes of
+    // images.
     std::map<int, Entry> memo_;
     std::size_t memo_bytes_ = 0;
     std::vector<int> served_;  // the last frames frame() returned: kept (FrameSource's promise)
