@@ -39,9 +39,13 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     }
     if (threads > 1) {
         const RectifyMap* maps[2] = {&maps_[0], &maps_[1]};
-        // The cycle-level twin extracts on its own: its workers only read ahead.
-        work_ =
-            std::make_unique<FrameWork>(source, maps, cfg.algo.extractor, !cfg.check_mode, threads);
+        // The cycle-level twin extracts on its own: its workers only read ahead. A run of a
+        // fixed length reads no further ahead than the frame in flight at its end (trigger-mode
+        // cameras take one frame each; free-running ones read what they skip past that
+        // themselves).
+        const int end = length_.until_steady ? -1 : length_.frames + 1;
+        work_ = std::make_unique<FrameWork>(source, maps, cfg.algo.extractor, !cfg.check_mode,
+                                            threads, 4, end);
     }
     FrameSource& frames = work_ ? work_->source() : source;
     address_map_.frame_bytes = static_cast<std::uint64_t>(cfg.width) * cfg.height;

@@ -37,6 +37,21 @@ TEST(FrameWork, ReadsTheSourcesFramesAheadInAnyOrderAsked) {
     EXPECT_TRUE(src.has_frame(1000));
 }
 
+// With an end, nothing is read ahead from it on, and a frame asked for there is still served
+// (read when asked), whatever the order.
+TEST(FrameWork, AFrameAtOrPastTheEndIsReadWhenAsked) {
+    auto inner = make_scene_source(scene(160, 120), 2);
+    auto check = make_scene_source(scene(160, 120), 2);
+    FrameWork work(*inner, kNoMaps, ExtractorParams{}, true, 2, 4, 3);
+    for (int n : {0, 1, 2, 3, 4, 7, 2, 5}) {
+        for (int c = 0; c < 2; ++c)
+            EXPECT_EQ(check->frame(c, n).data, work.source().frame(c, n).data) << n;
+        if (n >= 3) {
+            EXPECT_EQ(nullptr, work.expected(0, n)) << "not worked on: " << n;
+        }
+    }
+}
+
 TEST(FrameWork, ExpectsTheExtractorOnTheRectifiedFrame) {
     const int w = 640, h = 480;
     const StereoMaps maps =

@@ -75,12 +75,14 @@ struct FrameWork::Pool {
 };
 
 FrameWork::FrameWork(FrameSource& inner, const RectifyMap* const maps[2],
-                     const ExtractorParams& params, bool expect, int workers, int lookahead)
+                     const ExtractorParams& params, bool expect, int workers, int lookahead,
+                     int end)
     : inner_(inner),
       maps_{maps[0], maps[1]},
       params_(params),
       expect_(expect),
       lookahead_(std::max(lookahead, 1)),
+      end_(end),
       source_(*this),
       pool_(std::make_unique<Pool>(std::max(workers, 1))) {
     for (int c = 0; c < 2; ++c) identity_[c] = maps_[c] == nullptr || maps_[c]->is_identity();
@@ -132,6 +134,7 @@ int FrameWork::Source::frame_key(int n) {
 
 void FrameWork::schedule_locked() {
     if (stop_ || ended_ || reading_ >= 0 || next_ > asked_ + lookahead_) return;
+    if (end_ >= 0 && next_ >= end_) return;
     const int n = next_++;
     if (entries_.count(n)) return schedule_locked();  // a camera read it itself
     reading_ = n;
@@ -261,7 +264,8 @@ const ImageU8& FrameWork::frame(int camera, int n) {
         const auto it = entries_.find(n);
         if (it != entries_.end() && it->second.image[camera]) return serve(it->second);
         // The read ahead will get there: wait for it.
-        const bool coming = !stop_ && !ended_ && (reading_ == n || n >= next_);
+        const bool coming =
+            !stop_ && !ended_ && (reading_ == n || (n >= next_ && (end_ < 0 || n < end_)));
         if (!coming) break;
         changed_.wait(lk);
     }

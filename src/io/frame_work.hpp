@@ -59,10 +59,11 @@ class CheckedExtractor {
 class FrameWork {
   public:
     // `maps[c]` is camera c's rectification (identity or not). `workers` threads work ahead of
-    // the simulation, at most `lookahead` camera frames past the latest one asked for; with
+    // the simulation, at most `lookahead` camera frames past the latest one asked for and, with
+    // `end` >= 0, not at frame `end` or later (a frame asked for there is read when asked); with
     // `expect` false they only read the frames.
     FrameWork(FrameSource& inner, const RectifyMap* const maps[2], const ExtractorParams& params,
-              bool expect, int workers, int lookahead = 4);
+              bool expect, int workers, int lookahead = 4, int end = -1);
     static constexpr std::size_t kMemoBytes = std::size_t{256} << 20;
     ~FrameWork();
     FrameWork(const FrameWork&) = delete;
@@ -112,6 +113,7 @@ class FrameWork {
     ExtractorParams params_;
     bool expect_;
     int lookahead_;
+    int end_;
     Source source_;
 
     std::mutex inner_mutex_;  // the inner source is not thread-safe

@@ -200,7 +200,7 @@ std::vector<TilePtr> TileCache::get_all(const std::vector<Request>& requests) {
         tbb::parallel_for(std::size_t{0}, missing.size(), [&](std::size_t m) {
             const Request& r = requests[missing[m]];
             auto tile = std::make_shared<Tile>(static_cast<std::size_t>(kStride) * kStride);
-            TexelScratch scratch;
+            thread_local TexelScratch scratch;  // kept: fresh buffers this size fault their pages
             std::vector<Shape> shapes;
             generate_texels(
                 *r.plane, r.a * kTile, r.b * kTile, kStride, kStride, tile->data(), kStride,
