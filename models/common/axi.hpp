@@ -125,10 +125,19 @@ Phases transact_phases(Socket& socket, tlm::tlm_command cmd, std::uint64_t addre
             (address % master->beat_bytes + length + master->beat_bytes - 1) / master->beat_bytes);
         p.set_extension(&attributes);
     }
+    // The extensions live on this stack: a pooled payload must not keep them, also when
+    // b_transport throws.
+    struct Clear {
+        tlm::tlm_generic_payload& p;
+        AxiTiming* timing;
+        AxiAttributes* attributes;
+        ~Clear() {
+            p.clear_extension(timing);
+            if (attributes != nullptr) p.clear_extension(attributes);
+        }
+    } clear{p, &timing, master != nullptr ? &attributes : nullptr};
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
     socket->b_transport(p, delay);
-    p.clear_extension(&timing);
-    if (master != nullptr) p.clear_extension(&attributes);
     if (!p.is_response_ok()) {
         SC_REPORT_ERROR(socket.name(), ("bus error: " + p.get_response_string()).c_str());
     }

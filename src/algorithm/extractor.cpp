@@ -7,7 +7,8 @@
 #include "algorithm/kernels.hpp"
 
 // Highway: the NMS's comparisons many pixels at a time, on the target the build is compiled for
-// (AVX-512 in the native build, SSE2 in the generic one; both give the same bits).
+// (AVX-512 in the native build; Highway 1.0.3 has no SSE2 target, so the generic build runs its
+// portable EMU128 one; both give the same bits).
 #include <hwy/highway.h>
 
 namespace binofeat {

@@ -61,7 +61,9 @@ struct FrameWork::Pool {
     oneapi::tbb::global_control limit;
     oneapi::tbb::task_arena arena;  // workers only: the simulation thread does not join
     // The workers run at a lower priority than the simulation thread, whose progress is the
-    // run's (they are ahead of it, and on as many cores as there are, the two compete): a
+    // run's (they are ahead of it, and on as many cores as there are, the two compete). Nice 10,
+    // not 19: the simulation thread waits for them at times, and with other work on the machine
+    // they must still progress (about a tenth of a core against a nice-0 thread). A
     // worker entering the arena sets its own nice value to kWorkerNice (Linux: per thread; a
     // process may always lower its own threads' priority, never raise it again).
     struct Nice final : oneapi::tbb::task_scheduler_observer {
@@ -70,7 +72,7 @@ struct FrameWork::Pool {
         void on_scheduler_entry(bool worker) override {
             if (worker) setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), kWorkerNice);
         }
-        static constexpr int kWorkerNice = 19;
+        static constexpr int kWorkerNice = 10;
     } nice;
 };
 
@@ -224,8 +226,16 @@ void FrameWork::expect_task(int n, int key, int camera, std::shared_ptr<const Im
     }
     std::lock_guard<std::mutex> lk(m_);
     const auto memo = memo_.find(key);
-    if (x && memo != memo_.end() && memo->second.image[camera] == image)
-        memo->second.expected[camera] = x;
+    if (x && memo != memo_.end() && memo->second.image[camera] == image) {
+        // What the memo then holds besides the image: a rectified copy and the key points.
+        const std::size_t bytes = (x->rectified != image ? x->rectified->data.size() : 0) +
+                                  x->features.size() * sizeof(Feature) +
+                                  x->row_end.size() * sizeof(std::uint32_t);
+        if (memo_bytes_ + bytes <= kMemoBytes) {
+            memo->second.expected[camera] = x;
+            memo_bytes_ += bytes;
+        }
+    }
     const auto it = entries_.find(n);
     if (it != entries_.end()) {
         it->second.expected[camera] = std::move(x);

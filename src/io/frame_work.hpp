@@ -64,7 +64,7 @@ class FrameWork {
     // `expect` false they only read the frames.
     FrameWork(FrameSource& inner, const RectifyMap* const maps[2], const ExtractorParams& params,
               bool expect, int workers, int lookahead = 4, int end = -1);
-    static constexpr std::size_t kMemoBytes = std::size_t{256} << 20;
+    static constexpr std::size_t kMemoBytes = std::size_t{128} << 20;
     ~FrameWork();
     FrameWork(const FrameWork&) = delete;
     FrameWork& operator=(const FrameWork&) = delete;
@@ -121,8 +121,8 @@ class FrameWork {
     std::condition_variable changed_;
     std::map<int, Entry> entries_;
     // The frames the source says repeat (FrameSource::frame_key), by key, with what is expected
-    // of them: a frame seen before is neither read nor extracted again. Up to kMemoBytes of
-    // images.
+    // of them: a frame seen before is neither read nor extracted again. Up to kMemoBytes in
+    // all (images, rectified copies, key points).
     std::map<int, Entry> memo_;
     std::size_t memo_bytes_ = 0;
     std::vector<int> served_;  // the last frames frame() returned: kept (FrameSource's promise)

@@ -104,11 +104,17 @@ bool jpeg_decode(const unsigned char* buffer, unsigned long size, ImageU8& img) 
 }
 
 void jpeg_round_trip(ImageU8& img, int quality) {
-    unsigned char* buffer = nullptr;
-    unsigned long size = 0;
-    bool ok = jpeg_encode(img, quality, &buffer, &size);
+    // Our buffer, large enough for any grey image's stream in practice; should it not be,
+    // libjpeg moves the stream into one of its own, which `buffer` then names once the encoding
+    // has finished (so a failure leaves `buffer` at ours, never at a block libjpeg freed).
+    const unsigned long initial = static_cast<unsigned long>(img.data.size()) + 65536;
+    auto* const ours = static_cast<unsigned char*>(std::malloc(initial));
+    unsigned char* buffer = ours;
+    unsigned long size = initial;
+    bool ok = ours != nullptr && jpeg_encode(img, quality, &buffer, &size);
     ok = ok && jpeg_decode(buffer, size, img);
-    std::free(buffer);
+    if (buffer != ours) std::free(buffer);
+    std::free(ours);
     if (!ok) throw std::runtime_error("scene: JPEG round trip failed");
 }
 
