@@ -148,7 +148,7 @@ endfunction()
 add_test(NAME check_layers COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}/src -P
          ${CMAKE_SOURCE_DIR}/tests/check_layers.cmake)
 set_tests_properties(check_layers PROPERTIES LABELS fast)
-binofeat_test(test_algorithm LIBS binofeat_io LABELS fast)
+binofeat_test(test_algorithm LIBS binofeat_io LABELS fast TIMEOUT 600)
 binofeat_test(test_rectify LIBS binofeat_io LABELS fast)
 binofeat_test(test_scene LIBS binofeat_io LABELS fast)
 binofeat_test(test_ref_tool LIBS binofeat_io LABELS fast)

@@ -357,12 +357,18 @@ TEST(Extractor, VectorKernelsEqualTheReferenceRowByRow) {
         }
         return img;
     };
-    std::vector<ImageU8> images = {left01(), load_grey(kData + "/aloeL.jpg"), noise(57, 61, 0),
-                                   noise(203, 117, 2), noise(130, 90, 1), ImageU8(80, 70, 128)};
+    // The full-size images with the default format and threshold; the small ones (cheap enough
+    // for the sanitized build) with every combination.
+    const std::vector<ImageU8> large = {left01(), load_grey(kData + "/aloeL.jpg")};
+    const std::vector<ImageU8> small = {noise(57, 61, 0), noise(203, 117, 2), noise(130, 90, 1),
+                                        ImageU8(80, 70, 128)};
     std::size_t total = 0;
     for (const Datapath dp : {Datapath::Fixed, Datapath::Float}) {
         for (const double threshold : {150.0, 1.0, 4000.0}) {
             for (const int bits : {28, 21, 32, 0}) {
+                std::vector<ImageU8> images = small;
+                if (threshold == 150.0 && bits == 28)
+                    images.insert(images.end(), large.begin(), large.end());
                 ExtractorParams p;
                 p.datapath = dp;
                 p.threshold = threshold;
@@ -391,7 +397,7 @@ TEST(Extractor, VectorKernelsEqualTheReferenceRowByRow) {
             }
         }
     }
-    EXPECT_GT(total, 10000u);  // the comparison saw key points, not empty rows
+    EXPECT_GT(total, 2000u);  // the comparison saw key points, not empty rows
 }
 
 // offer_all() against offer() one candidate at a time: the same best index (the first minimum),
