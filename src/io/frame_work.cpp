@@ -2,9 +2,6 @@
 
 #include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/task_arena.h>
-#include <oneapi/tbb/task_scheduler_observer.h>
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstring>
@@ -55,25 +52,10 @@ struct FrameWork::Pool {
     explicit Pool(int workers)
         : limit(oneapi::tbb::global_control::max_allowed_parallelism,
                 static_cast<std::size_t>(workers) + 1),
-          arena(workers, 0),
-          nice(arena) {}
+          arena(workers, 0) {}
     // oneTBB allows the cores minus one workers unless told: the simulation thread is not one.
     oneapi::tbb::global_control limit;
     oneapi::tbb::task_arena arena;  // workers only: the simulation thread does not join
-    // The workers run at a lower priority than the simulation thread, whose progress is the
-    // run's (they are ahead of it, and on as many cores as there are, the two compete). Nice 10,
-    // not 19: the simulation thread waits for them at times, and with other work on the machine
-    // they must still progress (about a tenth of a core against a nice-0 thread). A
-    // worker entering the arena sets its own nice value to kWorkerNice (Linux: per thread; a
-    // process may always lower its own threads' priority, never raise it again).
-    struct Nice final : oneapi::tbb::task_scheduler_observer {
-        explicit Nice(oneapi::tbb::task_arena& a) : task_scheduler_observer(a) { observe(true); }
-        ~Nice() override { observe(false); }
-        void on_scheduler_entry(bool worker) override {
-            if (worker) setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), kWorkerNice);
-        }
-        static constexpr int kWorkerNice = 10;
-    } nice;
 };
 
 FrameWork::FrameWork(FrameSource& inner, const RectifyMap* const maps[2],
