@@ -227,15 +227,18 @@ class ExtractorImpl final : public Extractor::Impl {
                     best = v;
                 }
             }
-            if (best_scale >= 0) {
-                Feature f;
-                f.x = x;
-                f.y = y;
-                f.scale = best_scale;
-                f.response = policy_.to_response(best);
-                pending_.push_back(f);
-            }
+            if (best_scale >= 0) flag(x, y, best_scale, best);
         }
+    }
+
+    // A key point into the flag FIFO: its strongest scale and det(H) there.
+    void flag(int x, int y, int scale, Value det) {
+        Feature f;
+        f.x = x;
+        f.y = y;
+        f.scale = scale;
+        f.response = policy_.to_response(det);
+        pending_.push_back(f);
     }
 
     bool is_local_max(Value v, int s, int x, int y) {
@@ -367,12 +370,7 @@ class ExtractorImpl final : public Extractor::Impl {
                     best = v;
                 }
             }
-            Feature f;
-            f.x = x;
-            f.y = y;
-            f.scale = best_scale;
-            f.response = policy_.to_response(best);
-            pending_.push_back(f);
+            flag(x, y, best_scale, best);
         }
     }
 
