@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "algorithm/kernels.hpp"
 
@@ -94,12 +96,21 @@ class ExtractorImpl final : public Extractor::Impl {
 
   public:
     ExtractorImpl(int w, int h, const ExtractorParams& p, const BriefPattern& pattern)
-        : w_(w), h_(h), policy_(p), pattern_(pattern), mask_(integral_mask(p.fx.integral_bits)) {
+        : w_(w),
+          h_(h),
+          policy_(p),
+          pattern_(pattern),
+          mask_(integral_mask(p.fx.integral_bits)),
+          // The integral's largest word is the sum of the whole image.
+          wraps_(std::uint64_t{255} * static_cast<std::uint64_t>(w) *
+                     static_cast<std::uint64_t>(h) >
+                 mask_) {
         integral_.assign(static_cast<std::size_t>(kIntegralRows) * (w + 1), 0u);
         det_.assign(static_cast<std::size_t>(kScales) * 3 * w, Value{});
         smooth_.assign(static_cast<std::size_t>(kBriefWindow) * w, 0u);
         if (kVector) {
             flags_.assign(static_cast<std::size_t>(w), 0u);
+            strips_.assign(3 * (static_cast<std::size_t>(w) + 1), 0u);
             smooth_.assign(static_cast<std::size_t>(2 * kBriefWindow) * w, 0u);
             for (int i = 0; i < kBriefPairs; ++i) {
                 const BriefPair& q = pattern_[i];
@@ -166,11 +177,31 @@ class ExtractorImpl final : public Extractor::Impl {
     void integrate(const std::uint8_t* row, int y) {
         const std::uint32_t* above = irow(y);
         std::uint32_t* dst = irow(y + 1);
-        std::uint32_t run = 0;
         dst[0] = 0;
-        for (int x = 0; x < w_; ++x) {
-            run += row[x];
-            dst[x + 1] = (above[x + 1] + run) & mask_;
+        if (!kVector) {
+            std::uint32_t run = 0;
+            for (int x = 0; x < w_; ++x) {
+                run += row[x];
+                dst[x + 1] = (above[x + 1] + run) & mask_;
+            }
+            return;
+        }
+        // Vector: the row's running sum as four independent runs over its quarters (each add of
+        // a run waits for the one before), then each quarter offset by the sums before it and
+        // added to the row above, in loops the compiler vectorises. The same words: all of it is
+        // modulo 2^32 before the mask.
+        std::uint32_t* __restrict run = dst + 1;
+        const int q = w_ / 4;
+        std::uint32_t r[4] = {0, 0, 0, 0};
+        for (int i = 0; i < q; ++i) {
+            for (int k = 0; k < 4; ++k) run[k * q + i] = r[k] += row[k * q + i];
+        }
+        for (int i = 4 * q; i < w_; ++i) run[i] = r[3] += row[i];
+        std::uint32_t offset = 0;
+        for (int k = 0; k < 4; ++k) {
+            const int end = k == 3 ? w_ : (k + 1) * q;
+            for (int i = k * q; i < end; ++i) run[i] = (above[i + 1] + run[i] + offset) & mask_;
+            offset += r[k];
         }
     }
 
@@ -278,8 +309,17 @@ class ExtractorImpl final : public Extractor::Impl {
             const int pa0 = g.dxy[0].x0, pa1 = g.dxy[0].x1;
             const int pb0 = g.dxy[1].x0, pb1 = g.dxy[1].x1;
             Value* __restrict out = drow(s, y);
+            int x = x0;
+            if constexpr (std::is_same_v<Policy, FixedDet>) {
+                if (policy_.narrow) {
+                    const Rows rows{xx_t, xx_b, yy_t, yy_b, ym_t, ym_b, a_t, a_b, b_t, b_b};
+                    const Columns cols{xa0, xa1, xm0, xm1, ya0, ya1, ym0, ym1, pa0, pa1, pb0, pb1};
+                    x = wraps_ ? det_row_narrow(rows, cols, s, x0, x1, out)
+                               : det_row_unwrapped(s, y, x0, x1, out);
+                }
+            }
             const auto row = [&](auto det) {
-                for (int x = x0; x < x1; ++x) {
+                for (; x < x1; ++x) {
                     const auto box = [&](const std::uint32_t* t, const std::uint32_t* b, int b0,
                                          int b1) {
                         return static_cast<std::int32_t>(
@@ -299,6 +339,174 @@ class ExtractorImpl final : public Extractor::Impl {
             } else {
                 row([&](const RawResponse& r) { return policy_.det(r, s); });
             }
+        }
+    }
+
+    // The integral rows and column offsets of one scale's boxes, as compute_det_row_vector
+    // names them.
+    struct Rows {
+        const std::uint32_t *xx_t, *xx_b, *yy_t, *yy_b, *ym_t, *ym_b, *a_t, *a_b, *b_t, *b_b;
+    };
+    struct Columns {
+        int xa0, xa1, xm0, xm1, ya0, ya1, ym0, ym1, pa0, pa1, pb0, pb1;
+    };
+
+    using D32 = hn::ScalableTag<std::int32_t>;
+    using V32 = hn::Vec<D32>;
+
+    // det(H) in the narrow format (FixedDet::det_narrow) of a vector of pixels from their Dxx,
+    // Dyy and Dxy, stored at `out`: each half of the vector is widened to 64-bit lanes, in which
+    // every product is 32 x 32 -> 64 (MulEven of the low halves; the compiler makes 64 x 64
+    // multiplies of the scalar code).
+    class NarrowDet {
+      public:
+        NarrowDet(const FixedConstants& k, int s)
+            : inv_(hn::Set(d32_, static_cast<std::int32_t>(k.inv_area[s]))),
+              omega_(hn::Set(d32_, static_cast<std::int32_t>(k.omega_q))),
+              half_n_(hn::Set(d64_, k.norm_shift > 0 ? std::int64_t{1} << (k.norm_shift - 1) : 0)),
+              half_o_(
+                  hn::Set(d64_, k.omega_shift > 0 ? std::int64_t{1} << (k.omega_shift - 1) : 0)),
+              ns_(k.norm_shift),
+              os_(k.omega_shift) {}
+        void operator()(V32 dxx, V32 dyy, V32 dxy, Value* out) const {
+            const hn::Half<D32> dh;
+            const auto lower = [&](V32 v) { return hn::PromoteTo(d64_, hn::LowerHalf(dh, v)); };
+            const auto upper = [&](V32 v) { return hn::PromoteTo(d64_, hn::UpperHalf(dh, v)); };
+            hn::StoreU(det(lower(dxx), lower(dyy), lower(dxy)), d64_, out);
+            hn::StoreU(det(upper(dxx), upper(dyy), upper(dxy)), d64_, out + hn::Lanes(d64_));
+        }
+
+      private:
+        using D64 = hn::Repartition<std::int64_t, D32>;
+        using V64 = hn::Vec<D64>;
+        // round_shift (a shift by 0 adds 0). 64-bit lanes that hold a 32-bit value are its sign
+        // extension, so their low halves are the value for the next MulEven.
+        static V64 shift(V64 v, V64 half, int bits) {
+            return hn::ShiftRightSame(hn::Add(v, half), bits);
+        }
+        V64 mul(V64 a, V32 b) const { return hn::MulEven(hn::BitCast(d32_, a), b); }
+        V64 det(V64 xx, V64 yy, V64 xy) const {
+            const V64 nxx = shift(mul(xx, inv_), half_n_, ns_);
+            const V64 nyy = shift(mul(yy, inv_), half_n_, ns_);
+            const V64 nxy = shift(mul(xy, inv_), half_n_, ns_);
+            const V64 wxy = shift(mul(nxy, omega_), half_o_, os_);
+            return hn::Sub(mul(nxx, hn::BitCast(d32_, nyy)), mul(wxy, hn::BitCast(d32_, wxy)));
+        }
+        D32 d32_;
+        D64 d64_;
+        V32 inv_, omega_;
+        V64 half_n_, half_o_;
+        int ns_, os_;
+    };
+
+    // The narrow det(H) of row pixels [x0, x1) at scale s with Highway, a vector of pixels at a
+    // time, each box sum masked to the integral word. Returns the first pixel it left to the
+    // caller.
+    int det_row_narrow(const Rows& r, const Columns& c, int s, int x0, int x1, Value* out) const {
+        const D32 d32;
+        const hn::RebindToUnsigned<D32> du;
+        const int n = static_cast<int>(hn::Lanes(d32));
+        const auto mask = hn::Set(du, mask_);
+        const auto box = [&](const std::uint32_t* t, const std::uint32_t* b, int b0, int b1,
+                             int x) {
+            const auto v = hn::Add(hn::Sub(hn::LoadU(du, b + x + b1), hn::LoadU(du, b + x + b0)),
+                                   hn::Sub(hn::LoadU(du, t + x + b0), hn::LoadU(du, t + x + b1)));
+            return hn::BitCast(d32, hn::And(v, mask));
+        };
+        const auto minus_three = [](V32 a, V32 m) { return hn::Sub(a, hn::Add(m, hn::Add(m, m))); };
+        const NarrowDet det(policy_.k, s);
+        int x = x0;
+        for (; x + n <= x1; x += n) {
+            const V32 dxx = minus_three(box(r.xx_t, r.xx_b, c.xa0, c.xa1, x),
+                                        box(r.xx_t, r.xx_b, c.xm0, c.xm1, x));
+            const V32 dyy = minus_three(box(r.yy_t, r.yy_b, c.ya0, c.ya1, x),
+                                        box(r.ym_t, r.ym_b, c.ym0, c.ym1, x));
+            const V32 dxy = hn::Sub(
+                hn::Add(box(r.a_t, r.a_b, c.pa0, c.pa1, x), box(r.b_t, r.b_b, c.pb0, c.pb1, x)),
+                hn::Add(box(r.a_t, r.a_b, c.pb0, c.pb1, x), box(r.b_t, r.b_b, c.pa0, c.pa1, x)));
+            det(dxx, dyy, dxy, out + x);
+        }
+        return x;
+    }
+
+    // The narrow det(H) of row y at scale S where the integral cannot wrap (!wraps_). Every box
+    // sum is then its true value, so the sums may be regrouped: the boxes of each filter that
+    // share rows are read from those rows' difference (a strip: the columns' sums over the rows),
+    // formed once per column. Dxx is then one strip at four columns, Dyy the strip (all - 3 x
+    // middle rows) at two and Dxy the strip (rows a - rows b) at four. The geometry is a
+    // constant, so the columns are immediate offsets. Returns the first pixel it left to the
+    // caller: x1, or x0 for a row narrower than a vector.
+    template <int S>
+    int det_row_unwrapped(int y, int x0, int x1, Value* out) {
+        constexpr HessianGeometry g = hessian_geometry(S);
+        static_assert(g.dyy_all.x0 == g.dyy_mid.x0 && g.dyy_all.x1 == g.dyy_mid.x1);
+        static_assert(g.dxx_all.y0 == g.dxx_mid.y0 && g.dxx_all.y1 == g.dxx_mid.y1);
+        static_assert(g.dxy[2].x0 == g.dxy[1].x0 && g.dxy[3].x0 == g.dxy[0].x0);
+        static_assert(g.dxy[2].y0 == g.dxy[0].y0 && g.dxy[3].y0 == g.dxy[1].y0);
+        constexpr int c = (g.side - 1) / 2;  // the columns used: x - c .. x + c + 1
+        const D32 d32;
+        const hn::RebindToUnsigned<D32> du;
+        const int n = static_cast<int>(hn::Lanes(d32));
+        if (x1 - x0 < n) return x0;
+        const std::size_t stride = static_cast<std::size_t>(w_) + 1;
+        std::uint32_t* __restrict sxx = strips_.data();
+        std::uint32_t* __restrict syy = sxx + stride;
+        std::uint32_t* __restrict sxy = syy + stride;
+        const int lo = x0 - c, hi = x1 + c + 1;
+        {
+            const std::uint32_t* __restrict t = irow(y + g.dxx_all.y0);
+            const std::uint32_t* __restrict b = irow(y + g.dxx_all.y1);
+            for (int i = lo; i < hi; ++i) sxx[i] = b[i] - t[i];
+        }
+        {
+            const std::uint32_t* __restrict at = irow(y + g.dyy_all.y0);
+            const std::uint32_t* __restrict ab = irow(y + g.dyy_all.y1);
+            const std::uint32_t* __restrict mt = irow(y + g.dyy_mid.y0);
+            const std::uint32_t* __restrict mb = irow(y + g.dyy_mid.y1);
+            for (int i = lo; i < hi; ++i) syy[i] = (ab[i] - at[i]) - 3u * (mb[i] - mt[i]);
+        }
+        {
+            const std::uint32_t* __restrict at = irow(y + g.dxy[0].y0);
+            const std::uint32_t* __restrict ab = irow(y + g.dxy[0].y1);
+            const std::uint32_t* __restrict bt = irow(y + g.dxy[1].y0);
+            const std::uint32_t* __restrict bb = irow(y + g.dxy[1].y1);
+            for (int i = lo; i < hi; ++i) sxy[i] = (ab[i] - at[i]) - (bb[i] - bt[i]);
+        }
+        const auto at = [&](const std::uint32_t* strip, int column, int x) {
+            return hn::BitCast(d32, hn::LoadU(du, strip + x + column));
+        };
+        const NarrowDet det(policy_.k, S);
+        for (int x = x0;; x = std::min(x + n, x1 - n)) {  // the last vector may overlap
+            const V32 mid = hn::Sub(at(sxx, g.dxx_mid.x1, x), at(sxx, g.dxx_mid.x0, x));
+            const V32 dxx = hn::Sub(hn::Sub(at(sxx, g.dxx_all.x1, x), at(sxx, g.dxx_all.x0, x)),
+                                    hn::Add(mid, hn::Add(mid, mid)));
+            const V32 dyy = hn::Sub(at(syy, g.dyy_all.x1, x), at(syy, g.dyy_all.x0, x));
+            const V32 dxy = hn::Add(hn::Sub(at(sxy, g.dxy[0].x1, x), at(sxy, g.dxy[0].x0, x)),
+                                    hn::Sub(at(sxy, g.dxy[1].x0, x), at(sxy, g.dxy[1].x1, x)));
+            det(dxx, dyy, dxy, out + x);
+            if (x == x1 - n) break;
+        }
+        return x1;
+    }
+    int det_row_unwrapped(int s, int y, int x0, int x1, Value* out) {
+        static_assert(kScales == 8);
+        switch (s) {
+            case 0:
+                return det_row_unwrapped<0>(y, x0, x1, out);
+            case 1:
+                return det_row_unwrapped<1>(y, x0, x1, out);
+            case 2:
+                return det_row_unwrapped<2>(y, x0, x1, out);
+            case 3:
+                return det_row_unwrapped<3>(y, x0, x1, out);
+            case 4:
+                return det_row_unwrapped<4>(y, x0, x1, out);
+            case 5:
+                return det_row_unwrapped<5>(y, x0, x1, out);
+            case 6:
+                return det_row_unwrapped<6>(y, x0, x1, out);
+            default:
+                return det_row_unwrapped<7>(y, x0, x1, out);
         }
     }
 
@@ -325,23 +533,33 @@ class ExtractorImpl final : public Extractor::Impl {
             }
             if (hn::AllFalse(d, above)) continue;
             for (int s = 1; s < kScales - 1; ++s) {
-                const auto v = hn::LoadU(d, rows[s][1] + x);
-                auto m = hn::Gt(v, thr);
-                for (int ds = -1; ds <= 1 && !hn::AllFalse(d, m); ++ds) {
-                    for (int dy = 0; dy < 3; ++dy) {
-                        const Value* r = rows[s + ds][dy] + x;
-                        if (ds != 0 || dy != 1) m = hn::And(m, hn::Gt(v, hn::LoadU(d, r)));
-                        m = hn::And(m, hn::Gt(v, hn::LoadU(d, r - 1)));
-                        m = hn::And(m, hn::Gt(v, hn::LoadU(d, r + 1)));
-                    }
-                }
+                const Value* centre = rows[s][1] + x;
+                const auto v = hn::LoadU(d, centre);
+                // The neighbours likeliest to be larger first: the pixel's own row, the rows
+                // above and below, then the scales below and above.
+                const auto beats = [&](const Value* r) {
+                    return hn::And(
+                        hn::Gt(v, hn::LoadU(d, r)),
+                        hn::And(hn::Gt(v, hn::LoadU(d, r - 1)), hn::Gt(v, hn::LoadU(d, r + 1))));
+                };
+                auto m = hn::And(hn::Gt(v, thr), hn::And(hn::Gt(v, hn::LoadU(d, centre - 1)),
+                                                         hn::Gt(v, hn::LoadU(d, centre + 1))));
                 if (hn::AllFalse(d, m)) continue;
-                std::uint8_t bits[16] = {};
-                hn::StoreMaskBits(d, m, bits);
-                for (int i = 0; i < lanes; ++i) {
-                    if ((bits[i / 8] >> (i % 8)) & 1u) {
-                        flags_[static_cast<std::size_t>(x + i)] |= std::uint8_t(1u << s);
-                    }
+                m = hn::And(m, hn::And(beats(rows[s][0] + x), beats(rows[s][2] + x)));
+                if (hn::AllFalse(d, m)) continue;
+                m = hn::And(m, hn::And(beats(rows[s - 1][1] + x), beats(rows[s + 1][1] + x)));
+                if (hn::AllFalse(d, m)) continue;
+                m = hn::And(m,
+                            hn::And(hn::And(beats(rows[s - 1][0] + x), beats(rows[s - 1][2] + x)),
+                                    hn::And(beats(rows[s + 1][0] + x), beats(rows[s + 1][2] + x))));
+                if (hn::AllFalse(d, m)) continue;
+                std::uint8_t bytes[8] = {};
+                hn::StoreMaskBits(d, m, bytes);
+                std::uint64_t bits = 0;
+                std::memcpy(&bits, bytes, sizeof bits);
+                for (; bits != 0; bits &= bits - 1) {
+                    flags_[static_cast<std::size_t>(x + __builtin_ctzll(bits))] |=
+                        std::uint8_t(1u << s);
                 }
                 any = true;
             }
@@ -357,6 +575,14 @@ class ExtractorImpl final : public Extractor::Impl {
         }
         if (!any) return;
         for (int x = x_begin; x < x_end; ++x) {
+            if ((x - x_begin) % 8 == 0 && x + 8 <= x_end) {  // skip eight clear pixels at once
+                std::uint64_t word = 0;
+                std::memcpy(&word, &flags_[static_cast<std::size_t>(x)], sizeof word);
+                if (word == 0) {
+                    x += 7;
+                    continue;
+                }
+            }
             const unsigned flags = flags_[static_cast<std::size_t>(x)];
             if (flags == 0) continue;
             flags_[static_cast<std::size_t>(x)] = 0;
@@ -424,9 +650,11 @@ class ExtractorImpl final : public Extractor::Impl {
     Policy policy_;
     BriefPattern pattern_;
     std::uint32_t mask_;
+    bool wraps_;  // whether an integral word can wrap (else its mask is the identity)
     HessianGeometry geom_[kScales];
     std::vector<std::uint32_t> integral_;
     std::vector<Value> det_;
+    std::vector<std::uint32_t> strips_;  // Vector, unwrapped: Dxx, Dyy and Dxy's strips of a row
     std::vector<std::uint16_t> smooth_;
     std::vector<std::uint8_t> flags_;  // Vector: bit s set where scale s is a local maximum
     std::ptrdiff_t offsets_[kBriefPairs][2] = {};  // Vector: each pair's two samples

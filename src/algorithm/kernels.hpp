@@ -43,7 +43,26 @@ struct HessianGeometry {
     int area() const { return side * side; }
 };
 
-HessianGeometry hessian_geometry(int scale);
+constexpr HessianGeometry hessian_geometry(int scale) {
+    HessianGeometry g{};
+    const int L = filter_side(scale);
+    const int l = L / 3;
+    const int c = (L - 1) / 2;
+    const int o = (L - 2 * l - 1) / 2;
+    g.side = L;
+    g.lobe = l;
+    g.dxx_all = {-c, c + 1, -(l - 1), l};
+    g.dxx_mid = {-c + l, -c + 2 * l, -(l - 1), l};
+    g.dyy_all = {-(l - 1), l, -c, c + 1};
+    g.dyy_mid = {-(l - 1), l, -c + l, -c + 2 * l};
+    const int a0 = -c + o, a1 = -c + o + l;
+    const int b0 = -c + o + l + 1, b1 = -c + o + 2 * l + 1;
+    g.dxy[0] = {a0, a1, a0, a1};  // +1: both on the negative side
+    g.dxy[1] = {b0, b1, b0, b1};  // +1: both on the positive side
+    g.dxy[2] = {b0, b1, a0, a1};  // -1
+    g.dxy[3] = {a0, a1, b0, b1};  // -1
+    return g;
+}
 
 // Raw (unnormalised) responses at one pixel, from the full integral image. The reference for
 // tests; the Extractor computes the same sums row by row.
