@@ -26,6 +26,7 @@ Capture::Capture(sc_core::sc_module_name name, int camera, const SocConfig& cfg,
       line_(static_cast<std::size_t>(cfg.width)),
       activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
     regs.register_b_transport(&regfile_, &RegisterFile::b_transport);
+    fifo_fill_ = Stats::Level(stats, name_ + ".fifo");
     regfile_.set_access_time(pl_.at(static_cast<std::uint64_t>(cfg_.arm.reg_access_cycles)));
     regfile_.on_write([this](const std::string& reg, std::uint32_t v) {
         if (reg == "CTRL" && (v & 1) && !enabled_) {
@@ -50,8 +51,8 @@ void Capture::trigger() {
 
 void Capture::level(const sc_core::sc_time& t) {
     fifo_level_.set(static_cast<std::uint64_t>(lines_), t);
-    stats_.level(name_ + ".fifo", static_cast<std::uint64_t>(cfg_.capture.fifo_lines),
-                 static_cast<std::uint64_t>(lines_), t);
+    fifo_fill_.set(static_cast<std::uint64_t>(cfg_.capture.fifo_lines),
+                   static_cast<std::uint64_t>(lines_), t);
 }
 
 void Capture::stream(int, StreamTransfer& t, sc_core::sc_time& delay) {
@@ -77,7 +78,13 @@ void Capture::stream(int, StreamTransfer& t, sc_core::sc_time& delay) {
     if (!t.eol) return;
     const std::uint64_t ready = pl_.edge_at_or_after(sc_core::sc_time_stamp()) +
                                 static_cast<std::uint64_t>(cfg_.capture.cdc_cycles);
-    crossing_.push_back({frame_, bank_, t.line, ready, true, line_});
+    std::vector<std::uint8_t> bytes;
+    if (!spare_lines_.empty()) {
+        bytes = std::move(spare_lines_.back());
+        spare_lines_.pop_back();
+    }
+    bytes.assign(line_.begin(), line_.end());
+    crossing_.push_back({frame_, bank_, t.line, ready, true, std::move(bytes)});
     if (t.eof) crossing_.push_back({frame_, bank_, -1, ready, true, {}});  // end of frame
     crossed_.notify(sc_core::SC_ZERO_TIME);
 }
@@ -154,6 +161,7 @@ void Capture::writer() {
         --lines_;
         level(sc_core::sc_time_stamp());
         activity_.add(begin, sc_core::sc_time_stamp());
+        spare_lines_.push_back(std::move(job.bytes));
     }
 }
 

@@ -74,6 +74,8 @@ class Capture : public sc_core::sc_module {
     AxiInFlight in_flight_;           // the master's bursts waiting for their response
     Activity& activity_;
     Probe fifo_level_, bank_probe_;
+    Stats::Level fifo_fill_;
+    std::vector<std::vector<std::uint8_t>> spare_lines_;  // written lines' buffers, for reuse
 };
 
 }  // namespace binofeat::model

@@ -12,7 +12,9 @@ namespace binofeat::model {
 
 namespace {
 namespace bh = boost::histogram;
-using LatencyHistogram = decltype(bh::make_histogram(bh::axis::integer<std::int64_t>(0, 1 << 14)));
+// Dense 64-bit counts: a fill is an increment (the default storage checks its cell's type).
+using LatencyHistogram = decltype(bh::make_histogram_with(
+    std::vector<std::uint64_t>(), bh::axis::integer<std::int64_t>(0, 1 << 14)));
 }  // namespace
 
 struct Ddr::Port {
@@ -20,7 +22,8 @@ struct Ddr::Port {
     std::uint64_t read_free = 0, write_free = 0;  // the channels' first free PL cycle
     std::uint64_t bytes_read = 0, bytes_written = 0, transactions = 0;
     std::uint64_t hits = 0, misses = 0, conflicts = 0;
-    LatencyHistogram latency = bh::make_histogram(bh::axis::integer<std::int64_t>(0, 1 << 14));
+    LatencyHistogram latency = bh::make_histogram_with(std::vector<std::uint64_t>(),
+                                                       bh::axis::integer<std::int64_t>(0, 1 << 14));
     double latency_sum = 0;
     std::uint64_t latency_max = 0;
     Activity* read_busy = nullptr;
@@ -106,7 +109,7 @@ bool Ddr::check(int port, tlm::tlm_generic_payload& p) {
         p.set_response_status(tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE);
         return false;
     }
-    if (cfg_.ddr3()) {
+    if (device_) {  // the DDR3 path
         const auto* a = p.get_extension<AxiAttributes>();
         const std::uint64_t at = p.get_address();
         const bool crosses = at / kAxiBoundary != (at + len - 1) / kAxiBoundary;
@@ -142,10 +145,18 @@ void Ddr::move_data(tlm::tlm_generic_payload& p, std::uint8_t* mem) {
 // priority: capture L, capture R, rectifier, DMA, processor), so the order in which SystemC
 // happens to run the initiators' processes never decides who goes first.
 void Ddr::arbitrate() {
-    std::stable_sort(round_.begin(), round_.end(), [](const Request* a, const Request* b) {
+    // A stable insertion sort: a round holds a few requests, and std::stable_sort would
+    // allocate its buffer for each.
+    const auto before = [](const Request* a, const Request* b) {
         if (a->arrival != b->arrival) return a->arrival < b->arrival;
         return a->port != b->port ? a->port < b->port : a->id < b->id;
-    });
+    };
+    for (std::size_t i = 1; i < round_.size(); ++i) {
+        Request* r = round_[i];
+        std::size_t j = i;
+        for (; j > 0 && before(r, round_[j - 1]); --j) round_[j] = round_[j - 1];
+        round_[j] = r;
+    }
     for (Request* r : round_) {
         if (device_) {
             r->access = device_->access(r->address, r->length, r->write, pl_.at(r->start).value());
@@ -233,8 +244,7 @@ sc_core::sc_time Ddr::ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_
     port.hits += static_cast<std::uint64_t>(a.row_hits);
     port.misses += static_cast<std::uint64_t>(a.row_misses);
     port.conflicts += static_cast<std::uint64_t>(a.row_conflicts);
-    const sc_core::sc_time first_data(static_cast<double>(a.first_data_ps), sc_core::SC_PS),
-        data_end(static_cast<double>(a.data_end_ps), sc_core::SC_PS);
+    const sc_core::sc_time first_data = ps_time(a.first_data_ps), data_end = ps_time(a.data_end_ps);
     // The device is busy from when the controller took the burst to its last data beat.
     activity_.add(pl_.at(r.start), data_end);
     Probe& probe = r.write ? writing_ : reading_;

@@ -12,6 +12,7 @@ EthernetMac::EthernetMac(sc_core::sc_module_name name, const SocConfig& cfg, Sta
       activity_(stats.activity(basename(), tracer.probe(basename(), "tx", 1))) {
     arm2eth.register_b_transport(this, &EthernetMac::accept);
     queue_probe_ = tracer.probe(basename(), "queue", 8);
+    queue_fill_ = Stats::Level(stats, std::string(basename()) + ".queue");
     frame_ = tracer.probe(basename(), "frame", 16);
     SC_HAS_PROCESS(EthernetMac);
     SC_THREAD(run);
@@ -23,16 +24,14 @@ void EthernetMac::accept(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     while (static_cast<int>(queue_.size()) >= cfg_.eth.queue_packets) sc_core::wait(popped_);
     queue_.emplace_back(p.get_data_ptr(), p.get_data_ptr() + p.get_data_length());
     queue_probe_.set(queue_.size());
-    stats_.level(std::string(basename()) + ".queue",
-                 static_cast<std::uint64_t>(cfg_.eth.queue_packets), queue_.size(),
-                 sc_core::sc_time_stamp());
+    queue_fill_.set(static_cast<std::uint64_t>(cfg_.eth.queue_packets), queue_.size(),
+                    sc_core::sc_time_stamp());
     pushed_.notify(sc_core::SC_ZERO_TIME);
     p.set_response_status(tlm::TLM_OK_RESPONSE);
 }
 
 void EthernetMac::run() {
     sc_core::sc_time line_free = sc_core::SC_ZERO_TIME;
-    const std::string queue_name = std::string(basename()) + ".queue";
     while (true) {
         while (queue_.empty()) sc_core::wait(pushed_);
         if (line_free > sc_core::sc_time_stamp())
@@ -52,8 +51,8 @@ void EthernetMac::run() {
         sc_core::wait(last_byte - start);
         queue_.pop_front();
         queue_probe_.set(queue_.size());
-        stats_.level(queue_name, static_cast<std::uint64_t>(cfg_.eth.queue_packets), queue_.size(),
-                     sc_core::sc_time_stamp());
+        queue_fill_.set(static_cast<std::uint64_t>(cfg_.eth.queue_packets), queue_.size(),
+                        sc_core::sc_time_stamp());
         popped_.notify(sc_core::SC_ZERO_TIME);
         if (view.last) stats_.frame_done(view.frame, last_byte);
     }

@@ -38,6 +38,7 @@ class EthernetMac : public sc_core::sc_module {
     std::uint16_t ip_id_ = 0;
     Activity& activity_;
     Probe queue_probe_, frame_;
+    Stats::Level queue_fill_;
 };
 
 }  // namespace binofeat::model

@@ -41,7 +41,7 @@ class TxFifo : public sc_core::sc_fifo<TxWord> {
     TxWord pop();                    // blocking
 
   private:
-    Stats& stats_;
+    Stats::Level fill_;
     int depth_;
     std::uint64_t level_ = 0;
     Probe probe_;

@@ -18,6 +18,7 @@ MultiBuffer::MultiBuffer(sc_core::sc_module_name name, const SocConfig& cfg, Sta
     for (int s = 0; s < kSections; ++s) {
         state_[s] = tracer.probe(basename(), "section" + std::to_string(s) + "_state", 2);
         count_[s] = tracer.probe(basename(), "section" + std::to_string(s) + "_records", 11);
+        fill_[s] = Stats::Level(stats, std::string(basename()) + ".section" + std::to_string(s));
     }
 }
 
@@ -101,8 +102,7 @@ void MultiBuffer::write(tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     std::memcpy(static_cast<void*>(&f), p.get_data_ptr(), sizeof f);
     sec.records.push_back(f);
     count_[s].set(sec.records.size());
-    stats_.level(std::string(basename()) + ".section" + std::to_string(s),
-                 static_cast<std::uint64_t>(cfg_.algo.max_records), sec.records.size(),
+    fill_[s].set(static_cast<std::uint64_t>(cfg_.algo.max_records), sec.records.size(),
                  sc_core::sc_time_stamp());
 }
 
@@ -169,8 +169,7 @@ MultiBuffer::FrameSections MultiBuffer::wait_frame(int k) {
 
 void MultiBuffer::release(int s) {
     count_[s].set(0);
-    stats_.level(std::string(basename()) + ".section" + std::to_string(s),
-                 static_cast<std::uint64_t>(cfg_.algo.max_records), 0, sc_core::sc_time_stamp());
+    fill_[s].set(static_cast<std::uint64_t>(cfg_.algo.max_records), 0, sc_core::sc_time_stamp());
     set_state(s, State::Free);
 }
 

@@ -77,6 +77,7 @@ class MultiBuffer : public sc_core::sc_module {
     int next_ = 0;  // ring pointer
     sc_core::sc_event changed_;
     Probe state_[kSections], count_[kSections];
+    Stats::Level fill_[kSections];
 };
 
 // One access of either port (a record, records, or a section's control word); an error

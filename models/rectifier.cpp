@@ -96,7 +96,7 @@ Rectifier::Rectifier(sc_core::sc_module_name name, const SocConfig& cfg, const C
         } else {
             lane->out = std::make_unique<StreamInitiatorSocket>(("rect2fe" + suffix).c_str());
         }
-        lane->buffer_name = std::string(basename()) + ".line_buffer" + suffix;
+        lane->fill = Stats::Level(stats_, std::string(basename()) + ".line_buffer" + suffix);
         lane->used_probe = tracer.probe(basename(), "line_buffer" + suffix + "_rows", 11);
         lane->line = tracer.probe(basename(), "line" + suffix, 11);
         lane->frame = tracer.probe(basename(), "frame" + suffix, 16);
@@ -175,8 +175,8 @@ FrameBuffers::Pair Rectifier::pair(int lane, int k) {
 
 void Rectifier::level(Lane& lane) {
     lane.used_probe.set(static_cast<std::uint64_t>(lane.used));
-    stats_.level(lane.buffer_name, static_cast<std::uint64_t>(cfg_.rect.line_buffer_lines),
-                 static_cast<std::uint64_t>(lane.used), sc_core::sc_time_stamp());
+    lane.fill.set(static_cast<std::uint64_t>(cfg_.rect.line_buffer_lines),
+                  static_cast<std::uint64_t>(lane.used), sc_core::sc_time_stamp());
 }
 
 // A row's bursts are outstanding together; the row is in the buffer when the last one returns.

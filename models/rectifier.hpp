@@ -79,7 +79,7 @@ class Rectifier : public sc_core::sc_module {
         int used = 0;                                // rows in the line buffer
         std::uint64_t lut_loaded = 0, lut_used = 0;  // LUT rows fetched, consumed
         sc_core::sc_event changed;
-        std::string buffer_name;
+        Stats::Level fill;  // the line buffer's
         Probe used_probe, line, frame;
         // The cycle-level output engine (check mode).
         std::unique_ptr<StreamWires> wires;

@@ -159,8 +159,8 @@ Resources handshake() {
     return lut(kHandshakeLut) + ff(kHandshakeFf);
 }
 
-// Widths of the fixed-point Hessian core at one scale, sized as src/algorithm/kernels.hpp computes: box
-// sums are integral words, products carry the full width of their operands (docs/resources.md).
+// Widths of the fixed-point Hessian core at one scale, sized as src/algorithm/kernels.hpp computes:
+// box sums are integral words, products carry the full width of their operands (docs/resources.md).
 struct HessianWidths {
     int integral = 0;  // box-sum word
     int inv = 0;       // 1/L^2 constant as a signed operand

@@ -7,13 +7,31 @@
 
 namespace binofeat::model {
 
+// The time `ps` picoseconds from zero, as sc_time(ps, SC_PS) gives it, without that
+// constructor's floating-point scaling where the two agree: the kernel's resolution is 1 ps
+// (SystemC's default, which no program here changes) and the value is exact in a double.
+inline sc_core::sc_time ps_time(std::uint64_t ps) {
+    static const bool resolution_ps =
+        sc_core::sc_get_time_resolution() == sc_core::sc_time(1.0, sc_core::SC_PS);
+    if (resolution_ps && ps < (std::uint64_t{1} << 52)) return sc_core::sc_time::from_value(ps);
+    return sc_core::sc_time(static_cast<double>(ps), sc_core::SC_PS);
+}
+
 class Clock {
   public:
     explicit Clock(double mhz = 100.0)
         : mhz_(mhz), period_(sc_core::sc_time(1e6 / mhz, sc_core::SC_PS)) {}
     double mhz() const { return mhz_; }
     const sc_core::sc_time& period() const { return period_; }
-    sc_core::sc_time at(std::uint64_t cycle) const { return period_ * static_cast<double>(cycle); }
+    // period * cycle; in integers where the double product (what sc_time's operator* computes,
+    // rounded half up) is exact: below 2^52.
+    sc_core::sc_time at(std::uint64_t cycle) const {
+        const std::uint64_t p = period_.value();
+        if (p != 0 && cycle < (std::uint64_t{1} << 52) / p) {
+            return sc_core::sc_time::from_value(p * cycle);
+        }
+        return period_ * static_cast<double>(cycle);
+    }
     // The first clock edge at or after `t`.
     std::uint64_t edge_at_or_after(const sc_core::sc_time& t) const {
         const std::uint64_t p = period_.value();

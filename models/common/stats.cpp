@@ -121,7 +121,11 @@ void Stats::stage(const std::string& block, int f, const sc_core::sc_time& start
 
 void Stats::level(const std::string& name, std::uint64_t capacity, std::uint64_t lvl,
                   const sc_core::sc_time& t) {
-    Buffer& b = buffers_[name];
+    record(buffers_[name], capacity, lvl, t);
+}
+
+void Stats::record(Buffer& b, std::uint64_t capacity, std::uint64_t lvl,
+                   const sc_core::sc_time& t) {
     b.capacity = capacity;
     const std::uint64_t now = t.value();
     if (now > b.last_ps) {

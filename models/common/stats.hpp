@@ -9,6 +9,7 @@
 #include <systemc>
 #include <vector>
 
+#include "clock.hpp"
 #include "tracer.hpp"
 
 namespace binofeat::model {
@@ -40,7 +41,7 @@ class Activity {
 
   private:
     void edge(std::uint64_t value, std::uint64_t ps) {
-        if (probe_) probe_.set(value, sc_core::sc_time(static_cast<double>(ps), sc_core::SC_PS));
+        if (probe_) probe_.set(value, ps_time(ps));
     }
     Probe probe_;
     std::uint64_t* last_activity_ps_ = nullptr;
@@ -117,6 +118,22 @@ class Stats {
         std::uint64_t capacity = 0, max = 0, last = 0, last_ps = 0;
         long double weighted = 0;  // level * ps
     };
+    // A buffer's fill level for a block that reports it often: level() with the name looked up
+    // once, at the first report (a buffer never reported is not listed, as with level()).
+    class Level {
+      public:
+        Level() = default;
+        Level(Stats& stats, std::string name) : stats_(&stats), name_(std::move(name)) {}
+        void set(std::uint64_t capacity, std::uint64_t level, const sc_core::sc_time& t) {
+            if (buffer_ == nullptr) buffer_ = &stats_->buffers_[name_];
+            record(*buffer_, capacity, level, t);
+        }
+
+      private:
+        Stats* stats_ = nullptr;
+        std::string name_;
+        Buffer* buffer_ = nullptr;  // std::map keeps its elements where they are
+    };
     static constexpr std::uint64_t kNoValue = ~std::uint64_t{0};
     // One processed frame, held for the whole run (the figures are over all frames), so it is
     // kept small: stages, values and busy times are indexed by the ids of stage_names(),
@@ -149,6 +166,8 @@ class Stats {
     const std::vector<std::uint64_t>& ddr_bins() const { return ddr_bins_; }
 
   private:
+    static void record(Buffer& b, std::uint64_t capacity, std::uint64_t level,
+                       const sc_core::sc_time& t);
     Frame& frame(int f);
     static int id(std::map<std::string, int>& ids, const std::string& name);
     static std::vector<std::pair<std::string, int>> sorted(const std::map<std::string, int>& ids) {

@@ -6,10 +6,6 @@
 
 namespace binofeat::model {
 
-void Probe::set(std::uint64_t value, const sc_core::sc_time& t) {
-    if (tracer_ != nullptr) tracer_->record(id_, value, t);
-}
-
 void Tracer::enable_blocks(std::vector<std::string> blocks) {
     enabled_ = true;
     blocks_ = std::move(blocks);

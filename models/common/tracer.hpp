@@ -21,8 +21,12 @@ class Tracer;
 class Probe {
   public:
     Probe() = default;
-    // Records `value` from time `t` on (default: now).
-    void set(std::uint64_t value, const sc_core::sc_time& t = sc_core::sc_time_stamp());
+    // Records `value` from time `t` on (default: now). Inline: a probe of a run without a
+    // trace costs a test.
+    void set(std::uint64_t value) {
+        if (tracer_ != nullptr) set(value, sc_core::sc_time_stamp());
+    }
+    void set(std::uint64_t value, const sc_core::sc_time& t);
     explicit operator bool() const { return tracer_ != nullptr; }
 
   private:
@@ -118,5 +122,9 @@ class Tracer {
     std::ofstream out_;
     Figures figures_;
 };
+
+inline void Probe::set(std::uint64_t value, const sc_core::sc_time& t) {
+    if (tracer_ != nullptr) tracer_->record(id_, value, t);
+}
 
 }  // namespace binofeat::model
