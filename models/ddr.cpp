@@ -204,28 +204,32 @@ void Ddr::b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& d
     r.arrival = pl_.edge_at_or_after(sc_core::sc_time_stamp() + delay);
     r.length = len;
     r.write = p.is_write();
-    const sc_core::sc_time data_start = device_ ? ddr3(r, p, delay) : ideal(r, p, delay);
+    const std::uint64_t data_start = device_ ? ddr3(r, p, delay) : ideal(r, p, delay);
     move_data(p, mem);
     stats_.ddr_bytes(data_start, len);
     p.set_response_status(tlm::TLM_OK_RESPONSE);
 }
 
-sc_core::sc_time Ddr::ideal(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
+// Both timing models work in cycles and kernel time values (Clock::value_at, ps_value), and
+// make an sc_time only for what leaves them: the delays, and a traced probe's edges.
+std::uint64_t Ddr::ideal(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     join_round(r);
     const std::uint64_t start = r.start, end = r.start + r.occupancy;
     const std::uint64_t done = end + static_cast<std::uint64_t>(cfg_.latency_cycles);
     Probe& probe = r.write ? writing_ : reading_;
-    probe.set(static_cast<std::uint64_t>(r.port) + 1, pl_.at(start));
-    probe.set(0, pl_.at(end));
+    if (probe) {
+        probe.set(static_cast<std::uint64_t>(r.port) + 1, pl_.at(start));
+        probe.set(0, pl_.at(end));
+    }
     busy_cycles_ += r.occupancy;
-    activity_.add(pl_.at(start), pl_.at(end));
-    delay = pl_.at(done) - sc_core::sc_time_stamp();
-    if (auto* timing = p.get_extension<AxiTiming>())
-        timing->data_end = pl_.at(end) - sc_core::sc_time_stamp();
-    return pl_.at(start);
+    activity_.add(pl_.value_at(start), pl_.value_at(end));
+    const sc_core::sc_time now = sc_core::sc_time_stamp();
+    delay = pl_.at(done) - now;
+    if (auto* timing = p.get_extension<AxiTiming>()) timing->data_end = pl_.at(end) - now;
+    return pl_.value_at(start);
 }
 
-sc_core::sc_time Ddr::ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
+std::uint64_t Ddr::ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay) {
     Port& port = *ports_.at(static_cast<std::size_t>(r.port));
     const auto w = static_cast<std::uint64_t>(cfg_.beat_bytes);
     const std::uint64_t beats = (r.address % w + r.length + w - 1) / w;  // a partial first beat too
@@ -235,7 +239,7 @@ sc_core::sc_time Ddr::ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_
     if (r.write) {
         r.start = std::max(r.arrival, port.write_free) + beats;
         port.write_free = r.start;
-        port.write_busy->add(pl_.at(r.start - beats), pl_.at(r.start));
+        port.write_busy->add(pl_.value_at(r.start - beats), pl_.value_at(r.start));
     }
     pl_.wait_until(r.start);
     r.arrival = r.start;  // the controller's order: when it has the request
@@ -244,22 +248,26 @@ sc_core::sc_time Ddr::ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_
     port.hits += static_cast<std::uint64_t>(a.row_hits);
     port.misses += static_cast<std::uint64_t>(a.row_misses);
     port.conflicts += static_cast<std::uint64_t>(a.row_conflicts);
-    const sc_core::sc_time first_data = ps_time(a.first_data_ps), data_end = ps_time(a.data_end_ps);
+    const std::uint64_t first_data = ps_value(a.first_data_ps), data_end = ps_value(a.data_end_ps);
     // The device is busy from when the controller took the burst to its last data beat.
-    activity_.add(pl_.at(r.start), data_end);
+    activity_.add(pl_.value_at(r.start), data_end);
     Probe& probe = r.write ? writing_ : reading_;
-    probe.set(static_cast<std::uint64_t>(r.port) + 1, first_data);
-    probe.set(0, data_end);
+    if (probe) {
+        probe.set(static_cast<std::uint64_t>(r.port) + 1, ps_time(a.first_data_ps));
+        probe.set(0, ps_time(a.data_end_ps));
+    }
+    const std::uint64_t pl = pl_.period().value();
+    const auto edge = [pl](std::uint64_t v) { return (v + pl - 1) / pl; };  // edge_at_or_after
     std::uint64_t response = 0;
     if (r.write) {
-        response = pl_.edge_at_or_after(data_end);
+        response = edge(data_end);
         port.bytes_written += r.length;
     } else {
         // The read data crosses the port's read channel as it comes, one beat per cycle.
-        const std::uint64_t from = std::max(pl_.edge_at_or_after(first_data), port.read_free);
-        const std::uint64_t end = std::max(from + beats, pl_.edge_at_or_after(data_end));
+        const std::uint64_t from = std::max(edge(first_data), port.read_free);
+        const std::uint64_t end = std::max(from + beats, edge(data_end));
         port.read_free = end;
-        port.read_busy->add(pl_.at(from), pl_.at(end));
+        port.read_busy->add(pl_.value_at(from), pl_.value_at(end));
         response = end;
         port.bytes_read += r.length;
     }

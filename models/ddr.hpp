@@ -112,9 +112,9 @@ class Ddr : public sc_core::sc_module {
     std::uint8_t* locate(std::uint64_t address, unsigned length);
     bool check(int port, tlm::tlm_generic_payload& p);
     void move_data(tlm::tlm_generic_payload& p, std::uint8_t* mem);
-    // The two timing models; each returns when the burst's data starts to move.
-    sc_core::sc_time ideal(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
-    sc_core::sc_time ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
+    // The two timing models; each returns when the burst's data starts to move (a time value).
+    std::uint64_t ideal(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
+    std::uint64_t ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
 
     const Clock& pl_;
     AxiDdrConfig cfg_;

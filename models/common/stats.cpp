@@ -182,8 +182,8 @@ void Stats::frame_value(int f, const std::string& name, std::uint64_t v) {
     fr.values[k] = v;
 }
 
-void Stats::ddr_bytes(const sc_core::sc_time& t, std::uint64_t bytes) {
-    const std::size_t bin = static_cast<std::size_t>(cycles(t) / kDdrBinCycles);
+void Stats::ddr_bytes(std::uint64_t t_ps, std::uint64_t bytes) {
+    const std::size_t bin = static_cast<std::size_t>(cycles(t_ps) / kDdrBinCycles);
     if (bin >= ddr_bins_.size()) ddr_bins_.resize(bin + 1, 0);
     ddr_bins_[bin] += bytes;
 }

@@ -88,7 +88,8 @@ class Stats {
     // if those frames were not reached.
     bool frame_span(int first, int last, sc_core::sc_time& start, sc_core::sc_time& end) const;
     // DDR traffic per time bin, for the bandwidth-over-time picture.
-    void ddr_bytes(const sc_core::sc_time& t, std::uint64_t bytes);
+    void ddr_bytes(const sc_core::sc_time& t, std::uint64_t bytes) { ddr_bytes(t.value(), bytes); }
+    void ddr_bytes(std::uint64_t t_ps, std::uint64_t bytes);
     // The last time any block recorded activity (for the watchdog).
     std::uint64_t last_activity_ps() const { return last_activity_ps_; }
     // Frames lost (a capture overflow) since a frame last completed a stage.

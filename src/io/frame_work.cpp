@@ -4,6 +4,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 
 namespace binofeat {
@@ -48,6 +49,19 @@ void CheckedExtractor::push_row(const std::uint8_t* row, std::vector<Feature>& o
     if (y_ == 0) expected_.reset();
 }
 
+namespace {
+// A worker keeps its extractor from image to image: constructing one allocates and clears a
+// third of a megabyte (and the fresh pages fault). An extractor is back at its start after an
+// image's last row; one left mid-image by an exception is dropped. `owner` names the FrameWork
+// and so its parameters (a number no other FrameWork of the process gets).
+struct WorkerExtractor {
+    std::uint64_t owner = 0;
+    std::unique_ptr<Extractor> extractor;
+};
+thread_local WorkerExtractor t_extractor;
+std::atomic<std::uint64_t> g_frame_works{0};
+}  // namespace
+
 struct FrameWork::Pool {
     explicit Pool(int workers)
         : limit(oneapi::tbb::global_control::max_allowed_parallelism,
@@ -68,7 +82,8 @@ FrameWork::FrameWork(FrameSource& inner, const RectifyMap* const maps[2],
       lookahead_(std::max(lookahead, 1)),
       end_(end),
       source_(*this),
-      pool_(std::make_unique<Pool>(std::max(workers, 1))) {
+      pool_(std::make_unique<Pool>(std::max(workers, 1))),
+      serial_(++g_frame_works) {
     for (int c = 0; c < 2; ++c) identity_[c] = maps_[c] == nullptr || maps_[c]->is_identity();
     std::lock_guard<std::mutex> lk(m_);
     schedule_locked();
@@ -192,12 +207,19 @@ void FrameWork::read_task(int n) {
 
 void FrameWork::expect_task(int n, int key, int camera, std::shared_ptr<const ImageU8> image) {
     std::shared_ptr<ExpectedImage> x;
+    WorkerExtractor& mine = t_extractor;
     try {
         x = std::make_shared<ExpectedImage>();
         x->rectified = identity_[camera]
                            ? image
                            : std::make_shared<const ImageU8>(remap(*image, *maps_[camera]));
-        Extractor extractor(image->width, image->height, params_);
+        if (!mine.extractor || mine.owner != serial_ || mine.extractor->width() != image->width ||
+            mine.extractor->height() != image->height) {
+            mine.extractor.reset();
+            mine.extractor = std::make_unique<Extractor>(image->width, image->height, params_);
+            mine.owner = serial_;
+        }
+        Extractor& extractor = *mine.extractor;
         x->row_end.reserve(static_cast<std::size_t>(image->height));
         for (int y = 0; y < image->height; ++y) {
             extractor.push_row(x->rectified->row(y), x->features);
@@ -205,6 +227,7 @@ void FrameWork::expect_task(int n, int key, int camera, std::shared_ptr<const Im
         }
     } catch (...) {
         x.reset();  // the extractor works it out itself
+        mine.extractor.reset();
     }
     std::lock_guard<std::mutex> lk(m_);
     const auto memo = memo_.find(key);

@@ -134,6 +134,7 @@ class FrameWork {
 
     struct Pool;
     std::unique_ptr<Pool> pool_;
+    const std::uint64_t serial_;  // this FrameWork's number: the workers' extractors know it
 };
 
 }  // namespace binofeat
