@@ -97,6 +97,9 @@ void Camera::run() {
             le.data = row;
             le.beats = static_cast<unsigned>(width_);
             send(le);
+            // The next line leaves the sensor a line period from now: its bytes are fetched
+            // into the cache meanwhile (simulation speed only).
+            if (img && y + 1 < height_) prefetch(img->row(y + 1), static_cast<std::size_t>(width_));
         }
     }
 }

@@ -227,8 +227,10 @@ double Ddr3Device::efficiency(std::uint64_t until_ps) const {
 }
 
 // The earliest tick command `c` may issue to bank `b` (ready tick, command bus and refresh
-// included); one max() over the checker's numbers.
-Ddr3Device::Tick Ddr3Device::earliest(Cmd c, const Bank& b, bool write) const {
+// included); one max() over the checker's numbers. Inlined into access(), which calls it for
+// every command.
+[[gnu::always_inline]] inline Ddr3Device::Tick Ddr3Device::earliest(Cmd c, const Bank& b,
+                                                                    bool write) const {
     Tick at = std::max({ready_, last_cmd_ + 1, refresh_end_});
     switch (c) {
         case Cmd::kPre:
@@ -246,7 +248,8 @@ Ddr3Device::Tick Ddr3Device::earliest(Cmd c, const Bank& b, bool write) const {
     return at;
 }
 
-void Ddr3Device::issue(Cmd c, Bank& b, std::int64_t row, bool write, Tick at) {
+[[gnu::always_inline]] inline void Ddr3Device::issue(Cmd c, Bank& b, std::int64_t row, bool write,
+                                                     Tick at) {
     last_cmd_ = at;
     switch (c) {
         case Cmd::kPre:

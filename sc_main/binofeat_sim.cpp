@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -42,6 +43,13 @@ using namespace binofeat;
 using namespace binofeat::model;
 
 namespace {
+
+// CPU seconds the calling thread has used.
+double thread_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 const char* kUsage =
     "usage: binofeat-sim [--config FILE] [--set key=value]... [--frames N|auto] [--out DIR]\n"
@@ -422,6 +430,7 @@ int sc_main(int argc, char** argv) {
         if (o.vcd) tracer.open(out.file("trace.vcd"));
 
         const auto wall0 = std::chrono::steady_clock::now();
+        const double cpu0 = thread_cpu_seconds();
         // Run in slices so that long runs show progress; the SoC stops itself.
         const sc_core::sc_time slice = pl_period * 5e6;
         while (!soc.stopped() && sc_core::sc_get_status() != sc_core::SC_STOPPED) {
@@ -452,6 +461,7 @@ int sc_main(int argc, char** argv) {
         }
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+        const double simulation_cpu = thread_cpu_seconds() - cpu0;
         const sc_core::sc_time end = sc_core::sc_time_stamp();
         const std::uint64_t cycles = soc.stats.cycles(end);
         const Performance perf = soc.performance();
@@ -525,6 +535,9 @@ int sc_main(int argc, char** argv) {
             {"wall_seconds", wall},
             {"simulated_cycles_per_second", wall > 0 ? cycles / wall : 0.0},
             {"frames_per_wall_second", wall > 0 ? soc.stats.frames_done() / wall : 0.0},
+            // The simulation thread's own CPU time: below the wall time by what it waited for
+            // the workers (or was kept from its core).
+            {"simulation_thread_cpu_seconds", simulation_cpu},
             {"threads", o.threads},
             {"extractor_rows_from_workers", soc.rows_expected_share()}};
         js["config"] = J::parse(table.to_json(0));

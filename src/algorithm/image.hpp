@@ -27,4 +27,10 @@ struct Plane {
 
 using ImageU8 = Plane<std::uint8_t>;
 
+// Asks the cache for `bytes` bytes at `p` ahead of their use (a hint: no effect on results).
+inline void prefetch(const void* p, std::size_t bytes) {
+    const auto* b = static_cast<const char*>(p);
+    for (std::size_t i = 0; i < bytes; i += 64) __builtin_prefetch(b + i);
+}
+
 }  // namespace binofeat

@@ -37,6 +37,8 @@ void CheckedExtractor::push_row(const std::uint8_t* row, std::vector<Feature>& o
                             to = x->row_end[static_cast<std::size_t>(y)];
         out.insert(out.end(), x->features.begin() + from, x->features.begin() + to);
         ++rows_expected_;
+        // The next row arrives a row time from now: its expected bytes into the cache meanwhile.
+        if (y + 1 < height_) prefetch(x->rectified->row(y + 1), static_cast<std::size_t>(width_));
     } else {
         if (x != nullptr) {
             // The first row that differs: the Extractor catches up on the rows before.

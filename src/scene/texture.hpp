@@ -49,7 +49,28 @@ inline float bilerp(const float* t, int stride, float fu, float fv) {
     return top + fv * (bot - top);
 }
 
-using Tile = std::vector<float>;  // kStride x kStride texels, row-major
+// An allocator whose value-initialisation leaves floats as they are: a tile's texels are all
+// written by the generator, so clearing them first would only cost time.
+template <typename T>
+struct UninitialisedAllocator : std::allocator<T> {
+    template <typename U>
+    struct rebind {
+        using other = UninitialisedAllocator<U>;
+    };
+    UninitialisedAllocator() = default;
+    template <typename U>
+    UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
+    template <typename U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <typename U, typename... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
+// kStride x kStride texels, row-major; every texel written by generate_texels.
+using Tile = std::vector<float, UninitialisedAllocator<float>>;
 using TilePtr = std::shared_ptr<const Tile>;
 
 struct TileKey {
