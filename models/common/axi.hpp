@@ -113,8 +113,10 @@ Phases transact_phases(Socket& socket, tlm::tlm_command cmd, std::uint64_t addre
     p.set_streaming_width(length);
     p.set_byte_enable_ptr(nullptr);
     p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+    // "Not reported": the kernel's largest time (fetched once; it never changes).
+    static const sc_core::sc_time not_reported = sc_core::sc_max_time();
     AxiTiming timing;
-    timing.data_end = sc_core::sc_max_time();
+    timing.data_end = not_reported;
     p.set_extension(&timing);
     AxiAttributes attributes;
     if (master != nullptr) {
@@ -141,7 +143,7 @@ Phases transact_phases(Socket& socket, tlm::tlm_command cmd, std::uint64_t addre
     if (!p.is_response_ok()) {
         SC_REPORT_ERROR(socket.name(), ("bus error: " + p.get_response_string()).c_str());
     }
-    return {timing.data_end == sc_core::sc_max_time() ? delay : timing.data_end, delay};
+    return {timing.data_end == not_reported ? delay : timing.data_end, delay};
 }
 
 template <typename Socket>
@@ -162,7 +164,7 @@ Phases burst_run(Socket& socket, const AxiMaster& master, tlm::tlm_command cmd, 
     AxiInFlight own;
     std::vector<sc_core::sc_time>& in_flight =
         master.in_flight ? master.in_flight->responses : own.responses;
-    sc_core::sc_time data_end = sc_core::sc_time_stamp(), last = sc_core::sc_time_stamp();
+    sc_core::sc_time data_end = sc_core::sc_time_stamp(), last = data_end;
     for (std::size_t off = 0; off < length;) {
         // A slot: the oldest response frees one. Engines that want a slot at the same time
         // take them in engine order (a higher one yields for a delta while a lower one waits).
@@ -201,12 +203,14 @@ Phases burst_run(Socket& socket, const AxiMaster& master, tlm::tlm_command cmd, 
         const auto n = static_cast<unsigned>(
             std::min<std::uint64_t>({master.max_burst_bytes(), length - off, to_boundary}));
         const Phases ph = transact_phases(socket, cmd, at, data + off, n, &master);
-        in_flight.push_back(sc_core::sc_time_stamp() + ph.response);
-        data_end = std::max(data_end, sc_core::sc_time_stamp() + ph.data_end);
-        last = std::max(last, sc_core::sc_time_stamp() + ph.response);
+        const sc_core::sc_time now = sc_core::sc_time_stamp();
+        in_flight.push_back(now + ph.response);
+        data_end = std::max(data_end, now + ph.data_end);
+        last = std::max(last, now + ph.response);
         off += n;
     }
-    return {data_end - sc_core::sc_time_stamp(), last - sc_core::sc_time_stamp()};
+    const sc_core::sc_time now = sc_core::sc_time_stamp();
+    return {data_end - now, last - now};
 }
 
 }  // namespace binofeat::model
