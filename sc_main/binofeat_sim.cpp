@@ -538,6 +538,7 @@ int sc_main(int argc, char** argv) {
             // The simulation thread's own CPU time: below the wall time by what it waited for
             // the workers (or was kept from its core).
             {"simulation_thread_cpu_seconds", simulation_cpu},
+            {"worker_cpu_seconds", soc.worker_cpu_seconds()},
             {"threads", o.threads},
             {"extractor_rows_from_workers", soc.rows_expected_share()}};
         js["config"] = J::parse(table.to_json(0));

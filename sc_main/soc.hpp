@@ -70,6 +70,8 @@ class Soc : public sc_core::sc_module {
     // The blocks in pipeline order, as named in stats.json and the VCD.
     std::vector<std::string> blocks() const;
     Performance performance() const;
+    // The CPU seconds the worker threads' tasks have used (0 without workers).
+    double worker_cpu_seconds() const { return work_ ? work_->cpu_seconds() : 0.0; }
     // The share of extractor rows whose key points the worker threads had found (0 without).
     double rows_expected_share() const {
         return feature_extractor && feature_extractor->rows()

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstring>
+#include <ctime>
 
 namespace binofeat {
 
@@ -61,6 +62,13 @@ struct WorkerExtractor {
     std::unique_ptr<Extractor> extractor;
 };
 thread_local WorkerExtractor t_extractor;
+
+std::uint64_t thread_cpu_ns() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<std::uint64_t>(t.tv_sec) * 1000000000u +
+           static_cast<std::uint64_t>(t.tv_nsec);
+}
 std::atomic<std::uint64_t> g_frame_works{0};
 }  // namespace
 
@@ -101,10 +109,12 @@ void FrameWork::spawn_locked(std::function<void()> task) {
     ++running_;
     try {
         pool_->arena.enqueue([this, task = std::move(task)] {
+            const std::uint64_t cpu0 = thread_cpu_ns();
             try {
                 task();
             } catch (...) {  // the tasks catch their own; nothing may leave a worker
             }
+            cpu_ns_ += thread_cpu_ns() - cpu0;
             std::lock_guard<std::mutex> lk(m_);
             --running_;
             changed_.notify_all();

@@ -7,6 +7,7 @@
 // "Threads".
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -74,6 +75,8 @@ class FrameWork {
     // What the extractor should find in camera c's frame n, waiting for it if it is being
     // worked on; nullptr if it is not (the caller extracts itself).
     std::shared_ptr<const ExpectedImage> expected(int camera, int n);
+    // The CPU seconds the workers' tasks have used so far.
+    double cpu_seconds() const { return 1e-9 * static_cast<double>(cpu_ns_.load()); }
 
   private:
     class Source final : public FrameSource {
@@ -131,6 +134,7 @@ class FrameWork {
     int reading_ = -1;         // the frame being read ahead, if any
     bool stop_ = false, ended_ = false;
     int running_ = 0;  // tasks in flight
+    std::atomic<std::uint64_t> cpu_ns_{0};
 
     struct Pool;
     std::unique_ptr<Pool> pool_;
