@@ -8,9 +8,10 @@
 
 #include "algorithm/kernels.hpp"
 
-// Highway: the NMS's comparisons many pixels at a time, on the target the build is compiled for
-// (AVX-512 in the native build; Highway 1.0.3 has no SSE2 target, so the generic build runs its
-// portable EMU128 one; both give the same bits).
+// Highway: det(H)'s products and the NMS's comparisons many pixels at a time, on the target the
+// build is compiled for (AVX-512 in the native build). Highway 1.0.3 has no SSE2 target, so the
+// generic build compiles its one-lane scalar target, where det(H) keeps the compiler-vectorised
+// loop; every target gives the same bits.
 #include <hwy/highway.h>
 
 namespace binofeat {
@@ -310,6 +311,7 @@ class ExtractorImpl final : public Extractor::Impl {
             const int pb0 = g.dxy[1].x0, pb1 = g.dxy[1].x1;
             Value* __restrict out = drow(s, y);
             int x = x0;
+#if HWY_TARGET != HWY_SCALAR  // the vector det(H) needs two 32-bit lanes to a 64-bit one
             if constexpr (std::is_same_v<Policy, FixedDet>) {
                 if (policy_.narrow) {
                     const Rows rows{xx_t, xx_b, yy_t, yy_b, ym_t, ym_b, a_t, a_b, b_t, b_b};
@@ -318,6 +320,7 @@ class ExtractorImpl final : public Extractor::Impl {
                                : det_row_unwrapped(s, y, x0, x1, out);
                 }
             }
+#endif
             const auto row = [&](auto det) {
                 for (; x < x1; ++x) {
                     const auto box = [&](const std::uint32_t* t, const std::uint32_t* b, int b0,
@@ -342,6 +345,7 @@ class ExtractorImpl final : public Extractor::Impl {
         }
     }
 
+#if HWY_TARGET != HWY_SCALAR
     // The integral rows and column offsets of one scale's boxes, as compute_det_row_vector
     // names them.
     struct Rows {
@@ -509,6 +513,8 @@ class ExtractorImpl final : public Extractor::Impl {
                 return det_row_unwrapped<7>(y, x0, x1, out);
         }
     }
+
+#endif  // HWY_TARGET != HWY_SCALAR
 
     // suppress with whole rows: a block of pixels at a time is tested against the threshold and
     // then, while any lane is left, against its 26 neighbours; the pixels that remain are flagged
