@@ -277,7 +277,6 @@ std::uint64_t Ddr::ddr3(Request& r, tlm::tlm_generic_payload& p, sc_core::sc_tim
     port.latency(static_cast<std::int64_t>(latency));
     port.latency_sum += static_cast<double>(latency);
     port.latency_max = std::max(port.latency_max, latency);
-    busy_cycles_ = stats_.cycles(activity_.total_ps());
     delay = pl_.at(response) - sc_core::sc_time_stamp();
     if (auto* timing = p.get_extension<AxiTiming>())
         timing->data_end = r.write ? sc_core::SC_ZERO_TIME : delay;

@@ -89,7 +89,9 @@ class Ddr : public sc_core::sc_module {
 
     std::uint64_t bytes_read() const { return bytes_read_; }
     std::uint64_t bytes_written() const { return bytes_written_; }
-    std::uint64_t busy_cycles() const { return busy_cycles_; }
+    std::uint64_t busy_cycles() const {
+        return device_ ? stats_.cycles(activity_.total_ps()) : busy_cycles_;
+    }
     // The memory path's figures for stats.json: per port bandwidth, latency, row hits; the
     // device's efficiency and refresh share over [0, end).
     nlohmann::ordered_json figures(const sc_core::sc_time& end) const;
@@ -127,7 +129,8 @@ class Ddr : public sc_core::sc_module {
     std::uint64_t next_free_ = 0;  // ideal: first cycle the controller is free
     std::vector<Request*> round_;  // requests of the current arbitration round
     std::uint64_t last_join_delta_ = 0, granted_delta_ = ~std::uint64_t{0};
-    std::uint64_t bytes_read_ = 0, bytes_written_ = 0, busy_cycles_ = 0;
+    std::uint64_t bytes_read_ = 0, bytes_written_ = 0;
+    std::uint64_t busy_cycles_ = 0;  // the ideal server's (busy_cycles() reads DDR3's activity)
     Activity& activity_;
     Probe reading_, writing_;
 };

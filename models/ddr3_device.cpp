@@ -201,6 +201,7 @@ Ddr3Device::Ddr3Device(const Ddr3Timing& t) : t_(t) {
     const int no_lines[kKeyCount] = {};
     validate(t_, "Ddr3Timing", no_lines);
     byte_bits_ = log2_exact(t_.data_bytes);
+    burst_bits_ = log2_exact(static_cast<long long>(t_.burst_bytes()));
     bank_bits_ = log2_exact(t_.banks);
     col_mask_ = (std::uint64_t{1} << t_.column_bits) - 1;
     bank_mask_ = static_cast<std::uint64_t>(t_.banks) - 1;
@@ -335,7 +336,9 @@ Ddr3Access Ddr3Device::access(std::uint64_t address, unsigned length, bool write
         return r;
     }
     const std::uint64_t bb = t_.burst_bytes();
-    const std::uint64_t first = address / bb, last = (address + length - 1) / bb;
+    // bb is a power of two (data_bytes and burst_length are): shifts, not divisions.
+    const std::uint64_t first = address >> burst_bits_,
+                        last = (address + length - 1) >> burst_bits_;
     const int col_bits = t_.column_bits, row_bits = t_.row_bits;
     auto decode = [&](std::uint64_t chunk, std::uint64_t& bank, std::int64_t& row) {
         const std::uint64_t word = chunk * bb >> byte_bits_;

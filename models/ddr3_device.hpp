@@ -113,7 +113,7 @@ class Ddr3Device {
     void catch_up(Tick lower_bound);  // every refresh due at or before lower_bound
 
     Ddr3Timing t_;
-    int byte_bits_ = 0, bank_bits_ = 0;
+    int byte_bits_ = 0, bank_bits_ = 0, burst_bits_ = 0;
     std::uint64_t col_mask_ = 0, bank_mask_ = 0, row_mask_ = 0;
     bool row_bank_column_ = true, close_page_ = false;
     Tick half_burst_ = 4;
