@@ -538,20 +538,29 @@ class ExtractorImpl final : public Extractor::Impl {
                 above = hn::Or(above, hn::Gt(hn::LoadU(d, rows[s][1] + x), thr));
             }
             if (hn::AllFalse(d, above)) continue;
+            // Then, at every scale without a branch, the threshold and the pixel's two
+            // neighbours in its own row; only the scales where a lane is left go on.
+            using M = decltype(hn::Gt(thr, thr));
+            M first[kScales];
+            unsigned live = 0;
             for (int s = 1; s < kScales - 1; ++s) {
                 const Value* centre = rows[s][1] + x;
                 const auto v = hn::LoadU(d, centre);
-                // The neighbours likeliest to be larger first: the pixel's own row, the rows
-                // above and below, then the scales below and above.
+                first[s] = hn::And(hn::Gt(v, thr), hn::And(hn::Gt(v, hn::LoadU(d, centre - 1)),
+                                                           hn::Gt(v, hn::LoadU(d, centre + 1))));
+                live |= static_cast<unsigned>(!hn::AllFalse(d, first[s])) << s;
+            }
+            for (; live != 0; live &= live - 1) {
+                const int s = __builtin_ctz(live);
+                const auto v = hn::LoadU(d, rows[s][1] + x);
+                // The other neighbours, likeliest to be larger first: the rows above and below,
+                // then the scales below and above.
                 const auto beats = [&](const Value* r) {
                     return hn::And(
                         hn::Gt(v, hn::LoadU(d, r)),
                         hn::And(hn::Gt(v, hn::LoadU(d, r - 1)), hn::Gt(v, hn::LoadU(d, r + 1))));
                 };
-                auto m = hn::And(hn::Gt(v, thr), hn::And(hn::Gt(v, hn::LoadU(d, centre - 1)),
-                                                         hn::Gt(v, hn::LoadU(d, centre + 1))));
-                if (hn::AllFalse(d, m)) continue;
-                m = hn::And(m, hn::And(beats(rows[s][0] + x), beats(rows[s][2] + x)));
+                auto m = hn::And(first[s], hn::And(beats(rows[s][0] + x), beats(rows[s][2] + x)));
                 if (hn::AllFalse(d, m)) continue;
                 m = hn::And(m, hn::And(beats(rows[s - 1][1] + x), beats(rows[s + 1][1] + x)));
                 if (hn::AllFalse(d, m)) continue;
