@@ -411,5 +411,16 @@ TEST(Threads, OutputsAreTheSameWithAnyNumberOfThreads) {
         if (r.find("check_mode") == std::string::npos) {
             EXPECT_GT(three["simulator"]["extractor_rows_from_workers"].get<double>(), 0.9) << r;
         }
+        // Who used the CPU: the simulation thread always, workers only where there are some,
+        // and no thread more than the loop's wall time allowed it.
+        for (const json* s : {&one, &three}) {
+            const json& sim = (*s)["simulator"];
+            EXPECT_GT(sim["simulation_thread_cpu_seconds"].get<double>(), 0.0) << r;
+            EXPECT_LE(sim["simulation_thread_cpu_seconds"].get<double>(),
+                      sim["wall_seconds"].get<double>() + 0.01)
+                << r;
+        }
+        EXPECT_EQ(0.0, one["simulator"]["worker_cpu_seconds"].get<double>()) << r;
+        EXPECT_GT(three["simulator"]["worker_cpu_seconds"].get<double>(), 0.0) << r;
     }
 }
