@@ -365,7 +365,7 @@ TEST(Extractor, VectorKernelsEqualTheReferenceRowByRow) {
     std::size_t total = 0;
     for (const Datapath dp : {Datapath::Fixed, Datapath::Float}) {
         for (const double threshold : {150.0, 1.0, 4000.0}) {
-            for (const int bits : {28, 21, 32, 0}) {
+            for (const int bits : {28, 21, 32, 0, -1}) {
                 std::vector<ImageU8> images = small;
                 if (threshold == 150.0 && bits == 28)
                     images.insert(images.end(), large.begin(), large.end());
@@ -378,6 +378,7 @@ TEST(Extractor, VectorKernelsEqualTheReferenceRowByRow) {
                     p.omega = 2.0;
                     p.threshold = threshold * 50;
                 }
+                if (bits == -1) p.fx = {28, 12, 12, 10};  // normalising shifts by 0
                 for (const ImageU8& img : images) {
                     Extractor ref(img.width, img.height, p, default_brief_pattern(),
                                   Extractor::Kernels::Reference);

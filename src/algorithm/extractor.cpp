@@ -9,9 +9,10 @@
 #include "algorithm/kernels.hpp"
 
 // Highway: det(H)'s products and the NMS's comparisons many pixels at a time, on the target the
-// build is compiled for (AVX-512 in the native build). Highway 1.0.3 has no SSE2 target, so the
-// generic build compiles its one-lane scalar target, where det(H) keeps the compiler-vectorised
-// loop; every target gives the same bits.
+// build is compiled for (AVX-512 in the native build). Highway 1.0.3 has no SSE2 target; for a
+// generic x86-64 build it takes its portable EMU128 one, except with GCC before 12.3 (Debian's
+// 12.2), where it marks EMU128 broken and takes the one-lane scalar target, on which det(H)
+// keeps the compiler-vectorised loop. Every target gives the same bits.
 #include <hwy/highway.h>
 
 namespace binofeat {
