@@ -31,15 +31,17 @@ struct FixedDet {
     double to_response(Value v) const {
         return std::ldexp(static_cast<double>(v), -k.det_frac_bits);
     }
-    Value det(const RawResponse& r, int scale) const { return fixed_det(r, scale, k); }
+    [[gnu::always_inline]] Value det(const RawResponse& r, int scale) const {
+        return fixed_det(r, scale, k);
+    }
 
     // fixed_det with the normalised responses narrowed to 32 bits, so that every product is a
     // 32 x 32 -> 64-bit multiply (the vector units have those; 64 x 64 is slower). The same
     // value wherever `narrow` holds: every intermediate then fits its narrower type.
     bool narrow = narrow_fits(k);
-    Value det_narrow(const RawResponse& r, int scale) const {
+    [[gnu::always_inline]] Value det_narrow(const RawResponse& r, int scale) const {
         const auto inv = static_cast<std::int32_t>(k.inv_area[scale]);
-        const auto norm = [&](std::int32_t v) {
+        const auto norm = [&](std::int32_t v) __attribute__((always_inline)) {
             return static_cast<std::int32_t>(
                 round_shift(static_cast<std::int64_t>(v) * inv, k.norm_shift));
         };
@@ -322,10 +324,12 @@ class ExtractorImpl final : public Extractor::Impl {
                 }
             }
 #endif
-            const auto row = [&](auto det) {
+            // The lambdas are always inlined, also in the unoptimised (sanitized) build, where
+            // calls per box sum made this loop the run's slowest part.
+            const auto row = [&](auto det) __attribute__((always_inline)) {
                 for (; x < x1; ++x) {
                     const auto box = [&](const std::uint32_t* t, const std::uint32_t* b, int b0,
-                                         int b1) {
+                                         int b1) __attribute__((always_inline)) {
                         return static_cast<std::int32_t>(
                             (b[x + b1] - b[x + b0] - t[x + b1] + t[x + b0]) & mask);
                     };
@@ -339,9 +343,11 @@ class ExtractorImpl final : public Extractor::Impl {
                 }
             };
             if (policy_.narrow) {
-                row([&](const RawResponse& r) { return policy_.det_narrow(r, s); });
+                row([&](const RawResponse& r)
+                        __attribute__((always_inline)) { return policy_.det_narrow(r, s); });
             } else {
-                row([&](const RawResponse& r) { return policy_.det(r, s); });
+                row([&](const RawResponse& r)
+                        __attribute__((always_inline)) { return policy_.det(r, s); });
             }
         }
     }

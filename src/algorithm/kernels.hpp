@@ -84,11 +84,12 @@ struct FixedConstants {
 FixedConstants fixed_constants(const ExtractorParams& p);
 
 // Rounded arithmetic shift right (round half up), as the hardware's adder-then-shift does.
-inline std::int64_t round_shift(std::int64_t v, int shift) {
+[[gnu::always_inline]] inline std::int64_t round_shift(std::int64_t v, int shift) {
     return shift > 0 ? (v + (std::int64_t{1} << (shift - 1))) >> shift : v;
 }
 
-inline std::int64_t fixed_det(const RawResponse& r, int scale, const FixedConstants& k) {
+[[gnu::always_inline]] inline std::int64_t fixed_det(const RawResponse& r, int scale,
+                                                     const FixedConstants& k) {
     const std::int64_t xx = round_shift(r.dxx * k.inv_area[scale], k.norm_shift);
     const std::int64_t yy = round_shift(r.dyy * k.inv_area[scale], k.norm_shift);
     const std::int64_t xy = round_shift(r.dxy * k.inv_area[scale], k.norm_shift);
