@@ -44,13 +44,6 @@ using namespace binofeat::model;
 
 namespace {
 
-// CPU seconds the calling thread has used.
-double thread_cpu_seconds() {
-    timespec t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
 const char* kUsage =
     "usage: binofeat-sim [--config FILE] [--set key=value]... [--frames N|auto] [--out DIR]\n"
     "                    [--left L... --right R... | --image I... | --video A [B]]\n"
@@ -430,7 +423,7 @@ int sc_main(int argc, char** argv) {
         if (o.vcd) tracer.open(out.file("trace.vcd"));
 
         const auto wall0 = std::chrono::steady_clock::now();
-        const double cpu0 = thread_cpu_seconds();
+        const std::uint64_t cpu0 = thread_cpu_ns();
         // Run in slices so that long runs show progress; the SoC stops itself.
         const sc_core::sc_time slice = pl_period * 5e6;
         while (!soc.stopped() && sc_core::sc_get_status() != sc_core::SC_STOPPED) {
@@ -461,7 +454,7 @@ int sc_main(int argc, char** argv) {
         }
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-        const double simulation_cpu = thread_cpu_seconds() - cpu0;
+        const double simulation_cpu = 1e-9 * static_cast<double>(thread_cpu_ns() - cpu0);
         const sc_core::sc_time end = sc_core::sc_time_stamp();
         const std::uint64_t cycles = soc.stats.cycles(end);
         const Performance perf = soc.performance();

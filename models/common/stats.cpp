@@ -119,11 +119,6 @@ void Stats::stage(const std::string& block, int f, const sc_core::sc_time& start
     lost_since_progress_ = 0;
 }
 
-void Stats::level(const std::string& name, std::uint64_t capacity, std::uint64_t lvl,
-                  const sc_core::sc_time& t) {
-    record(buffers_[name], capacity, lvl, t);
-}
-
 void Stats::record(Buffer& b, std::uint64_t capacity, std::uint64_t lvl,
                    const sc_core::sc_time& t) {
     b.capacity = capacity;

@@ -73,9 +73,6 @@ class Stats {
     // `image` 0/1 also records the left/right image's own span (rectifier, extractor).
     void stage(const std::string& block, int frame, const sc_core::sc_time& start,
                const sc_core::sc_time& end, int image = -1);
-    // A buffer's fill level changes to `level` at `t` (times must not decrease per buffer).
-    void level(const std::string& name, std::uint64_t capacity, std::uint64_t level,
-               const sc_core::sc_time& t);
     void count(const std::string& name, std::uint64_t n = 1) { counters_[name] += n; }
     std::uint64_t counter(const std::string& name) const;
 
@@ -88,8 +85,7 @@ class Stats {
     // if those frames were not reached.
     bool frame_span(int first, int last, sc_core::sc_time& start, sc_core::sc_time& end) const;
     // DDR traffic per time bin, for the bandwidth-over-time picture.
-    void ddr_bytes(const sc_core::sc_time& t, std::uint64_t bytes) { ddr_bytes(t.value(), bytes); }
-    void ddr_bytes(std::uint64_t t_ps, std::uint64_t bytes);
+    void ddr_bytes(std::uint64_t t_ps, std::uint64_t bytes);  // t_ps: the time's value
     // The last time any block recorded activity (for the watchdog).
     std::uint64_t last_activity_ps() const { return last_activity_ps_; }
     // Frames lost (a capture overflow) since a frame last completed a stage.
@@ -119,8 +115,9 @@ class Stats {
         std::uint64_t capacity = 0, max = 0, last = 0, last_ps = 0;
         long double weighted = 0;  // level * ps
     };
-    // A buffer's fill level for a block that reports it often: level() with the name looked up
-    // once, at the first report (a buffer never reported is not listed, as with level()).
+    // A buffer's fill level, as its block reports each change (times must not decrease per
+    // buffer). The name is looked up once, at the first report: a buffer never reported is not
+    // listed.
     class Level {
       public:
         Level() = default;

@@ -1,10 +1,12 @@
 #include "algorithm/extractor.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 #include "algorithm/kernels.hpp"
 
@@ -499,26 +501,14 @@ class ExtractorImpl final : public Extractor::Impl {
         }
         return x1;
     }
+    using UnwrappedRow = int (ExtractorImpl::*)(int, int, int, Value*);
+    template <std::size_t... S>
+    static constexpr std::array<UnwrappedRow, kScales> unwrapped_rows(std::index_sequence<S...>) {
+        return {&ExtractorImpl::det_row_unwrapped<static_cast<int>(S)>...};
+    }
     int det_row_unwrapped(int s, int y, int x0, int x1, Value* out) {
-        static_assert(kScales == 8);
-        switch (s) {
-            case 0:
-                return det_row_unwrapped<0>(y, x0, x1, out);
-            case 1:
-                return det_row_unwrapped<1>(y, x0, x1, out);
-            case 2:
-                return det_row_unwrapped<2>(y, x0, x1, out);
-            case 3:
-                return det_row_unwrapped<3>(y, x0, x1, out);
-            case 4:
-                return det_row_unwrapped<4>(y, x0, x1, out);
-            case 5:
-                return det_row_unwrapped<5>(y, x0, x1, out);
-            case 6:
-                return det_row_unwrapped<6>(y, x0, x1, out);
-            default:
-                return det_row_unwrapped<7>(y, x0, x1, out);
-        }
+        static constexpr auto rows = unwrapped_rows(std::make_index_sequence<kScales>());
+        return (this->*rows[static_cast<std::size_t>(s)])(y, x0, x1, out);
     }
 
 #endif  // HWY_TARGET != HWY_SCALAR

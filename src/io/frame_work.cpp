@@ -63,14 +63,15 @@ struct WorkerExtractor {
 };
 thread_local WorkerExtractor t_extractor;
 
+std::atomic<std::uint64_t> g_frame_works{0};
+}  // namespace
+
 std::uint64_t thread_cpu_ns() {
     timespec t{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
     return static_cast<std::uint64_t>(t.tv_sec) * 1000000000u +
            static_cast<std::uint64_t>(t.tv_nsec);
 }
-std::atomic<std::uint64_t> g_frame_works{0};
-}  // namespace
 
 struct FrameWork::Pool {
     explicit Pool(int workers)

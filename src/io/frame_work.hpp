@@ -57,6 +57,9 @@ class CheckedExtractor {
     std::uint64_t rows_expected_ = 0, rows_ = 0;
 };
 
+// CPU nanoseconds the calling thread has used.
+std::uint64_t thread_cpu_ns();
+
 class FrameWork {
   public:
     // `maps[c]` is camera c's rectification (identity or not). `workers` threads work ahead of

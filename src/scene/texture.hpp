@@ -61,12 +61,8 @@ struct UninitialisedAllocator : std::allocator<T> {
     template <typename U>
     UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
     template <typename U>
-    void construct(U* p) noexcept {
+    void construct(U* p) noexcept {  // any other construction: std::allocator_traits' own
         ::new (static_cast<void*>(p)) U;
-    }
-    template <typename U, typename... Args>
-    void construct(U* p, Args&&... args) {
-        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
     }
 };
 // kStride x kStride texels, row-major; every texel written by generate_texels.
