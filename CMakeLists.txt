@@ -106,8 +106,8 @@ if(BINOFEAT_FUZZ)
   return()
 endif()
 
-add_library(binofeat_cli STATIC tools/cli.cpp tools/baseline.cpp)
-target_link_libraries(binofeat_cli PUBLIC binofeat_params)
+add_library(binofeat_cli STATIC tools/cli.cpp tools/baseline.cpp tools/stop_signals.cpp)
+target_link_libraries(binofeat_cli PUBLIC binofeat_params Threads::Threads)
 target_include_directories(binofeat_cli PUBLIC tools)
 
 add_executable(binofeat-ref tools/binofeat_ref.cpp)

@@ -38,6 +38,7 @@
 #include "result_files.hpp"
 #include "scene/scene.hpp"
 #include "soc.hpp"
+#include "stop_signals.hpp"
 
 using namespace binofeat;
 using namespace binofeat::model;
@@ -73,43 +74,26 @@ constexpr int kExitBaseline = 4;
 
 // SIGINT, SIGTERM, SIGHUP: the first asks the run to stop at the next frame boundary; a second
 // one, or any once the simulation is over (the files are being written), stops at once and
-// leaves the output folder as it was (or, once replaced, as this run wrote it). The signals are
-// blocked in every thread and taken by one of their own (sigwait), so none lands in a worker
-// thread or in the middle of replacing the output folder.
+// leaves the output folder as it was (or, once replaced, as this run wrote it). They are taken
+// by the watcher thread of cli::watch_stop_signals, whatever threads the libraries started
+// (docs/signals.md), so none lands in the middle of replacing the output folder.
 std::atomic<int> g_signal{0};
 std::atomic<bool> g_at_once{false};
 
-const char* signal_name(int sig) {
-    return sig == SIGTERM ? "SIGTERM" : sig == SIGHUP ? "SIGHUP" : "SIGINT";
-}
-
-void start_signal_thread() {
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    sigaddset(&set, SIGHUP);
-    pthread_sigmask(SIG_BLOCK, &set, nullptr);  // every thread started from here inherits it
-    std::thread([set] {
-        while (true) {
-            int sig = 0;
-            if (sigwait(&set, &sig) != 0) continue;
-            if (g_signal == 0 && !g_at_once) {
-                g_signal = sig;
-                std::fprintf(stderr,
-                             "binofeat-sim: %s: stopping after the frame in progress (again: at "
-                             "once)\n",
-                             signal_name(sig));
-                continue;
-            }
-            const bool unchanged = OutputSet::abandon();
-            std::fprintf(stderr, "binofeat-sim: interrupted by %s; %s\n", signal_name(sig),
-                         unchanged ? "the output folder is unchanged"
-                                   : "the output folder holds this run's files");
-            std::fflush(stderr);
-            _exit(128 + sig);
-        }
-    }).detach();
+void on_stop_signal(int sig) {
+    if (g_signal == 0 && !g_at_once) {
+        g_signal = sig;
+        std::fprintf(stderr,
+                     "binofeat-sim: %s: stopping after the frame in progress (again: at once)\n",
+                     cli::signal_name(sig));
+        return;
+    }
+    const bool unchanged = OutputSet::abandon();
+    std::fprintf(
+        stderr, "binofeat-sim: interrupted by %s; %s\n", cli::signal_name(sig),
+        unchanged ? "the output folder is unchanged" : "the output folder holds this run's files");
+    std::fflush(stderr);
+    _exit(128 + sig);
 }
 
 struct Options {
@@ -349,6 +333,8 @@ int sc_main(int argc, char** argv) {
             } catch (const std::exception&) {
                 throw ParamError("baseline '" + o.baseline + "' is not JSON");
             }
+            if (const std::string bad = baseline::problem(stored); !bad.empty())
+                throw ParamError("baseline '" + o.baseline + "' " + bad);
         }
         o.scene.seed = static_cast<std::uint32_t>(seed);
         // Inputs decide the mode where they say it.
@@ -524,6 +510,9 @@ int sc_main(int argc, char** argv) {
                 {"peak_buffered_changes", t.peak_buffered}};
         }
         js["input"] = source->describe();
+        // An input cut short (a truncated video) plays up to the cut and says so.
+        const std::vector<std::string> cut_short = source->cut_short();
+        js["inputs"] = {{"truncated", cut_short.size()}, {"truncated_inputs", cut_short}};
         js["simulator"] = {
             {"wall_seconds", wall},
             {"simulated_cycles_per_second", wall > 0 ? cycles / wall : 0.0},
@@ -545,7 +534,7 @@ int sc_main(int argc, char** argv) {
             write_frames_json(f, soc.stats);
             f << "\n}\n";
             f.close();
-            if (!f) throw InputError("cannot write '" + o.out + "/stats.json'");
+            if (!f) throw InputError(write_error(o.out + "/stats.json", errno ? errno : EIO));
         }
         std::string command = "binofeat-sim";
         for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
@@ -553,21 +542,26 @@ int sc_main(int argc, char** argv) {
                                     "\n# Repeat the run with --config this file (and the same "
                                     "inputs and --frames).\n" +
                                     table.to_config());
-        // The baseline before the folder is replaced: a baseline that cannot be written fails
-        // the run (exit 2) with --out as it was.
-        if (!o.write_baseline.empty()) {
-            std::ofstream bf(o.write_baseline);
-            bf << baseline::make(baseline::Json::parse(js.dump()), command).dump(2) << "\n";
-            bf.close();
-            if (!bf) throw InputError("cannot write baseline '" + o.write_baseline + "'");
-        }
+        // The baseline is written whole before the folder is replaced, and takes its name after:
+        // a baseline that cannot be written fails the run (exit 2) with --out and the earlier
+        // baseline as they were.
+        std::optional<PendingFile> new_baseline;
+        if (!o.write_baseline.empty())
+            new_baseline.emplace(
+                o.write_baseline,
+                baseline::make(baseline::Json::parse(js.dump()), command).dump(2) + "\n");
         out.commit();
+        if (new_baseline) new_baseline->publish();
 
+        for (const std::string& line : cut_short)
+            std::fprintf(stderr, "%s: warning: %s; the run used the frames before the cut\n", prog,
+                         line.c_str());
         const bool ok = soc.status == "ok";
         std::printf("%-28s %s\n", "status", (soc.status + ": " + soc.reason).c_str());
         std::printf("%-28s %s, %s cameras\n", "mode", o.cfg.mode.c_str(),
                     o.cfg.camera.mode.c_str());
-        std::printf("%-28s %s\n", "input", source->describe().c_str());
+        std::printf("%-28s %s%s\n", "input", source->describe().c_str(),
+                    cut_short.empty() ? "" : "  (CUT SHORT: see the warning)");
         std::printf("%-28s %d processed, %d in flight at the end\n", "frames",
                     soc.stats.frames_done(),
                     static_cast<int>(soc.stats.frames().size()) - soc.stats.frames_done());
@@ -654,7 +648,7 @@ int sc_main(int argc, char** argv) {
         }
         if (soc.status == "interrupted") {
             std::fprintf(stderr, "%s: interrupted by %s after %d frames; their figures are in %s\n",
-                         prog, signal_name(g_signal), soc.stats.frames_done(), o.out.c_str());
+                         prog, cli::signal_name(g_signal), soc.stats.frames_done(), o.out.c_str());
             return 128 + g_signal;
         }
         if (!ok) {
@@ -674,6 +668,10 @@ int sc_main(int argc, char** argv) {
 // program's own one-line messages).
 int main(int argc, char** argv) {
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
-    start_signal_thread();  // before any other thread exists
+    try {
+        binofeat::cli::watch_stop_signals(on_stop_signal);  // before the program's own threads
+    } catch (const std::exception& e) {
+        return binofeat::cli::fail("binofeat-sim", e.what());
+    }
     return sc_core::sc_elab_and_sim(argc, argv);
 }

@@ -26,6 +26,30 @@ std::mutex g_mutex;
 std::string g_staging;
 bool g_active = false;
 
+bool is_run_file(const std::string& name) {
+    const auto& ours = OutputSet::run_files();
+    return std::find(ours.begin(), ours.end(), name) != ours.end();
+}
+
+// A temporary file of PendingFile's (".NAME.binofeat-PID.tmp").
+bool is_temporary(const std::string& name) {
+    return name.rfind(".", 0) == 0 && name.find(".binofeat-") != std::string::npos &&
+           name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
+}
+
+// Removes what a run puts in a staging folder (its files and temporaries), then the folder if
+// that emptied it: whatever else is there was not the run's and stays.
+void remove_run_folder(const fs::path& folder) {
+    std::error_code ec;
+    for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) {
+        const std::string name = e.path().filename().string();
+        std::error_code e2;
+        if ((is_run_file(name) || is_temporary(name)) && !e.is_directory(e2) && !e2)
+            fs::remove(e.path(), e2);
+    }
+    rmdir(folder.c_str());
+}
+
 // Staging folders of runs that were killed (their process is gone), beside `target`.
 void clear_dead_staging(const fs::path& target) {
     const std::string prefix = "." + target.filename().string() + ".binofeat-";
@@ -33,10 +57,35 @@ void clear_dead_staging(const fs::path& target) {
     for (const fs::directory_entry& e : fs::directory_iterator(target.parent_path(), ec)) {
         const std::string name = e.path().filename().string();
         if (name.rfind(prefix, 0) != 0) continue;
-        const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
-        if (pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
-            fs::remove_all(e.path(), ec);
+        char* end = nullptr;
+        const long pid = std::strtol(name.c_str() + prefix.size(), &end, 10);
+        std::error_code e2;
+        const std::string rest = end;  // "", or the suffix of a folder moved aside
+        if (pid > 0 && (rest.empty() || rest == ".old" || rest == ".abandoned") &&
+            e.is_directory(e2) && !e.is_symlink(e2) && kill(static_cast<pid_t>(pid), 0) != 0 &&
+            errno == ESRCH)
+            remove_run_folder(e.path());
     }
+}
+
+// A run file's name in --out taken by something binofeat-sim cannot replace with a file.
+void check_run_file_names(const fs::path& target, const std::string& out) {
+    for (const std::string& name : OutputSet::run_files()) {
+        struct stat st {};
+        if (lstat((target / name).c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+            throw InputError("'" + (fs::path(out) / name).string() +
+                             "' is a folder, where binofeat-sim writes a file of that name");
+    }
+}
+
+// True if `target` holds nothing but files of a run.
+bool holds_only_run_files(const fs::path& target) {
+    std::error_code ec;
+    for (const fs::directory_entry& e : fs::directory_iterator(target, ec)) {
+        std::error_code e2;
+        if (!is_run_file(e.path().filename().string()) || e.is_directory(e2)) return false;
+    }
+    return !ec;
 }
 }  // namespace
 
@@ -48,20 +97,30 @@ const std::vector<std::string>& OutputSet::run_files() {
 
 OutputSet::OutputSet(const std::string& out) : out_(out) {
     std::error_code ec;
-    const fs::path abs = fs::absolute(out, ec).lexically_normal();
-    fs::path target = abs;
+    fs::path target = fs::absolute(out, ec).lexically_normal();
     if (!target.has_filename()) target = target.parent_path();  // "dir/"
+    struct stat st {};
+    // A symbolic link is followed: the set is replaced inside the folder it names, and the link
+    // and everything beside the folder stay as they are.
+    if (lstat(target.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
+        const fs::path real = fs::canonical(target, ec);
+        if (ec) {
+            throw InputError("--out '" + out + "' is a symbolic link to '" +
+                             fs::read_symlink(target, ec).string() + "', which does not exist");
+        }
+        target = real;
+    }
     const fs::path cwd = fs::current_path(ec);
     const auto [c, t] = std::mismatch(cwd.begin(), cwd.end(), target.begin(), target.end());
     if (t == target.end()) {
         throw InputError("--out '" + out +
                          "' is the working directory or holds it; name a folder " + "inside it");
     }
-    struct stat st {};
     if (stat(target.c_str(), &st) == 0) {
         if (!S_ISDIR(st.st_mode)) throw InputError("output path '" + out + "' is not a directory");
         if (access(target.c_str(), W_OK | X_OK) != 0)
             throw InputError("output directory '" + out + "' is not writable");
+        check_run_file_names(target, out);
     }
     const fs::path parent = target.parent_path();
     if (stat(parent.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
@@ -76,11 +135,12 @@ OutputSet::OutputSet(const std::string& out) : out_(out) {
                           std::to_string(static_cast<long>(getpid()))))
                    .string();
     clear_dead_staging(target);
-    fs::remove_all(staging_, ec);  // left by a killed run of the same process id
+    remove_run_folder(staging_);  // left by a killed run of the same process id
+    // Made and registered in one step: a signal that abandons the run finds it.
+    std::lock_guard<std::mutex> lk(g_mutex);
     if (mkdir(staging_.c_str(), 0777) != 0) {
         throw InputError("cannot create output directory '" + out + "': " + std::strerror(errno));
     }
-    std::lock_guard<std::mutex> lk(g_mutex);
     g_staging = staging_;
     g_active = true;
 }
@@ -94,10 +154,7 @@ std::string OutputSet::file(const std::string& name) const {
 }
 
 void OutputSet::write(const std::string& name, const std::string& content) const {
-    std::ofstream f(file(name), std::ios::binary | std::ios::trunc);
-    f.write(content.data(), static_cast<std::streamsize>(content.size()));
-    f.close();
-    if (!f) throw InputError("cannot write '" + out_ + "/" + name + "'");
+    write_file_atomically(file(name), content);
 }
 
 void OutputSet::remove_staging() {
@@ -106,15 +163,15 @@ void OutputSet::remove_staging() {
         g_active = false;
         g_staging.clear();  // nothing was committed: a signal now leaves --out as it was
     }
-    std::error_code ec;
-    fs::remove_all(staging_, ec);
+    remove_run_folder(staging_);
 }
 
 bool OutputSet::abandon() {
     std::lock_guard<std::mutex> lk(g_mutex);
     if (!g_active) return g_staging.empty();  // nothing staged yet, or already committed
-    std::error_code ec;
-    fs::remove_all(g_staging, ec);
+    // Moved aside first, so that a file the run opens meanwhile cannot keep the folder alive.
+    const std::string aside = g_staging + ".abandoned";
+    remove_run_folder(std::rename(g_staging.c_str(), aside.c_str()) == 0 ? aside : g_staging);
     g_active = false;
     return true;
 }
@@ -129,38 +186,51 @@ void OutputSet::commit() {
         g_active = false;
         return;
     }
-    // Swap the folders in one step where the file system can; otherwise move the old one
-    // aside first (and back if the new one cannot take its place). The old folder ends at `old`.
-    std::string old = staging_;
-    if (renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, out_.c_str(), RENAME_EXCHANGE) != 0) {
-        old = staging_ + ".old";
-        if (std::rename(out_.c_str(), old.c_str()) != 0)
-            throw InputError("cannot replace '" + out_ + "': " + std::strerror(errno));
-        if (std::rename(staging_.c_str(), out_.c_str()) != 0) {
-            const int err = errno;
-            std::rename(old.c_str(), out_.c_str());
-            throw InputError("cannot replace '" + out_ + "': " + std::strerror(err));
+    check_run_file_names(out_, out_);  // a folder made during the run
+    if (holds_only_run_files(out_)) {
+        // Nothing of the user's: the folders are swapped in one step where the file system can
+        // (otherwise the old one is moved aside first, and back if the new one cannot take its
+        // place), so a reader sees the old set or the new one. The folder keeps its mode.
+        chmod(staging_.c_str(), st.st_mode & 07777);
+        std::string old = staging_;
+        if (renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, out_.c_str(), RENAME_EXCHANGE) != 0) {
+            old = staging_ + ".old";
+            if (std::rename(out_.c_str(), old.c_str()) != 0)
+                throw InputError("cannot replace '" + out_ + "': " + std::strerror(errno));
+            if (std::rename(staging_.c_str(), out_.c_str()) != 0) {
+                const int err = errno;
+                std::rename(old.c_str(), out_.c_str());
+                throw InputError("cannot replace '" + out_ + "': " + std::strerror(err));
+            }
         }
+        committed_ = true;
+        g_active = false;
+        remove_run_folder(old);
+        return;
+    }
+    // The folder holds the user's files too: they are not touched. The earlier run's files that
+    // this run does not write go first, then each new file takes its name in one rename,
+    // stats.json last: a set whose stats.json is new is whole.
+    std::vector<std::string> staged;
+    for (const std::string& name : run_files()) {
+        if (stat(file(name).c_str(), &st) == 0) {
+            if (name != "stats.json") staged.push_back(name);
+        } else {
+            const fs::path stale = fs::path(out_) / name;
+            if (lstat(stale.c_str(), &st) == 0 && unlink(stale.c_str()) != 0)
+                throw InputError("cannot replace '" + stale.string() +
+                                 "': " + std::strerror(errno));
+        }
+    }
+    if (stat(file("stats.json").c_str(), &st) == 0) staged.push_back("stats.json");
+    for (const std::string& name : staged) {
+        const fs::path to = fs::path(out_) / name;
+        if (std::rename(file(name).c_str(), to.c_str()) != 0)
+            throw InputError("cannot replace '" + to.string() + "': " + std::strerror(errno));
     }
     committed_ = true;
     g_active = false;
-    // What the earlier folder held besides a run's files goes back into the new one; a run's
-    // files go. Anything that could not move stays where it is.
-    const auto& ours = run_files();
-    std::error_code ec;
-    for (const fs::directory_entry& e : fs::directory_iterator(old, ec)) {
-        const std::string name = e.path().filename().string();
-        const bool run_file = std::find(ours.begin(), ours.end(), name) != ours.end() ||
-                              (name.rfind(".", 0) == 0 && name.size() > 4 &&
-                               name.substr(name.size() - 4) == ".tmp");  // an older temporary
-        std::error_code e2;
-        if (run_file) {
-            fs::remove(e.path(), e2);
-        } else {
-            fs::rename(e.path(), fs::path(out_) / name, e2);
-        }
-    }
-    rmdir(old.c_str());
+    remove_run_folder(staging_);
 }
 
 }  // namespace binofeat

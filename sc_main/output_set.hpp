@@ -1,8 +1,10 @@
 // The output folder written as a set. A run writes into a staging folder beside --out
-// (".NAME.binofeat-PID"), which takes --out's place only when the run has finished, so a
-// failure, a crash or an interruption leaves --out as it was. Files in --out that
-// binofeat-sim does not write (a user's notes, a report) stay. docs/formats.md, "The output
-// folder".
+// (".NAME.binofeat-PID"), whose files take their place in --out only when the run has finished,
+// so a failure, a crash or an interruption leaves --out as it was. Nothing but a run's own files
+// is ever removed, moved or replaced: a folder that holds only a run's files is swapped with the
+// staging folder in one step; one that also holds the user's files (notes, a report) keeps them
+// where they are and gets the new files one rename each, stats.json last. A symbolic link --out
+// is followed: the set is replaced inside the folder it names. docs/reading_results.md.
 #pragma once
 
 #include <string>

@@ -1,6 +1,7 @@
 #include "result_files.hpp"
 
 #include <algorithm>
+#include <cerrno>
 
 namespace binofeat {
 
@@ -17,7 +18,7 @@ ResultFiles::ResultFiles(const std::string& dir) : dir_(dir) {
 }
 
 void ResultFiles::check(std::ofstream& out, const std::string& name) const {
-    if (!out) throw InputError("cannot write '" + dir_ + "/" + name + "'");
+    if (!out) throw InputError(write_error(dir_ + "/" + name, errno ? errno : EIO));
 }
 
 void ResultFiles::image_features(ImageFeatures&& f) {

@@ -8,6 +8,7 @@
 // - the trace is written while the run goes on and no change arrives after its time was
 //   written, in every regime.
 #include <dirent.h>
+#include <glob.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -76,6 +77,20 @@ void earlier_run(const std::string& dir) {
     write_file(dir + "/notes.txt", "the user's own notes\n");
 }
 
+// OpenBLAS's pthread build (scripts/setup.sh installs it): preloaded, it starts its worker
+// threads from its constructor, before main, with every signal unblocked. "" if it is missing.
+std::string openblas_pthread() {
+    glob_t g{};
+    std::string path;
+    if (glob("/usr/lib/*/openblas-pthread/libopenblas.so.0", 0, nullptr, &g) == 0)
+        path = g.gl_pathv[0];
+    globfree(&g);
+    return path;
+}
+
+// What start() preloads into binofeat-sim ("" nothing).
+std::string g_preload;
+
 // Starts binofeat-sim with `args` (split at spaces), stdout and stderr to `log`.
 pid_t start(const std::string& args, const std::string& log) {
     std::vector<std::string> words = {kSim};
@@ -89,6 +104,14 @@ pid_t start(const std::string& args, const std::string& log) {
         FILE* f = std::fopen(log.c_str(), "w");
         dup2(fileno(f), STDOUT_FILENO);
         dup2(fileno(f), STDERR_FILENO);
+        if (!g_preload.empty()) {
+            setenv("LD_PRELOAD", g_preload.c_str(), 1);
+            // A sanitized build's runtime must otherwise come first in the library list.
+            const char* asan = std::getenv("ASAN_OPTIONS");
+            const std::string options = std::string(asan ? asan : "") + (asan && *asan ? ":" : "") +
+                                        "verify_asan_link_order=0";
+            setenv("ASAN_OPTIONS", options.c_str(), 1);
+        }
         execv(kSim.c_str(), argv.data());
         _exit(127);
     }
@@ -98,7 +121,8 @@ pid_t start(const std::string& args, const std::string& log) {
 int wait_exit(pid_t pid) {
     int status = 0;
     waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    // Killed by a signal: its negative number, never mistaken for the exit code 128 + N.
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
 }
 
 // The frames a CSV's rows name.
@@ -228,10 +252,40 @@ TEST(BadInput, AMissingMediaPluginIsOneLineAndTheSceneNeedsNone) {
     EXPECT_FALSE(binofeat::test::exists("lonely/files"));
 }
 
-TEST(Interruption, SigintStopsAtAFrameBoundaryWithAWholeSetMarkedInterrupted) {
+// The interruption cases run as they are and with OpenBLAS's pthread build preloaded: its
+// threads exist before main and take process-directed signals unless the program's mechanism
+// reaches them (tools/stop_signals.hpp, docs/signals.md).
+class Interruption : public testing::TestWithParam<bool> {
+  protected:
+    void SetUp() override {
+        g_preload.clear();
+        if (!GetParam()) return;
+        g_preload = openblas_pthread();
+        ASSERT_FALSE(g_preload.empty())
+            << "OpenBLAS's pthread library is missing: run scripts/setup.sh "
+               "(libopenblas0-pthread)";
+    }
+    void TearDown() override { g_preload.clear(); }
+
+    // The library is in the process, and with it threads that were not the program's.
+    void expect_preloaded(pid_t pid) {
+        if (g_preload.empty()) return;
+        EXPECT_NE(std::string::npos,
+                  slurp("/proc/" + std::to_string(pid) + "/maps").find("libopenblas"));
+    }
+};
+
+INSTANTIATE_TEST_SUITE_P(Libraries, Interruption, testing::Values(false, true),
+                         [](const testing::TestParamInfo<bool>& info) {
+                             return info.param ? std::string("WithOpenBlasThreads")
+                                               : std::string("AsBuilt");
+                         });
+
+TEST_P(Interruption, SigintStopsAtAFrameBoundaryWithAWholeSetMarkedInterrupted) {
     std::system("rm -rf int_out");
     const pid_t pid = start("--quiet " + kSmall + "--frames 20000 --out int_out", "int.log");
     std::this_thread::sleep_for(std::chrono::seconds(3));
+    expect_preloaded(pid);
     kill(pid, SIGINT);
     EXPECT_EQ(130, wait_exit(pid));
     const std::string log = slurp("int.log");
@@ -250,12 +304,13 @@ TEST(Interruption, SigintStopsAtAFrameBoundaryWithAWholeSetMarkedInterrupted) {
     EXPECT_TRUE(staging_left("int_out").empty());
 }
 
-TEST(Interruption, SigtermIsExit143AndASecondSignalLeavesTheFolderAsItWas) {
+TEST_P(Interruption, SigtermIsExit143AndASecondSignalLeavesTheFolderAsItWas) {
     std::system("rm -rf term_out");
     // With a trace window the run never reaches: the set is still written, the trace marked.
     pid_t pid = start(
         "--quiet " + kSmall + "--frames 20000 --vcd --vcd-frames 15000 --out term_out", "term.log");
     std::this_thread::sleep_for(std::chrono::seconds(2));
+    expect_preloaded(pid);
     kill(pid, SIGTERM);
     EXPECT_EQ(143, wait_exit(pid));
     const json term = json::parse(slurp("term_out/stats.json"));
@@ -291,7 +346,7 @@ TEST(Interruption, SigtermIsExit143AndASecondSignalLeavesTheFolderAsItWas) {
 
 // A signal at any moment of a short run (starting, simulating, writing, replacing the folder)
 // leaves either the earlier set or a whole new one: never a mix, never a staging folder.
-TEST(Interruption, ASignalAtAnyMomentLeavesTheOldSetOrAWholeNewOne) {
+TEST_P(Interruption, ASignalAtAnyMomentLeavesTheOldSetOrAWholeNewOne) {
     std::mt19937 rng(7);
     int old_sets = 0, new_sets = 0;
     for (int i = 0; i < 24; ++i) {

@@ -21,7 +21,12 @@ class Args {
     std::size_t pos_ = 0;
 };
 
-// Prints "PROGRAM: error: MESSAGE" on stderr and returns the exit code to use.
+// `text` with every control byte and every byte that is not part of well-formed UTF-8 written as
+// \xNN, so that it prints as one line whatever it holds.
+std::string printable(const std::string& text);
+
+// Prints "PROGRAM: error: MESSAGE" on stderr (its first line, made printable) and returns the
+// exit code to use.
 int fail(const char* program, const std::string& message);
 
 }  // namespace binofeat::cli

@@ -1,8 +1,11 @@
 #include "tracer.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <map>
 #include <stdexcept>
+
+#include "io/io.hpp"
 
 namespace binofeat::model {
 
@@ -101,7 +104,7 @@ std::string vcd_id(int n) {
 void Tracer::open(const std::string& path) {
     path_ = path;
     out_.open(path, std::ios::binary | std::ios::trunc);
-    if (!out_) throw std::runtime_error("cannot write '" + path + "'");
+    if (!out_) throw std::runtime_error(write_error(path, errno ? errno : EIO));
     out_ << "$date simulated $end\n$version binofeat-sim $end\n$timescale 1ps $end\n";
     // Scopes: block names split at '.'.
     std::map<std::string, std::vector<int>> by_block;
@@ -181,7 +184,7 @@ void Tracer::advance(std::uint64_t horizon) {
         if (hi_ == kNever || it->time_ps <= hi_) write_change(*it);
     pending_.erase(pending_.begin(), later);
     written_to_ = horizon;
-    if (!out_) throw std::runtime_error("cannot write '" + path_ + "'");
+    if (!out_) throw std::runtime_error(write_error(path_, errno ? errno : EIO));
 }
 
 void Tracer::window_floor(std::uint64_t floor_ps) {
@@ -209,7 +212,7 @@ bool Tracer::finish() {
     const bool started = lo_ != kNever;
     if (started) advance(kNever);
     out_.close();
-    if (!out_) throw std::runtime_error("cannot write '" + path_ + "'");
+    if (!out_) throw std::runtime_error(write_error(path_, errno ? errno : EIO));
     figures_.start_ps = started ? lo_ : 0;
     figures_.end_ps = hi_;
     pending_.clear();

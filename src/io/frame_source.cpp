@@ -215,8 +215,14 @@ class VideoStream {
         }
         if (!decoder_) decoder_ = media().video();
         if (!decoder_->open(path_)) throw InputError("cannot open video '" + path_ + "'");
+        declared_ = decoder_->declared_frames();
         next_ = 0;
     }
+
+    // The frames the container declares (0: none), and the frames read before its end once
+    // that was reached (-1 before).
+    long declared() const { return declared_; }
+    int ended_at() const { return ended_at_; }
 
     // Decodes the next frame as grey; false at the end of the video.
     bool read(ImageU8& out) {
@@ -226,6 +232,7 @@ class VideoStream {
                 ++next_;
                 return true;
             case VideoDecoder::Read::end:
+                if (ended_at_ < 0) ended_at_ = next_;
                 return false;
             case VideoDecoder::Read::error:
                 throw InputError("cannot decode frame " + std::to_string(next_) + " of video '" +
@@ -242,6 +249,8 @@ class VideoStream {
     std::string path_;
     std::unique_ptr<VideoDecoder> decoder_;
     int next_ = 0;
+    long declared_ = 0;
+    int ended_at_ = -1;
 };
 
 class VideoSource final : public FrameSource {
@@ -280,6 +289,16 @@ class VideoSource final : public FrameSource {
         return length_ == 0 || n < length_;
     }
     int frame_key(int n) override { return n >= 0 && length_ > 0 ? n % length_ : -1; }
+
+    std::vector<std::string> cut_short() const override {
+        std::vector<std::string> out;
+        for (const auto& s : streams_)
+            if (s->ended_at() >= 0 && s->declared() > s->ended_at())
+                out.push_back("video '" + s->path() + "' ends after " +
+                              std::to_string(s->ended_at()) + " of the " +
+                              std::to_string(s->declared()) + " frames its header declares");
+        return out;
+    }
 
     std::string describe() const override {
         std::string s = "video " + base_name(streams_[0]->path());

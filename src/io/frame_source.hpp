@@ -31,6 +31,10 @@ class FrameSource {
     // the same key (>= 0) have the same images (a scene's frame n % length, a file pair listed
     // twice, a video's frame once its length is known). -1: not known. Ask after has_frame(n).
     virtual int frame_key(int /*n*/) { return -1; }
+    // The inputs that ended before their own header said they would (a video cut short), one
+    // line each naming the file, the frames read and the frames declared. Known once the end
+    // has been read; empty for a source that cannot tell.
+    virtual std::vector<std::string> cut_short() const { return {}; }
     // One line, e.g. "scene 640x480 seed 1", "files left01.jpg.. (14)", "video vtest.avi".
     virtual std::string describe() const = 0;
 };

@@ -1,5 +1,6 @@
 #include "io/io.hpp"
 
+#include <fcntl.h>
 #include <glob.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -47,20 +48,58 @@ void OutputDir::check_writable() const {
 
 void OutputDir::write(const std::string& name, const std::string& content) const {
     check_writable();
-    const std::string final_path = file(name);
-    const std::string tmp = path_ + "/." + name + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out.write(content.data(), static_cast<std::streamsize>(content.size()));
-        if (!out) {
-            std::remove(tmp.c_str());
-            throw InputError("cannot write '" + final_path + "'");
+    write_file_atomically(file(name), content);
+}
+
+std::string write_error(const std::string& path, int error) {
+    const std::string what = error == ENOSPC   ? "the disk is full"
+                             : error == EDQUOT ? "the disk quota is used up"
+                                               : std::strerror(error);
+    return "cannot write '" + path + "': " + what;
+}
+
+PendingFile::PendingFile(std::string path, const std::string& content) : path_(std::move(path)) {
+    const auto slash = path_.rfind('/');
+    const std::string folder = slash == std::string::npos ? "" : path_.substr(0, slash + 1);
+    const std::string name = slash == std::string::npos ? path_ : path_.substr(slash + 1);
+    temporary_ =
+        folder + "." + name + ".binofeat-" + std::to_string(static_cast<long>(getpid())) + ".tmp";
+    const int fd = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) throw InputError(write_error(path_, errno));
+    int error = 0;
+    for (std::size_t done = 0; done < content.size() && error == 0;) {
+        const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+        if (n > 0) {
+            done += static_cast<std::size_t>(n);
+        } else if (n < 0 && errno != EINTR) {
+            error = errno;
         }
     }
-    if (std::rename(tmp.c_str(), final_path.c_str()) != 0) {
-        std::remove(tmp.c_str());
-        throw InputError("cannot write '" + final_path + "': " + std::strerror(errno));
+    // A file system may report a full disk only when the data reach it.
+    if (error == 0 && ::fsync(fd) != 0 && errno != EINVAL) error = errno;
+    if (::close(fd) != 0 && error == 0 && errno != EINTR) error = errno;
+    if (error != 0) {
+        ::unlink(temporary_.c_str());
+        throw InputError(write_error(path_, error));
     }
+}
+
+PendingFile::~PendingFile() {
+    if (!published_) ::unlink(temporary_.c_str());
+}
+
+void PendingFile::publish() {
+    if (std::rename(temporary_.c_str(), path_.c_str()) != 0) {
+        const int error = errno;
+        ::unlink(temporary_.c_str());
+        published_ = true;  // nothing left to remove
+        throw InputError(write_error(path_, error));
+    }
+    published_ = true;
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+    PendingFile(path, content).publish();
 }
 
 const char* const kFeaturesCsvHeader = "frame,camera,x,y,scale,response,descriptor\n";

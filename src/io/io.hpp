@@ -23,6 +23,31 @@ class InputError : public std::runtime_error {
 // Expands shell-style patterns ('*', '?') in each argument; a plain path is kept as it is.
 std::vector<std::string> expand_globs(const std::vector<std::string>& args);
 
+// What a failed write(2), fsync(2), close(2) or rename(2) of `path` says, in one line: "cannot
+// write 'PATH': the disk is full" for ENOSPC, the system's words otherwise.
+std::string write_error(const std::string& path, int error);
+
+// A whole file written under a temporary name beside `path` (".NAME.binofeat-PID.tmp"), every
+// write checked and synced, then renamed onto `path` by publish(): readers see the old file or
+// the whole new one, never a part, and a failure leaves `path` as it was. Destroyed
+// unpublished, the temporary file is removed.
+class PendingFile {
+  public:
+    PendingFile(std::string path, const std::string& content);
+    ~PendingFile();
+    PendingFile(const PendingFile&) = delete;
+    PendingFile& operator=(const PendingFile&) = delete;
+    void publish();
+    const std::string& path() const { return path_; }
+
+  private:
+    std::string path_, temporary_;
+    bool published_ = false;
+};
+
+// PendingFile(path, content).publish().
+void write_file_atomically(const std::string& path, const std::string& content);
+
 // A destination directory; created on first write.
 class OutputDir {
   public:

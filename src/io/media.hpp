@@ -25,6 +25,9 @@ class VideoDecoder {
     // Decodes the next frame into `grey` (BGR and BGRA converted with cvtColor). `channels` is
     // set for Read::channels.
     virtual Read read(ImageU8& grey, int& channels) = 0;
+    // The frame count the container declares (OpenCV's CAP_PROP_FRAME_COUNT: the header's, or
+    // duration x rate where it has none); 0 if it declares none.
+    virtual long declared_frames() = 0;
 };
 
 class Media {

@@ -57,6 +57,15 @@ class OpenCvVideo final : public VideoDecoder {
         return Read::frame;
     }
 
+    long declared_frames() override {
+        try {
+            const double n = cap_.get(cv::CAP_PROP_FRAME_COUNT);
+            return n > 0 && n < 1e12 ? static_cast<long>(n) : 0;
+        } catch (const cv::Exception&) {
+            return 0;
+        }
+    }
+
   private:
     cv::VideoCapture cap_;
     cv::Mat frame_, grey_;

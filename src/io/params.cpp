@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
@@ -172,6 +173,18 @@ void ParamTable::load_file(const std::string& path) {
     std::map<std::string, int> seen;  // key -> line
     while (std::getline(in, line)) {
         ++number;
+        // A binary file (or one in another encoding's control bytes) is not read as settings:
+        // one line that says where, without echoing the bytes.
+        for (std::size_t i = 0; i < line.size(); ++i) {
+            const auto c = static_cast<unsigned char>(line[i]);
+            if ((c < 0x20 && c != '\t' && !(c == '\r' && i + 1 == line.size())) || c == 0x7f) {
+                char code[8];
+                std::snprintf(code, sizeof code, "0x%02x", c);
+                throw ParamError(path + ":" + std::to_string(number) +
+                                 ": not a text line (control byte " + code + " at column " +
+                                 std::to_string(i + 1) + "); is this a config file?");
+            }
+        }
         const auto hash = line.find('#');
         if (hash != std::string::npos) line.resize(hash);
         line = trim(line);
