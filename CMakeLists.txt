@@ -194,6 +194,12 @@ target_link_libraries(test_tlm PRIVATE binofeat_models GTest::gtest Threads::Thr
 add_test(NAME test_tlm COMMAND test_tlm)
 set_tests_properties(test_tlm PROPERTIES TIMEOUT 120 LABELS fast)
 
+# The camera's trigger-mode timing against hand-computed frame starts (docs/timing.md).
+add_executable(test_camera tests/test_camera.cpp)
+target_link_libraries(test_camera PRIVATE binofeat_models GTest::gtest Threads::Threads)
+add_test(NAME test_camera COMMAND test_camera)
+set_tests_properties(test_camera PROPERTIES TIMEOUT 120 LABELS fast)
+
 add_executable(binofeat-sim sc_main/binofeat_sim.cpp sc_main/result_files.cpp sc_main/output_set.cpp)
 target_link_libraries(binofeat-sim PRIVATE binofeat_models binofeat_cli binofeat_eval TBB::tbb)
 set_target_properties(binofeat-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

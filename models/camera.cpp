@@ -18,6 +18,7 @@ Camera::Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, Fr
       pclk_(cfg.camera.pclk_mhz),
       source_(source),
       trigger_mode_(cfg.camera.triggered()),
+      overlapped_exposure_(cfg.camera.overlapped_exposure),
       exposure_pclk_(
           static_cast<std::uint64_t>(std::llround(cfg.camera.exposure_us * cfg.camera.pclk_mhz))),
       activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
@@ -26,6 +27,7 @@ Camera::Camera(sc_core::sc_module_name name, int index, const SocConfig& cfg, Fr
     beat_period_ = pclk_.period() / static_cast<double>(ppc);
     line_period_ = active_pclk_ + static_cast<std::uint64_t>(cfg.camera.hblank);
     frame_period_ = line_period_ * static_cast<std::uint64_t>(cfg.height + cfg.camera.vblank);
+    readout_pclk_ = line_period_ * static_cast<std::uint64_t>(cfg.height - 1) + active_pclk_;
     if (cfg.camera.fps > 0) {
         const auto wanted =
             static_cast<std::uint64_t>(std::llround(cfg.camera.pclk_mhz * 1e6 / cfg.camera.fps));
@@ -54,16 +56,22 @@ void Camera::send(StreamTransfer& t) {
 void Camera::run() {
     sc_core::wait(enable_);
     std::uint64_t t0 = pclk_.now_edge();
+    // Trigger mode: the first edge at which the pixels may start integrating the next frame.
+    std::uint64_t exposable = t0;
     for (int n = 0;; ++n) {
         if (!source_.has_frame(n)) {
             if (on_input_end) on_input_end(n);
             return;
         }
         if (trigger_mode_) {
-            while (triggers_ == 0) sc_core::wait(triggered_);
-            --triggers_;
+            while (triggers_.empty()) sc_core::wait(triggered_);
+            const std::uint64_t exposure_start = std::max(triggers_.front(), exposable);
+            triggers_.pop_front();
             const std::uint64_t earliest = n > 0 ? t0 + frame_period_ : t0;
-            t0 = std::max(earliest, pclk_.now_edge() + exposure_pclk_);
+            t0 = std::max(earliest, exposure_start + exposure_pclk_);
+            // The exposure ends at VSYNC; the next may begin then, or only once this frame's
+            // last pixel has been read out.
+            exposable = overlapped_exposure_ ? t0 : t0 + readout_pclk_;
         } else if (n > 0) {
             t0 += frame_period_;
         }

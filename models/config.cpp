@@ -29,6 +29,11 @@ void register_params(ParamTable& t, SocConfig& c) {
           "8-bit grey pixels per PCLK (2: a 16-bit DVP data bus)");
     t.add("camera.exposure_us", &c.camera.exposure_us, 0, 1e7, "us",
           "trigger mode: from the trigger to the frame's VSYNC");
+    t.add("camera.overlapped_exposure", &c.camera.overlapped_exposure,
+          "trigger mode: true: a frame is exposed while the previous one is read out (frame n "
+          "starts exposure_us after the later of its trigger and frame n-1's start, not before "
+          "frame n-1's start + the frame period); false: the exposure starts only once frame "
+          "n-1's last pixel has been read out");
     t.add("frame_buffers.banks", &c.frame_buffers.banks, 2, 8, "banks",
           "frame buffers per camera in DDR (2: ping-pong)");
     t.add("frame_buffers.policy", &c.frame_buffers.policy, {"drop_newest", "overwrite_oldest"},

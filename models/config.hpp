@@ -21,6 +21,9 @@ struct CameraConfig {
     int vblank = 10;               // blank lines per frame (at least)
     double fps = 0;            // sensor's frame-rate limit; 0: as fast as pclk and blanking allow
     double exposure_us = 100;  // trigger mode: trigger to the frame's VSYNC
+    // Trigger mode: the sensor exposes the next frame while it reads out the previous one
+    // (false: only once the previous frame's last pixel has left).
+    bool overlapped_exposure = true;
     bool triggered() const { return mode == "trigger"; }
 };
 

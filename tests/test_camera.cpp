@@ -1,0 +1,210 @@
+// The camera's trigger-mode timing (docs/timing.md, "Camera"): each case drives one Camera
+// directly (its sensor-enable and trigger lines at given pixel-clock cycles, a DVP sink in place
+// of the capture block) and compares the cycle of every VSYNC with the frame starts computed by
+// hand from the parameters, for both kinds of sensor: one that exposes the next frame while it
+// reads out the previous one (camera.overlapped_exposure=true) and one that exposes only once
+// the readout is over (false). All cases run in one elaboration; the checks run after sc_start
+// as GoogleTest cases over what the run recorded.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "camera.hpp"
+#include "common/stats.hpp"
+#include "common/stream.hpp"
+#include "common/tracer.hpp"
+#include "config.hpp"
+
+namespace binofeat::model {
+namespace {
+
+// The sensor of every case: 16x8 pixels, one per clock at 100 MHz (10 ns per cycle), 4 cycles of
+// horizontal and 2 lines of vertical blanking.
+constexpr int kWidth = 16, kHeight = 8, kHblank = 4, kVblank = 2;
+constexpr double kPclkMhz = 100;
+constexpr std::uint64_t kPclkPs = 10000;
+// Line period 16 + 4 = 20 cycles; frame period 20 x (8 + 2) = 200; a frame's last pixel has
+// left 7 x 20 + 16 = 156 cycles after its VSYNC.
+constexpr std::uint64_t kFramePeriod = 200, kReadout = 156;
+
+struct Case {
+    bool overlapped;
+    std::uint64_t exposure;  // pclk cycles (camera.exposure_us = exposure / 100)
+    std::uint64_t enable;    // cycle of the sensor-enable line
+    std::vector<std::uint64_t> triggers;
+};
+
+std::map<std::string, std::vector<std::uint64_t>> g_vsync;  // VSYNC cycles, by case
+std::map<std::string, std::uint64_t> g_frame_period;        // the camera's, by case
+
+class BlankFrames : public FrameSource {
+  public:
+    explicit BlankFrames(int frames) : frames_(frames), image_(kWidth, kHeight, 0) {}
+    int width() const override { return kWidth; }
+    int height() const override { return kHeight; }
+    int cameras() const override { return 1; }
+    const ImageU8& frame(int, int) override { return image_; }
+    bool has_frame(int n) override { return n < frames_; }
+    std::string describe() const override { return "blank"; }
+
+  private:
+    int frames_;
+    ImageU8 image_;
+};
+
+// Takes the DVP stream as a capture block does (a line returns once its beats have been
+// sampled) and records the cycle of each VSYNC.
+struct Sink : sc_core::sc_module {
+    StreamTargetSocket<Sink> cam2cap{"cam2cap", this, &Sink::stream};
+    std::vector<std::uint64_t>& vsync;
+
+    Sink(sc_core::sc_module_name n, std::vector<std::uint64_t>& v) : sc_module(n), vsync(v) {}
+
+    void stream(int, StreamTransfer& t, sc_core::sc_time& delay) {
+        t.status = StreamTransfer::Status::Ok;
+        if (t.kind == StreamTransfer::Kind::Vsync) {
+            vsync.push_back((sc_core::sc_time_stamp() + delay).value() / kPclkPs);
+            return;
+        }
+        sc_core::wait(delay + t.beat_period * t.beats);
+        delay = sc_core::SC_ZERO_TIME;
+    }
+};
+
+// Raises the sensor enable and pulses the trigger line at the case's cycles.
+struct Driver : sc_core::sc_module {
+    Camera& camera;
+    Case c;
+
+    Driver(sc_core::sc_module_name n, Camera& sensor, Case k) : sc_module(n), camera(sensor), c(k) {
+        SC_HAS_PROCESS(Driver);
+        SC_THREAD(enable);
+        SC_THREAD(trigger);
+    }
+    static void wait_until(std::uint64_t cycle) {
+        const sc_core::sc_time t = sc_core::sc_time::from_value(cycle * kPclkPs);
+        if (t > sc_core::sc_time_stamp()) sc_core::wait(t - sc_core::sc_time_stamp());
+    }
+    void enable() {
+        wait_until(c.enable);
+        camera.enable();
+    }
+    void trigger() {
+        for (const std::uint64_t t : c.triggers) {
+            wait_until(t);
+            camera.trigger();
+        }
+    }
+};
+
+struct Bench {
+    SocConfig cfg;
+    BlankFrames frames;
+    std::unique_ptr<Camera> camera;
+    std::unique_ptr<Sink> sink;
+    std::unique_ptr<Driver> driver;
+
+    Bench(const std::string& name, const Case& c, Stats& stats, Tracer& tracer)
+        : frames(static_cast<int>(c.triggers.size())) {
+        cfg.mode = "monocular";
+        cfg.width = kWidth;
+        cfg.height = kHeight;
+        cfg.camera.mode = "trigger";
+        cfg.camera.pclk_mhz = kPclkMhz;
+        cfg.camera.hblank = kHblank;
+        cfg.camera.vblank = kVblank;
+        cfg.camera.exposure_us = static_cast<double>(c.exposure) / kPclkMhz;
+        cfg.camera.overlapped_exposure = c.overlapped;
+        camera =
+            std::make_unique<Camera>(("camera_" + name).c_str(), 0, cfg, frames, stats, tracer);
+        sink = std::make_unique<Sink>(("sink_" + name).c_str(), g_vsync[name]);
+        driver = std::make_unique<Driver>(("driver_" + name).c_str(), *camera, c);
+        camera->cam2cap.bind(sink->cam2cap);
+    }
+};
+
+// Each case twice, once per kind of sensor (`_sequential`: camera.overlapped_exposure=false).
+const std::map<std::string, Case> kCases = {
+    // Exposure (50) shorter than the readout (156); the second trigger comes while frame 0 is
+    // still being read out, the third when the sensor is idle.
+    {"short_overlapped", {true, 50, 0, {0, 100, 500}}},
+    {"short_sequential", {false, 50, 0, {0, 100, 500}}},
+    // Exposure (300) longer than the readout and the frame period; the second trigger comes
+    // while frame 0 is being read out (until 300 + 156 = 456).
+    {"long_overlapped", {true, 300, 0, {0, 400}}},
+    {"long_sequential", {false, 300, 0, {0, 400}}},
+    // The SoC's start: every bank triggers the sensor before it is enabled (at 100).
+    {"queued_short_overlapped", {true, 50, 100, {0, 0, 0}}},
+    {"queued_short_sequential", {false, 50, 100, {0, 0, 0}}},
+    {"queued_long_overlapped", {true, 300, 100, {0, 0, 0}}},
+    {"queued_long_sequential", {false, 300, 100, {0, 0, 0}}},
+    // The presets' steady state: each trigger finds the sensor idle.
+    {"idle_overlapped", {true, 50, 0, {0, 1000}}},
+    {"idle_sequential", {false, 50, 0, {0, 1000}}},
+};
+
+using Starts = std::vector<std::uint64_t>;
+
+TEST(CameraTrigger, FramePeriodAsComputed) {
+    for (const auto& [name, period] : g_frame_period) EXPECT_EQ(kFramePeriod, period) << name;
+}
+
+TEST(CameraTrigger, ExposureShorterThanReadout) {
+    // Overlapped: frame 0 at 0 + 50; frame 1 exposed from its trigger (100 + 50 = 150) but held
+    // to frame 0's start + the frame period, 50 + 200; frame 2 at 500 + 50.
+    EXPECT_EQ((Starts{50, 50 + kFramePeriod, 550}), g_vsync["short_overlapped"]);
+    // Sequential: frame 1 exposed from the end of frame 0's readout, 50 + 156 = 206, to 256;
+    // frame 2's trigger (500) comes after frame 1's readout (256 + 156 = 412): 550.
+    EXPECT_EQ((Starts{50, 50 + kReadout + 50, 550}), g_vsync["short_sequential"]);
+}
+
+TEST(CameraTrigger, ExposureLongerThanReadout) {
+    // Overlapped: frame 0 at 300; frame 1 exposed from its trigger at 400, during frame 0's
+    // readout: 400 + 300 = 700 (after 300 + 200).
+    EXPECT_EQ((Starts{300, 700}), g_vsync["long_overlapped"]);
+    // Sequential: frame 1 exposed from 300 + 156 = 456: 756.
+    EXPECT_EQ((Starts{300, 300 + kReadout + 300}), g_vsync["long_sequential"]);
+}
+
+TEST(CameraTrigger, TriggersBeforeTheEnableWaitForIt) {
+    // Three triggers at 0, the sensor enabled at 100. Overlapped, short exposure: 100 + 50 =
+    // 150, then one frame period apart (the exposures fit in the readouts).
+    EXPECT_EQ((Starts{150, 150 + kFramePeriod, 150 + 2 * kFramePeriod}),
+              g_vsync["queued_short_overlapped"]);
+    // Sequential: each exposure after the previous readout: 150, 150 + 156 + 50 = 356,
+    // 356 + 156 + 50 = 562 (later than the frame period allows, 350 and 556).
+    EXPECT_EQ((Starts{150, 356, 562}), g_vsync["queued_short_sequential"]);
+    // Overlapped, exposure (300) longer than the frame period: the pixels integrate one frame
+    // at a time, so each exposure starts at the previous frame's VSYNC: 400, 700, 1000.
+    EXPECT_EQ((Starts{400, 700, 1000}), g_vsync["queued_long_overlapped"]);
+    // Sequential: 400, 400 + 156 + 300 = 856, 856 + 156 + 300 = 1312.
+    EXPECT_EQ((Starts{400, 856, 1312}), g_vsync["queued_long_sequential"]);
+}
+
+TEST(CameraTrigger, AnIdleSensorIsTheSameInBothKinds) {
+    EXPECT_EQ((Starts{50, 1050}), g_vsync["idle_overlapped"]);
+    EXPECT_EQ((Starts{50, 1050}), g_vsync["idle_sequential"]);
+}
+
+}  // namespace
+}  // namespace binofeat::model
+
+int sc_main(int argc, char** argv) {
+    using namespace binofeat::model;
+    testing::InitGoogleTest(&argc, argv);
+    Stats stats;
+    Tracer tracer;
+    std::vector<std::unique_ptr<Bench>> benches;
+    for (const auto& [name, c] : kCases) {
+        benches.push_back(std::make_unique<Bench>(name, c, stats, tracer));
+    }
+    sc_core::sc_start();
+    for (const auto& bench : benches) {
+        g_frame_period[bench->camera->basename()] = bench->camera->frame_period_pclk();
+    }
+    return RUN_ALL_TESTS();
+}
