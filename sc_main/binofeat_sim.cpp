@@ -396,7 +396,7 @@ int sc_main(int argc, char** argv) {
         }
 
         OutputSet out(o.out);
-        ResultFiles results(out.staging());
+        ResultFiles results(out.staging(), o.out);
         Soc soc("soc", o.cfg, *source, length, tracer, results, o.threads);
         if (const std::string bad = tracer.unknown_blocks(); !bad.empty())
             throw ParamError("--vcd-blocks: " + bad);
@@ -406,7 +406,7 @@ int sc_main(int argc, char** argv) {
             results.on_frame = [&accuracy](int k, const std::vector<ImageFeatures>& f,
                                            const std::vector<Match>& m) { accuracy->add(k, f, m); };
         }
-        if (o.vcd) tracer.open(out.file("trace.vcd"));
+        if (o.vcd) tracer.open(out.file("trace.vcd"), o.out + "/trace.vcd");
 
         const auto wall0 = std::chrono::steady_clock::now();
         const std::uint64_t cpu0 = thread_cpu_ns();

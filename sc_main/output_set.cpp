@@ -154,7 +154,7 @@ std::string OutputSet::file(const std::string& name) const {
 }
 
 void OutputSet::write(const std::string& name, const std::string& content) const {
-    write_file_atomically(file(name), content);
+    write_file_atomically(file(name), content, out_ + "/" + name);
 }
 
 void OutputSet::remove_staging() {

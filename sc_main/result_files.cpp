@@ -5,7 +5,8 @@
 
 namespace binofeat {
 
-ResultFiles::ResultFiles(const std::string& dir) : dir_(dir) {
+ResultFiles::ResultFiles(const std::string& dir, const std::string& shown_dir)
+    : dir_(dir), shown_dir_(shown_dir) {
     features_.open(dir + "/features.csv", std::ios::binary | std::ios::trunc);
     matches_file_.open(dir + "/matches.csv", std::ios::binary | std::ios::trunc);
     pcap_.open(dir + "/ethernet.pcap", std::ios::binary | std::ios::trunc);
@@ -18,7 +19,7 @@ ResultFiles::ResultFiles(const std::string& dir) : dir_(dir) {
 }
 
 void ResultFiles::check(std::ofstream& out, const std::string& name) const {
-    if (!out) throw InputError(write_error(dir_ + "/" + name, errno ? errno : EIO));
+    if (!out) throw InputError(write_error(shown_dir_ + "/" + name, errno ? errno : EIO));
 }
 
 void ResultFiles::image_features(ImageFeatures&& f) {

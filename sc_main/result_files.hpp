@@ -20,7 +20,9 @@ namespace binofeat {
 class ResultFiles : public model::ResultSink {
   public:
     // The files go into folder `dir` (which exists).
-    explicit ResultFiles(const std::string& dir);
+    // Writes into `dir`; messages name the files as in `shown_dir` (the output folder the
+    // staging folder `dir` stands for).
+    ResultFiles(const std::string& dir, const std::string& shown_dir);
     void image_features(ImageFeatures&& f) override;
     void packet(PcapRecord&& r) override;
     // Writes the frames still open and closes the files.
@@ -40,7 +42,7 @@ class ResultFiles : public model::ResultSink {
     void write_frame(int frame, Frame& f);
     void check(std::ofstream& out, const std::string& name) const;
 
-    std::string dir_;
+    std::string dir_, shown_dir_;
     std::ofstream features_, matches_file_, pcap_;
     std::map<int, Frame> open_;
     int next_ = 0;  // the next frame to write

@@ -35,9 +35,10 @@ for tool in debootstrap unshare chroot ip git; do
   command -v "$tool" >/dev/null || fail "'$tool' is missing: bash scripts/setup.sh installs it"
 done
 if [ -z "$mirror" ]; then
-  mirror=$(grep -h -o -E '^(URIs:|deb) +[a-z]+://[^ ]+debian/?( |$)' /etc/apt/sources.list \
-             /etc/apt/sources.list.d/*.sources /etc/apt/sources.list.d/*.list 2>/dev/null |
-           head -n1 | awk '{print $2}')
+  mirror=$(cat /etc/apt/sources.list /etc/apt/sources.list.d/*.sources \
+             /etc/apt/sources.list.d/*.list 2>/dev/null |
+           grep -o -E '^(URIs:|deb) +[a-z]+://[^ ]+/debian/?( |$)' | head -n1 | awk '{print $2}' ||
+           true)
   mirror=${mirror:-http://deb.debian.org/debian}
 fi
 

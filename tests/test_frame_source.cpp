@@ -320,13 +320,26 @@ TEST(VideoSource, OpensVideosOnly) {
         std::ofstream(cut, std::ios::binary).write(head.data(), in.gcount());
     }
     int frames = 0;
+    std::vector<std::string> cut_short;
     const std::string err = test::stderr_of([&] {
         auto s = make_video_source(cut, "");
+        EXPECT_TRUE(s->cut_short().empty()) << "before its end is read";
         while (s->has_frame(frames)) (void)s->frame(0, frames++);
+        cut_short = s->cut_short();
     });
     EXPECT_EQ(err, "");
     EXPECT_GT(frames, 10);
     EXPECT_LT(frames, 795);
+    // ... and says that it ended before its header said.
+    ASSERT_EQ(1u, cut_short.size());
+    EXPECT_EQ("video '" + cut + "' ends after " + std::to_string(frames) + " of the 795 frames " +
+                  "its header declares",
+              cut_short[0]);
+    // A whole video, read to its end, is not cut short.
+    auto whole = make_video_source(data("vtest.avi"), "");
+    for (int n = 0; whole->has_frame(n); ++n) {
+    }
+    EXPECT_TRUE(whole->cut_short().empty());
     std::remove(cut.c_str());
 }
 

@@ -169,6 +169,26 @@ TEST(BadInput, EachIsOneLineAndLeavesTheOutputFolderAsItWas) {
     write_file("bad_zero.yml", edit_matrix("M1", " 0., 0., 0., 0., 0., 0., 0., 0., 0. "));
     write_file("bad_far.yml", edit_matrix("T", " 1e300, 0., 0. "));
     write_file("bad_dup.cfg", "soc.width = 160\nsoc.width = 320\n");
+    // A config file of binary garbage: control bytes, NUL, escapes, a carriage return.
+    {
+        std::mt19937 rng(18);
+        std::string garbage = "soc.width = 160\r\n\x1b[31mred\x1b[0m\r\x07\x00\x0b\x0c";
+        garbage.push_back('\0');
+        for (int i = 0; i < 4096; ++i) garbage.push_back(static_cast<char>(rng() & 0xff));
+        write_file("bad_garbage.cfg", garbage);
+        write_file("bad_cr.cfg", "soc.width = 160\rsoc.height = 120\n");
+    }
+    // Malformed baselines: each refused before the run.
+    const std::string good_baseline = slurp(kSource + "/tests/baselines/small.json");
+    ASSERT_NE(std::string::npos, good_baseline.find("\"figures\""));
+    write_file("bad_baseline_number.json",
+               "{\"figures\": {\"fps\": 162.76, \"status\": {\"value\": \"ok\"}}}");
+    write_file("bad_baseline_empty.json", "{}");
+    write_file("bad_baseline_array.json", "[1, 2]");
+    write_file("bad_baseline_tolerance.json",
+               "{\"figures\": {\"fps\": {\"value\": 1, \"tolerance\": \"loose\"}}}");
+    write_file("bad_baseline_text.json", "fps = 162\n");
+    std::system("rm -rf bad_baseline_folder.json && mkdir bad_baseline_folder.json");
 
     const std::string pair = "--left " + kData + "/left01.jpg --right " + kData + "/right01.jpg ";
     const std::string paper = "--config " + kSource + "/configs/paper.cfg ";
@@ -186,6 +206,15 @@ TEST(BadInput, EachIsOneLineAndLeavesTheOutputFolderAsItWas) {
         paper + pair + "--set rect.calib=bad_far.yml",
         // configuration and options
         "--config bad_dup.cfg",
+        "--config bad_garbage.cfg",
+        "--config bad_cr.cfg",
+        kSmall + "--frames 2 --baseline bad_baseline_number.json",
+        kSmall + "--frames 2 --baseline bad_baseline_empty.json",
+        kSmall + "--frames 2 --baseline bad_baseline_array.json",
+        kSmall + "--frames 2 --baseline bad_baseline_tolerance.json",
+        kSmall + "--frames 2 --baseline bad_baseline_text.json",
+        kSmall + "--frames 2 --baseline bad_baseline_folder.json",
+        kSmall + "--frames 2 --baseline /nonexistent.json",
         "--config /tmp",
         "--set soc.width=0xA0",
         "--frames 1e0",
@@ -211,6 +240,9 @@ TEST(BadInput, EachIsOneLineAndLeavesTheOutputFolderAsItWas) {
         EXPECT_EQ(2, rc) << c;
         EXPECT_EQ(0u, err.find("binofeat-sim: error: ")) << c << ": " << err;
         EXPECT_EQ(std::string::npos, err.find("(more lines)")) << "one line: " << c << ": " << err;
+        for (const char ch : err)  // printable: no byte of a file echoed raw onto the terminal
+            EXPECT_FALSE((static_cast<unsigned char>(ch) < 0x20 && ch != '\n') || ch == 0x7f)
+                << c << ": " << err;
         EXPECT_TRUE(folder("bad_out") == before) << "the output folder changed: " << c;
         EXPECT_TRUE(staging_left("bad_out").empty()) << "staging left behind: " << c;
     }
@@ -231,6 +263,140 @@ TEST(BadInput, MessagesNameTheFileAndTheField) {
         kSim, "--quiet --out name_out " + kSmall + "--frames 3 --vcd --vcd-frames 3", &err);
     EXPECT_NE(std::string::npos, err.find("--vcd-frames")) << err;
     EXPECT_NE(std::string::npos, err.find("3 frames")) << err;
+}
+
+// A symbolic --out is followed: the set is replaced inside the folder it names, the link stays a
+// link, the user's file stays where it was, and nothing is left beside either (issue 18).
+TEST(OutputFolder, ASymbolicLinkIsFollowedAndNothingElseIsTouched) {
+    std::system("rm -rf link_parent && mkdir -p link_parent/elsewhere");
+    earlier_run("link_parent/elsewhere/real");
+    write_file("link_parent/elsewhere/neighbour.txt", "beside the folder\n");
+    ASSERT_EQ(0, symlink("elsewhere/real", "link_parent/out"));
+    const auto before = folder("link_parent/elsewhere/real");
+    const auto beside = folder("link_parent/elsewhere");
+    std::string err;
+    ASSERT_EQ(0, binofeat::test::run_program(
+                     kSim, "--quiet " + kSmall + "--frames 3 --out link_parent/out", &err))
+        << err;
+    struct stat st {};
+    ASSERT_EQ(0, lstat("link_parent/out", &st));
+    EXPECT_TRUE(S_ISLNK(st.st_mode)) << "the link was replaced";
+    char target[256] = {};
+    ASSERT_GT(readlink("link_parent/out", target, sizeof target - 1), 0);
+    EXPECT_EQ(std::string("elsewhere/real"), target);
+    const auto now = folder("link_parent/elsewhere/real");
+    EXPECT_EQ(before.at("notes.txt"), now.at("notes.txt"));
+    EXPECT_NE(before.at("stats.json"), now.at("stats.json")) << "the set was not replaced";
+    EXPECT_FALSE(now.count("trace.vcd")) << "the earlier run's trace beside a new set";
+    expect_whole_set("link_parent/elsewhere/real", "through the link");
+    // Beside the folder and beside the link: as they were.
+    const auto beside_now = folder("link_parent/elsewhere");
+    EXPECT_EQ(beside.size(), beside_now.size());
+    EXPECT_EQ(beside.at("neighbour.txt"), beside_now.at("neighbour.txt"));
+    const auto parent = folder("link_parent");
+    EXPECT_EQ(2u, parent.size()) << "only elsewhere/ and the link";
+    // A link to nothing is refused in one line, and stays.
+    ASSERT_EQ(0, symlink("no_such_folder", "link_parent/dangling"));
+    EXPECT_EQ(2, binofeat::test::run_program(
+                     kSim, "--quiet " + kSmall + "--frames 2 --out link_parent/dangling", &err));
+    EXPECT_NE(std::string::npos, err.find("symbolic link")) << err;
+    ASSERT_EQ(0, lstat("link_parent/dangling", &st));
+    EXPECT_TRUE(S_ISLNK(st.st_mode));
+    EXPECT_FALSE(exists("link_parent/no_such_folder"));
+}
+
+// The folder's own files are never removed or moved: a user's file named like a run's
+// temporary stays, and a folder where a run writes a file is refused before the run.
+TEST(OutputFolder, OnlyTheRunsOwnFilesAreReplaced) {
+    earlier_run("own_out");
+    write_file("own_out/.draft.tmp", "the user's own temporary\n");
+    std::system("mkdir -p own_out/figures && echo plot > own_out/figures/a.txt");
+    std::string err;
+    ASSERT_EQ(0, binofeat::test::run_program(kSim, "--quiet " + kSmall + "--frames 2 --out own_out",
+                                             &err))
+        << err;
+    EXPECT_EQ("the user's own temporary\n", slurp("own_out/.draft.tmp"));
+    EXPECT_EQ("plot\n", slurp("own_out/figures/a.txt"));
+    EXPECT_EQ("the user's own notes\n", slurp("own_out/notes.txt"));
+    std::system("rm -f own_out/trace.vcd && mkdir own_out/trace.vcd");
+    const auto before = folder("own_out");
+    EXPECT_EQ(2, binofeat::test::run_program(
+                     kSim, "--quiet " + kSmall + "--frames 2 --vcd --out own_out", &err));
+    EXPECT_NE(std::string::npos, err.find("trace.vcd")) << err;
+    EXPECT_TRUE(folder("own_out") == before);
+}
+
+// A full disk: the program names the file and says the disk is full; the output folder and an
+// earlier baseline stay as they were (needs root, for a small tmpfs).
+TEST(OutputFolder, AFullDiskNamesTheFileAndLosesNothing) {
+    std::system("umount full_disk 2>/dev/null; rm -rf full_disk && mkdir full_disk");
+    if (geteuid() != 0 ||
+        std::system("mount -t tmpfs -o size=256k tmpfs full_disk 2>/dev/null") != 0)
+        GTEST_SKIP() << "a small tmpfs cannot be mounted here (needs root)";
+    struct Unmount {
+        ~Unmount() { std::system("umount full_disk"); }
+    } unmount;
+    // An earlier baseline and an earlier set, then the disk filled to the last block.
+    ASSERT_EQ(
+        0,
+        std::system(("cp " + kSource + "/tests/baselines/small.json full_disk/base.json").c_str()));
+    const std::string baseline = slurp("full_disk/base.json");
+    ASSERT_EQ(0, binofeat::test::run_program(
+                     kSim, "--quiet " + kSmall + "--frames 1 --out full_disk/out"));
+    write_file("full_disk/out/notes.txt", "the user's notes\n");
+    const auto set = folder("full_disk/out");
+    std::system("dd if=/dev/zero of=full_disk/filler bs=4k 2>/dev/null");
+    std::string err;
+    EXPECT_EQ(2, binofeat::test::run_program(kSim,
+                                             "--quiet " + kSmall +
+                                                 "--frames 2 --out full_out --write-baseline "
+                                                 "full_disk/base.json",
+                                             &err));
+    EXPECT_NE(std::string::npos, err.find("full_disk/base.json")) << err;
+    EXPECT_NE(std::string::npos, err.find("the disk is full")) << err;
+    EXPECT_EQ(baseline, slurp("full_disk/base.json")) << "the earlier baseline was cut";
+    EXPECT_FALSE(exists("full_out")) << "the run's set was written although it failed";
+    EXPECT_EQ(2, binofeat::test::run_program(
+                     kSim, "--quiet " + kSmall + "--frames 2 --out full_disk/out", &err));
+    EXPECT_NE(std::string::npos, err.find("the disk is full")) << err;
+    EXPECT_NE(std::string::npos, err.find("full_disk/out/")) << "names the file: " << err;
+    EXPECT_TRUE(folder("full_disk/out") == set);
+    std::system("rm -rf full_out");
+}
+
+// A video cut short plays up to the cut and says so: a warning line and stats.json's count.
+TEST(Inputs, AVideoCutShortWarnsAndIsCounted) {
+    {
+        std::ifstream in(kData + "/vtest.avi", std::ios::binary);
+        ASSERT_TRUE(in) << kData << "/vtest.avi (opencv-doc)";
+        std::vector<char> head(400000);
+        in.read(head.data(), static_cast<std::streamsize>(head.size()));
+        std::ofstream("cut_short.avi", std::ios::binary).write(head.data(), in.gcount());
+    }
+    std::system("rm -rf cut_out");
+    const std::string log = "cut_short.log";
+    const int rc = std::system((kSim +
+                                " --quiet --set soc.width=768 --set soc.height=576 --video "
+                                "cut_short.avi --out cut_out >/dev/null 2>" +
+                                log)
+                                   .c_str());
+    ASSERT_EQ(0, WEXITSTATUS(rc)) << slurp(log);
+    const auto err = lines(log);
+    ASSERT_EQ(1u, err.size()) << slurp(log);
+    EXPECT_EQ(0u, err[0].find("binofeat-sim: warning: video 'cut_short.avi' ends after "))
+        << err[0];
+    const json js = json::parse(slurp("cut_out/stats.json"));
+    EXPECT_EQ(1, js["inputs"]["truncated"].get<int>());
+    EXPECT_GT(js["frames_processed"].get<int>(), 5);
+    // The whole video says nothing.
+    std::system("rm -rf cut_out");
+    ASSERT_EQ(0, WEXITSTATUS(std::system((kSim + " --quiet --video " + kData +
+                                          "/vtest.avi --set soc.width=768 --set soc.height=576 "
+                                          "--frames 12 --out cut_out >/dev/null 2>" +
+                                          log)
+                                             .c_str())));
+    EXPECT_EQ("", slurp(log));
+    EXPECT_EQ(0, json::parse(slurp("cut_out/stats.json"))["inputs"]["truncated"].get<int>());
 }
 
 // The image and video plugin (src/io/media.hpp) is loaded only to read files: a copy of the

@@ -101,10 +101,10 @@ std::string vcd_id(int n) {
 }
 }  // namespace
 
-void Tracer::open(const std::string& path) {
-    path_ = path;
+void Tracer::open(const std::string& path, const std::string& shown) {
+    path_ = shown.empty() ? path : shown;
     out_.open(path, std::ios::binary | std::ios::trunc);
-    if (!out_) throw std::runtime_error(write_error(path, errno ? errno : EIO));
+    if (!out_) throw std::runtime_error(write_error(path_, errno ? errno : EIO));
     out_ << "$date simulated $end\n$version binofeat-sim $end\n$timescale 1ps $end\n";
     // Scopes: block names split at '.'.
     std::map<std::string, std::vector<int>> by_block;

@@ -56,8 +56,9 @@ class Tracer {
     // otherwise a line naming the unknown ones and listing the blocks.
     std::string unknown_blocks() const;
 
-    // After elaboration (every probe exists): the VCD goes to `path` from now on.
-    void open(const std::string& path);
+    // After elaboration (every probe exists): the VCD goes to `path` from now on. Messages name
+    // it `shown` (its place once the output folder is committed) if given.
+    void open(const std::string& path, const std::string& shown = "");
     // No change recorded from now on will be earlier than `horizon_ps`: every change before it
     // is written (or folded into the window's initial values).
     void advance(std::uint64_t horizon_ps);

@@ -33,7 +33,8 @@ std::string write_error(const std::string& path, int error);
 // unpublished, the temporary file is removed.
 class PendingFile {
   public:
-    PendingFile(std::string path, const std::string& content);
+    // Messages name the file as `shown` if given (a staging folder's file by its final place).
+    PendingFile(std::string path, const std::string& content, std::string shown = "");
     ~PendingFile();
     PendingFile(const PendingFile&) = delete;
     PendingFile& operator=(const PendingFile&) = delete;
@@ -41,12 +42,13 @@ class PendingFile {
     const std::string& path() const { return path_; }
 
   private:
-    std::string path_, temporary_;
+    std::string path_, temporary_, shown_;
     bool published_ = false;
 };
 
 // PendingFile(path, content).publish().
-void write_file_atomically(const std::string& path, const std::string& content);
+void write_file_atomically(const std::string& path, const std::string& content,
+                           const std::string& shown = "");
 
 // A destination directory; created on first write.
 class OutputDir {
