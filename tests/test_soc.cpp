@@ -142,11 +142,17 @@ TEST(Soc, FiguresMoveAsTheHardwareWould) {
                 fps("soc_64", "--set soc.width=64 --set soc.height=64 --set camera.exposure_us=0"),
                 1)
         << "the smallest images still run at one pixel per clock";
-    // With the default 100 us exposure, a trigger round trip (exposure + readout) outlasts
-    // the 82 us processing of the frame in hand: the frame buffers' turnaround sets the rate.
+    // With the default 100 us exposure, longer than the 62 us frame period, the sensor exposes
+    // one frame at a time (docs/timing.md, "Camera"): at most one frame per 100 us, below the
+    // 12,207 frames/s the pixels allow, and the frame buffers wait for it.
     const json tiny = run("soc_64x", "--frames 6 --set soc.width=64 --set soc.height=64");
-    EXPECT_LT(tiny["fps"].get<double>(), 1e8 / (2.0 * 64 * 64) * 0.7);
+    EXPECT_LT(tiny["fps"].get<double>(), 1e6 / 100.0);
     EXPECT_EQ("frame_buffers", tiny["bottleneck"]);
+    // A sensor that cannot expose during its readout adds the readout to every frame.
+    const json serial = run("soc_64s",
+                            "--frames 6 --set soc.width=64 --set soc.height=64 "
+                            "--set camera.overlapped_exposure=false");
+    EXPECT_LT(serial["fps"].get<double>(), 0.8 * tiny["fps"].get<double>());
     // A starved DDR: the capture FIFOs hold a frame so that capture survives, and the DDR,
     // which captures and rectifier share, sets the pace.
     const json ddr =

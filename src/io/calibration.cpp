@@ -304,15 +304,17 @@ StereoMaps stereo_maps_from_text(const std::string& text, const std::string& nam
 void save_stereo_calibration(const std::string& path, const cv::Mat& M1, const cv::Mat& D1,
                              const cv::Mat& M2, const cv::Mat& D2, const cv::Mat& R,
                              const cv::Mat& T, int width, int height) {
-    cv::FileStorage fs;
+    // Made in memory, in the format the file's extension names, then written whole (io.hpp).
+    std::string text;
     try {
-        if (!fs.open(path, cv::FileStorage::WRITE)) fail(path, "cannot open file for writing");
+        cv::FileStorage fs(path, cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
         fs << "image_width" << width << "image_height" << height;
         fs << "M1" << M1 << "D1" << D1 << "M2" << M2 << "D2" << D2 << "R" << R << "T" << T;
-        fs.release();
+        text = fs.releaseAndGetString();
     } catch (const cv::Exception& e) {
         fail(path, "cannot write file (" + e.err + ")");
     }
+    write_file_atomically(path, text);
 }
 
 }  // namespace binofeat
