@@ -514,7 +514,7 @@ TEST_P(Interruption, SigtermIsExit143AndASecondSignalLeavesTheFolderAsItWas) {
 // leaves either the earlier set or a whole new one: never a mix, never a staging folder.
 TEST_P(Interruption, ASignalAtAnyMomentLeavesTheOldSetOrAWholeNewOne) {
     std::mt19937 rng(7);
-    int old_sets = 0, new_sets = 0;
+    int old_sets = 0, new_sets = 0, before_main = 0;
     for (int i = 0; i < 24; ++i) {
         earlier_run("any_out");
         const auto before = folder("any_out");
@@ -526,8 +526,16 @@ TEST_P(Interruption, ASignalAtAnyMomentLeavesTheOldSetOrAWholeNewOne) {
         kill(pid, i % 2 ? SIGTERM : SIGINT);
         if (i % 4 == 3) kill(pid, SIGINT);  // sometimes a second one at once
         const int rc = wait_exit(pid);
-        EXPECT_TRUE(rc == 0 || rc == 130 || rc == 143) << rc;
         const auto now = folder("any_out");
+        // A signal that comes while the program is still being loaded, before main installs its
+        // handler, takes its default action: the process dies with nothing started.
+        if (rc == -SIGINT || rc == -SIGTERM) {
+            ++before_main;
+            EXPECT_EQ("", slurp("any.log")) << "run " << i << " died after it had started";
+            EXPECT_TRUE(now == before) << "run " << i;
+        } else {
+            EXPECT_TRUE(rc == 0 || rc == 130 || rc == 143) << rc;
+        }
         ASSERT_TRUE(now.count("notes.txt")) << "the user's file stays";
         if (now == before) {
             ++old_sets;
@@ -543,7 +551,8 @@ TEST_P(Interruption, ASignalAtAnyMomentLeavesTheOldSetOrAWholeNewOne) {
         }
         EXPECT_TRUE(staging_left("any_out").empty());
     }
-    std::printf("signals left %d old sets and %d whole new ones\n", old_sets, new_sets);
+    std::printf("signals left %d old sets (%d before main) and %d whole new ones\n", old_sets,
+                before_main, new_sets);
 }
 
 // The trace is written as the run goes: no block records a change after its time has been

@@ -536,8 +536,9 @@ TEST(Soc, BaselinesCatchMovedFiguresAndConfigCfgRepeatsARun) {
     EXPECT_EQ(4, sim("soc_base_99b", kPaper + "--set soc.pl_clock_mhz=99 --baseline " + base));
     // The same table for two runs.
     const std::string compare = BINOFEAT_BINARY_DIR "/binofeat-compare";
-    EXPECT_EQ(1, WEXITSTATUS(std::system(
-                     (compare + " soc_base_ok soc_base_99b > compare.txt 2>&1").c_str())));
+    EXPECT_EQ(4, WEXITSTATUS(std::system(
+                     (compare + " soc_base_ok soc_base_99b > compare.txt 2>&1").c_str())))
+        << "binofeat-compare's code for moved figures is binofeat-sim --baseline's";
     EXPECT_NE(std::string::npos, slurp("compare.txt").find("fps "));
     // config.cfg repeats the run.
     run("soc_cfg_a", kPaper + "--set me.cores=3 --set ddr.beat_bytes=4 --frames 6");
