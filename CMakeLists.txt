@@ -118,7 +118,7 @@ add_executable(binofeat-compare tools/binofeat_compare.cpp)
 target_link_libraries(binofeat-compare PRIVATE binofeat_cli)
 set_target_properties(binofeat-compare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-add_executable(binofeat-explore tools/binofeat_explore.cpp)
+add_executable(binofeat-explore tools/binofeat_explore.cpp tools/explore_run.cpp tools/explore_results.cpp)
 target_link_libraries(binofeat-explore PRIVATE binofeat_cli Threads::Threads)
 target_compile_definitions(binofeat-explore PRIVATE BINOFEAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(binofeat-explore PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -230,6 +230,9 @@ add_dependencies(test_soc binofeat-compare)
 # Slurm (services started and stopped by the script; skipped only where they cannot start).
 add_test(NAME test_explore COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_explore.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(test_explore PROPERTIES TIMEOUT 900 LABELS system RUN_SERIAL TRUE)
+# binofeat-compare's exit codes and refusals (docs/baselines.md).
+add_test(NAME test_compare COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_compare.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(test_compare PROPERTIES TIMEOUT 300 LABELS system)
 add_dependencies(test_soc binofeat-explore)
 
 # The Wireshark dissector (tools/wireshark/binofeat.lua) on a simulator run; skipped without a

@@ -4,7 +4,12 @@
 # index.html, a second run that skips every point), the same sweep through GNU parallel on an
 # ssh login to this machine (an sshd started and stopped here; skipped only if it cannot
 # start), and through a single-node Slurm (munge, slurmctld, slurmd started and stopped here;
-# skipped only if Slurm cannot start). Every engine must give the same table.
+# skipped only if Slurm cannot start). Every engine must give the same table. With the local
+# engine also: SIGINT stops a sweep (exit 130, the points marked interrupted, a resume runs them
+# again) and a second signal at once; every value, the grid's size, --out, the sweep file and the
+# engine are checked before anything is made; a failed point makes exit 5; the result files and
+# the page are written whole (a full disk is a one-line error that leaves them as they were).
+# Only processes this script started are stopped, by their PIDs.
 # usage: test_explore.sh BUILD_DIR [local|parallel|slurm]...
 set -uo pipefail
 build=$1
@@ -14,13 +19,15 @@ engines=("$@")
 src=$(cd "$(dirname "$0")/.." && pwd)
 explore="$build/binofeat-explore"
 tmp=$(mktemp -d /tmp/binofeat_explore.XXXXXX)
-pids=()
-started_munge=0
+pids=()    # daemons this script started (sshd, munged, slurmctld, slurmd)
+groups=()  # process groups of the sweeps started in the background (setsid)
+mounted=""
 cleanup() {
+    for g in "${groups[@]}"; do kill -KILL -- "-$g" 2>/dev/null; done
     for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
     sleep 1
     for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done
-    [ "$started_munge" = 1 ] && pkill -x munged
+    [ -n "$mounted" ] && umount "$mounted"
     rm -rf "$tmp"
 }
 trap cleanup EXIT
@@ -42,6 +49,162 @@ for r in rows:
     r.pop("point", None)
 print(json.dumps(rows, sort_keys=True))
 PY
+}
+
+# One figure of every row of DIR/results.json, space-separated: rows DIR FIELD.
+rows() {
+    /usr/bin/python3 -c 'import json, sys
+print(" ".join(str(r.get(sys.argv[2])) for r in json.load(open(sys.argv[1] + "/results.json"))))' "$1" "$2"
+}
+# The file is one line, "binofeat-explore: error: ..." matching the pattern.
+one_error_line() {  # one_error_line FILE PATTERN
+    [ "$(wc -l <"$1")" -eq 1 ] && grep -q "^binofeat-explore: error: .*$2" "$1"
+}
+# The file (after the progress lines of a sweep) has one error line and it matches the pattern.
+ends_in_error_line() {  # ends_in_error_line FILE PATTERN
+    [ "$(grep -c '^binofeat-explore: error: ' "$1")" -eq 1 ] && tail -1 "$1" | grep -q "^binofeat-explore: error: .*$2"
+}
+# refused NAME PATTERN OUT ARGS...: exit 2, one line matching PATTERN, OUT not made. The
+# explore's environment gets the assignments in the array explore_env, if any.
+explore_env=()
+refused() {
+    local name=$1 pattern=$2 out=$3
+    shift 3
+    env "${explore_env[@]}" "$explore" "$@" --out "$out" >/dev/null 2>"$tmp/refused.txt"
+    local rc=$?
+    check "$name: exit 2" test "$rc" -eq 2
+    check "$name: one line saying so" one_error_line "$tmp/refused.txt" "$pattern"
+    [ "$rc" -eq 2 ] && one_error_line "$tmp/refused.txt" "$pattern" || sed 's/^/    /' "$tmp/refused.txt"
+    check "$name: --out not made" test ! -e "$out"
+}
+
+# A slow sweep (two points of 5000 frames) started in the background in a session of its own
+# (so the script can stop whatever it left); returns once both points run.
+slow=(--config "$src/configs/paper.cfg" --sweep me.cores=1,2 --jobs 2 --no-report)
+start_slow_sweep() {  # start_slow_sweep OUT; sets sweep_pid
+    setsid "$explore" "${slow[@]}" --frames 5000 --out "$1" >"$1.out" 2>"$1.err" &
+    sweep_pid=$!
+    groups+=("$sweep_pid")
+    for _ in $(seq 1 100); do
+        [ "$(ls "$1/points" 2>/dev/null | wc -l)" -ge 2 ] && break
+        sleep 0.2
+    done
+    sleep 2  # into their frame loops
+}
+wait_sweep() {  # wait_sweep SECONDS: sets sweep_rc, 124 if the sweep did not end in time
+    for _ in $(seq 1 $(($1 * 5))); do
+        kill -0 "$sweep_pid" 2>/dev/null || break
+        sleep 0.2
+    done
+    if kill -0 "$sweep_pid" 2>/dev/null; then
+        kill -KILL -- "-$sweep_pid" 2>/dev/null
+        wait "$sweep_pid" 2>/dev/null
+        sweep_rc=124
+    else
+        wait "$sweep_pid"
+        sweep_rc=$?
+    fi
+    groups=()  # ended: its number may be reused, so it is not signalled again
+}
+
+local_checks() {
+    # SIGINT: the running points stop at a frame boundary, the results are written, exit 130.
+    start_slow_sweep "$tmp/int"
+    kill -INT "$sweep_pid"
+    wait_sweep 60
+    check "SIGINT stops the sweep with exit 130" test "$sweep_rc" -eq 130
+    check "the results are written" test -s "$tmp/int/results.json"
+    check "both points are marked interrupted" test "$(rows "$tmp/int" status 2>/dev/null)" = "interrupted interrupted"
+    check "with binofeat-sim's exit code 130" test "$(rows "$tmp/int" exit_code 2>/dev/null)" = "130 130"
+    check "the summary counts them" grep -q "2 interrupted" "$tmp/int.out"
+    "$explore" "${slow[@]}" --frames 2 --out "$tmp/int" >"$tmp/int2.out" 2>"$tmp/int2.err"
+    check "a resume exits 0" test $? -eq 0
+    check "a resume runs the interrupted points again" grep -q "0 already done, 2 to run" "$tmp/int2.err"
+    check "and they are ok" test "$(rows "$tmp/int" status)" = "ok ok"
+    # A second signal: the points stop at once, the sweep ends at once, nothing is gathered.
+    start_slow_sweep "$tmp/twice"
+    kill -INT "$sweep_pid"
+    kill -TERM "$sweep_pid"
+    wait_sweep 10
+    check "a second signal ends the sweep at once with 128 + it" test "$sweep_rc" -eq 143
+    check "nothing is gathered then" test ! -e "$tmp/twice/results.json"
+    for _ in $(seq 1 50); do
+        [ "$(cat "$tmp"/twice/points/*/exit_code 2>/dev/null | wc -l)" -eq 2 ] && break
+        sleep 0.2
+    done
+    check "the points stopped too" test "$(cat "$tmp"/twice/points/*/exit_code 2>/dev/null | grep -cE '^(130|143)$')" -eq 2
+
+    # Everything is checked before anything is made.
+    local paper=(--config "$src/configs/paper.cfg" --frames 2)
+    refused "every value of an axis is checked" "'abc'" "$tmp/r_value" "${paper[@]}" --sweep me.cores=1,abc
+    refused "a range with more values than --max-points" "8 values, more than --max-points 5" \
+        "$tmp/r_range" "${paper[@]}" --max-points 5 --sweep me.cores=1:8:+1
+    # (From -1, which binofeat-sim refuses: a check that missed the range would stop there
+    # rather than run 10000 points.)
+    refused "a range above the default limit of 10000" "20000 values, more than --max-points 10000" \
+        "$tmp/r_range2" "${paper[@]}" --sweep me.cores=-1:19998:+1
+    refused "a grid with more points than --max-points" "6 points (3 x 2), more than --max-points 5" \
+        "$tmp/r_grid" "${paper[@]}" --max-points 5 --sweep me.cores=1,2,3 --sweep algo.threshold=5,6
+    mkdir -p "$tmp/a_folder"
+    refused "a sweep file that is a folder" "is a folder" "$tmp/r_file" "${paper[@]}" --sweep-file "$tmp/a_folder"
+    refused "a missing parent of --out" "does not exist" "$tmp/no_such/sweep" "${paper[@]}" --sweep me.cores=1
+    mkdir -p "$tmp/foreign" && echo "mine" >"$tmp/foreign/notes.txt"
+    "$explore" "${paper[@]}" --sweep me.cores=1 --out "$tmp/foreign" >/dev/null 2>"$tmp/refused.txt"
+    check "a folder that is neither empty nor a sweep: exit 2" test $? -eq 2
+    check "a folder that is neither empty nor a sweep: one line" one_error_line "$tmp/refused.txt" "neither empty nor a sweep"
+    check "a folder that is neither empty nor a sweep: left alone" test "$(ls -A "$tmp/foreign")" = notes.txt
+    mkdir -p "$tmp/empty_path" && : >"$tmp/logins"
+    explore_env=(PATH="$tmp/empty_path")
+    refused "the parallel engine without GNU parallel" "GNU parallel is not installed" \
+        "$tmp/r_parallel" "${paper[@]}" --sweep me.cores=1 --engine parallel --sshloginfile "$tmp/logins"
+    explore_env=()
+
+    # A failed point (binofeat-sim exits 2: a wrapper makes one) gives exit 5; an unsustainable
+    # one is a point that ran (exit 0 without the failure).
+    cat >"$tmp/sim_failing" <<SH
+#!/bin/bash
+case " \$* " in
+*" --list-params "*) ;;
+*" ddr.bytes_per_cycle=16 "*) echo "binofeat-sim: error: injected failure" >&2; exit 2 ;;
+esac
+exec "$build/binofeat-sim" "\$@"
+SH
+    chmod +x "$tmp/sim_failing"
+    local ddr=("${paper[@]}" --set ddr.model=ideal --no-report --sim "$tmp/sim_failing")
+    "$explore" "${ddr[@]}" --sweep ddr.bytes_per_cycle=1,8,16 --out "$tmp/failing" >"$tmp/failing.out" 2>&1
+    check "a failed point makes exit 5" test $? -eq 5
+    check "the summary counts every status" grep -q "3 points: 1 ok, 0 degraded, 1 failed, 0 interrupted, 1 other (1 unsustainable)" "$tmp/failing.out"
+    check "the failed point is a row saying why" test "$(rows "$tmp/failing" reason | grep -c 'injected failure')" -eq 1
+    "$explore" "${ddr[@]}" --sweep ddr.bytes_per_cycle=1,8 --out "$tmp/unsustainable" >/dev/null 2>&1
+    check "an unsustainable point still exits 0" test $? -eq 0
+
+    # The result files are written whole: one that cannot be replaced is an error naming it.
+    rm -f "$tmp/local/results.csv" && mkdir -p "$tmp/local/results.csv/x"
+    "$explore" "${sweep[@]}" --out "$tmp/local" >/dev/null 2>"$tmp/blocked.txt"
+    check "a result file that cannot be written: exit 2" test $? -eq 2
+    check "a result file that cannot be written: one line naming it" ends_in_error_line "$tmp/blocked.txt" "cannot write '.*results.csv'"
+    rm -rf "$tmp/local/results.csv"
+    # A full disk (a small tmpfs; skipped if this machine cannot mount one) leaves the table and
+    # the page as they were.
+    mkdir -p "$tmp/small_disk"
+    if mount -t tmpfs -o size=16m tmpfs "$tmp/small_disk" 2>/dev/null; then
+        mounted=$tmp/small_disk
+        "$explore" "${paper[@]}" --sweep me.cores=1,2 --jobs 2 --out "$tmp/small_disk/s" >/dev/null 2>&1
+        cp "$tmp/small_disk/s/results.json" "$tmp/results.before"
+        cp "$tmp/small_disk/s/index.html" "$tmp/index.before"
+        dd if=/dev/zero of="$tmp/small_disk/filler" bs=64k 2>/dev/null
+        "$explore" "${paper[@]}" --sweep me.cores=1,2 --jobs 2 --out "$tmp/small_disk/s" >/dev/null 2>"$tmp/full.txt"
+        check "a full disk: exit 2" test $? -eq 2
+        check "a full disk: one line naming the file" ends_in_error_line "$tmp/full.txt" "cannot write '.*results.json': the disk is full"
+        check "a full disk: results.json as it was" cmp -s "$tmp/results.before" "$tmp/small_disk/s/results.json"
+        /usr/bin/python3 "$src/tools/report.py" sweep "$tmp/small_disk/s" >/dev/null 2>"$tmp/full_page.txt"
+        check "a full disk: the page cannot be drawn" grep -q "index.html': the disk is full" "$tmp/full_page.txt"
+        check "a full disk: index.html as it was" cmp -s "$tmp/index.before" "$tmp/small_disk/s/index.html"
+        check "a full disk: no temporary file left" test -z "$(ls -A "$tmp/small_disk/s" | grep tmp)"
+        umount "$tmp/small_disk" && mounted=""
+    else
+        echo "SKIPPED: the full-disk checks: cannot mount a tmpfs here"
+    fi
 }
 
 for engine in "${engines[@]}"; do
@@ -71,7 +234,8 @@ PY
         "$explore" --sweep me.coresx=1,2 --out "$tmp/bad" >/dev/null 2>"$tmp/bad.txt"
         check "an unknown parameter is an error" test $? -ne 0
         check "the error names it" grep -q "me.coresx" "$tmp/bad.txt"
-        check "nothing was run" test ! -e "$tmp/bad/points"
+        check "nothing was run" test ! -e "$tmp/bad"
+        local_checks
         ;;
     parallel)
         if ! command -v parallel >/dev/null || ! [ -x /usr/sbin/sshd ]; then
@@ -122,14 +286,20 @@ CFG
                 dd if=/dev/urandom bs=1 count=1024 of=/etc/munge/munge.key 2>/dev/null
                 chown munge:munge /etc/munge/munge.key && chmod 400 /etc/munge/munge.key
             fi
-            runuser -u munge -- /usr/sbin/munged 2>"$tmp/munge.txt" && started_munge=1
+            rm -f /run/munge/munged.pid
+            if runuser -u munge -- /usr/sbin/munged 2>"$tmp/munge.txt"; then
+                # The daemon's own PID (it forks), so that only it is stopped at the end.
+                munged_pid=$(cat /run/munge/munged.pid 2>/dev/null)
+                [ -n "$munged_pid" ] && [ "$(cat "/proc/$munged_pid/comm" 2>/dev/null)" = munged ] &&
+                    pids+=("$munged_pid")
+            fi
         fi
         if ! munge -n </dev/null | unmunge >/dev/null 2>&1; then
             echo "SKIPPED: slurm engine: munge cannot start ($(head -1 "$tmp/munge.txt" 2>/dev/null))"
             continue
         fi
         host=$(hostname -s)
-        s=$tmp/slurm
+        s=$tmp/slurm_daemons  # not the sweep's --out: that must be new, empty or a sweep
         mkdir -p "$s/state" "$s/spool"
         port=$((20000 + RANDOM % 20000))
         cat >"$s/slurm.conf" <<CFG
@@ -160,6 +330,9 @@ NodeName=$host CPUs=$(nproc) State=UNKNOWN
 PartitionName=explore Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CFG
         export SLURM_CONF=$s/slurm.conf
+        # Its controller is not started yet: refused before anything is submitted or made.
+        refused "a Slurm controller that does not answer" "engine slurm: the Slurm controller does not answer" \
+            "$tmp/r_slurm" "${sweep[@]}" --engine slurm
         slurmctld -f "$SLURM_CONF" && sleep 1 && [ -s "$s/slurmctld.pid" ] && pids+=("$(cat "$s/slurmctld.pid")")
         slurmd -f "$SLURM_CONF" && sleep 2 && [ -s "$s/slurmd.pid" ] && pids+=("$(cat "$s/slurmd.pid")")
         up=0

@@ -42,7 +42,67 @@ bool within(const Json& expected, const Json& actual, double tolerance) {
     return expected == actual;
 }
 
+std::string kind(const Json& j) {
+    if (j.is_array()) return "a JSON array";
+    if (j.is_string()) return "a JSON string";
+    if (j.is_number()) return "a bare number";
+    if (j.is_boolean()) return "a JSON boolean";
+    if (j.is_null()) return "JSON null";
+    return "an object";
+}
+
+// Every figure of `expected` ({name: {"value", "tolerance"}}) against `actual` ({name: value}),
+// with the tolerances of `tolerances` (the same form; a figure it lacks is exact). A figure on
+// one side only is a failure.
+std::vector<Row> rows_of(const Json& expected, const Json& actual, const Json& tolerances) {
+    std::vector<Row> rows;
+    for (const auto& [name, entry] : expected.items()) {
+        const Json e = entry.value("value", Json());
+        const double tol =
+            tolerances.contains(name) ? tolerances[name].value("tolerance", 0.0) : 0.0;
+        const Json a = actual.contains(name) ? actual[name] : Json();
+        rows.push_back({name, text(e), text(a), tol, !a.is_null() && within(e, a, tol)});
+    }
+    for (const auto& [name, v] : actual.items())
+        if (!expected.contains(name)) rows.push_back({name, "(none)", text(v), 0, false});
+    return rows;
+}
+
+// A run's or a baseline's figures as {name: value}.
+Json values_of(const Json& doc) {
+    if (!problem(doc).empty()) return figures(doc);
+    Json v = Json::object();
+    for (const auto& [name, entry] : doc["figures"].items()) v[name] = entry["value"];
+    return v;
+}
+
 }  // namespace
+
+std::string problem(const Json& b) {
+    const std::string what = " (docs/baselines.md)";
+    if (!b.is_object()) return "is " + kind(b) + ", not a baseline" + what;
+    if (!b.contains("figures") || !b["figures"].is_object())
+        return "is not a baseline: it has no \"figures\" object" + what;
+    for (const auto& [name, entry] : b["figures"].items()) {
+        if (!entry.is_object() || !entry.contains("value") ||
+            !(entry["value"].is_number() || entry["value"].is_string() ||
+              entry["value"].is_boolean()))
+            return "is not a baseline: figure '" + name + "' has no \"value\"" + what;
+        if (entry.contains("tolerance") &&
+            !(entry["tolerance"].is_number() && entry["tolerance"].get<double>() >= 0))
+            return "is not a baseline: figure '" + name +
+                   "' has a tolerance that is not a number >= 0" + what;
+    }
+    return "";
+}
+
+std::string run_problem(const Json& s) {
+    if (!s.is_object()) return "is " + kind(s) + ", not a run's stats.json";
+    if (!s.contains("status") || !s["status"].is_string() || !s.contains("simulated_cycles") ||
+        !s["simulated_cycles"].is_number())
+        return "is not a run's stats.json: it has no \"status\" and \"simulated_cycles\"";
+    return "";
+}
 
 Json figures(const Json& s) {
     Json f;
@@ -115,27 +175,20 @@ Json make(const Json& stats, const std::string& command) {
 }
 
 std::vector<Row> compare(const Json& baseline, const Json& stats) {
-    std::vector<Row> rows;
-    const Json actual = figures(stats);
-    if (!baseline.contains("figures") || !baseline["figures"].is_object()) {
-        rows.push_back({"figures", "(a baseline)", "(not a baseline file)", 0, false});
-        return rows;
-    }
-    for (const auto& [name, entry] : baseline["figures"].items()) {
-        const Json expected = entry.value("value", Json());
-        const double tol = entry.value("tolerance", 0.0);
-        const Json a = actual.contains(name) ? actual[name] : Json();
-        rows.push_back(
-            {name, text(expected), text(a), tol, !a.is_null() && within(expected, a, tol)});
-    }
-    for (const auto& [name, v] : actual.items())
-        if (!baseline["figures"].contains(name))
-            rows.push_back({name, "(none)", text(v), 0, false});
-    return rows;
+    if (!problem(baseline).empty())
+        return {{"figures", "(a baseline)", "(not a baseline file)", 0, false}};
+    return rows_of(baseline["figures"], figures(stats), baseline["figures"]);
 }
 
 std::vector<Row> compare_runs(const Json& a, const Json& b) {
     return compare(make(a, ""), b);
+}
+
+std::vector<Row> compare_files(const Json& a, const Json& b) {
+    const bool a_baseline = problem(a).empty(), b_baseline = problem(b).empty();
+    const Json expected = a_baseline ? a["figures"] : make(a, "")["figures"];
+    const Json tolerances = a_baseline ? a["figures"] : b_baseline ? b["figures"] : Json::object();
+    return rows_of(expected, values_of(b), tolerances);
 }
 
 std::string table(const std::vector<Row>& rows, bool all) {

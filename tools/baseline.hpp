@@ -12,6 +12,18 @@ namespace binofeat::baseline {
 
 using Json = nlohmann::ordered_json;
 
+// binofeat-sim --baseline and binofeat-compare exit with this when a figure moved outside its
+// tolerance (0 when none did, 2 when a file is not a run or a baseline).
+constexpr int kExitMoved = 4;
+
+// "" if `baseline` is a baseline (an object whose "figures" object holds one {"value",
+// "tolerance"} object per figure); otherwise what is wrong, worded to follow the file's name:
+// "is a JSON array, not a baseline (docs/baselines.md)".
+std::string problem(const Json& baseline);
+// "" if `stats` is a run's stats.json (an object with a "status" string and a
+// "simulated_cycles" number); otherwise what is wrong, worded as problem()'s.
+std::string run_problem(const Json& stats);
+
 // The figures a baseline guards, by name ("fps", "stages.rectifier.busy_cycles", ...): numbers,
 // and the status as a string.
 Json figures(const Json& stats);
@@ -32,6 +44,9 @@ struct Row {
 std::vector<Row> compare(const Json& baseline, const Json& stats);
 // Two runs' stats.json, figure by figure, exact.
 std::vector<Row> compare_runs(const Json& a, const Json& b);
+// Two files, each a run's stats.json or a baseline, figure by figure: A's figures are the
+// expected ones; the tolerances are A's if A is a baseline, else B's if B is one, else exact.
+std::vector<Row> compare_files(const Json& a, const Json& b);
 
 // The rows that moved (all rows with `all`) as an aligned table; "" if none.
 std::string table(const std::vector<Row>& rows, bool all = false);

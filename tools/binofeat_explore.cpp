@@ -3,83 +3,97 @@
 // points; every point is one binofeat-sim run in DIR/points/<name>/, run by an existing engine
 // (local processes, GNU parallel over ssh logins, or a Slurm job array); the figures of every
 // point are gathered into DIR/results.csv and DIR/results.json, and tools/report.py draws
-// DIR/index.html. A point that already has its results is not run again (resumable); a point
-// that failed or could not keep up is a row with its status. docs/explore.md.
+// DIR/index.html. Everything is checked before the first point runs (every value of every axis,
+// the grid's size, --out, the engine); a point that already has its results is not run again
+// (resumable); a point that failed or could not keep up is a row with its status. SIGINT,
+// SIGTERM and SIGHUP stop a sweep: no new point starts, the running ones are told to stop
+// (explore_run.hpp), the results are written. docs/explore.md.
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
-#include <mutex>
-#include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "cli.hpp"
+#include "explore_results.hpp"
+#include "explore_run.hpp"
 
 namespace {
 
-using Json = nlohmann::ordered_json;
+using namespace binofeat::explore;
+
+constexpr int kExitPointsFailed = 5;
+constexpr std::size_t kDefaultMaxPoints = 10000;
+constexpr const char* kMarker = ".binofeat-explore";  // marks DIR as a sweep of ours
 
 const char* kUsage =
     "usage: binofeat-explore [--config FILE] [--set key=value]... --sweep key=values...\n"
-    "                        [--sweep-file FILE] [--frames N|auto] [--sim-args \"...\"]\n"
-    "                        [--out DIR] [--engine local|parallel|slurm] [--jobs N]\n"
-    "                        [--sshloginfile FILE] [--slurm-args \"...\"] [--sim PATH] "
-    "[--no-report]\n"
+    "                        [--sweep-file FILE] [--max-points N] [--frames N|auto]\n"
+    "                        [--sim-args \"...\"] [--out DIR] [--engine local|parallel|slurm]\n"
+    "                        [--jobs N] [--sshloginfile FILE] [--slurm-args \"...\"] [--sim PATH]\n"
+    "                        [--accuracy] [--no-report]\n"
     "values: v1,v2,...   or a range a:b:+step (add) or a:b:xfactor (multiply), b included.\n"
     "A sweep file has one axis per line, in the config format: key = v1, v2, ... (or a range).\n"
-    "Several axes make a grid. Each point runs binofeat-sim in DIR/points/<name>; "
-    "DIR/results.csv,\n"
-    "DIR/results.json and DIR/index.html gather them. Points already done are not run again.\n";
+    "Several axes make a grid of at most --max-points points (default 10000). Each point runs\n"
+    "binofeat-sim in DIR/points/<name>; DIR/results.csv, DIR/results.json and DIR/index.html\n"
+    "gather them. Every value, DIR and the engine are checked before anything runs; DIR is new,\n"
+    "empty or an earlier sweep, whose points already done are not run again.\n"
+    "SIGINT, SIGTERM, SIGHUP: no new point starts, the running ones stop at a frame boundary\n"
+    "(through GNU parallel they finish), the results are written; a second signal: the points\n"
+    "stop at once and nothing is gathered. An interrupted point runs again on resume.\n"
+    "Exit status: 0 every point ran (ok, degraded, unsustainable, ...), 2 bad input (nothing\n"
+    "run or written) or a result file that cannot be written, 5 a point failed (no stats.json,\n"
+    "or binofeat-sim exited 2), was interrupted or did not run, 130/143/129 stopped by\n"
+    "SIGINT/SIGTERM/SIGHUP.\n";
 
 struct Axis {
     std::string key;
     std::vector<std::string> values;
 };
 
-std::string trim(const std::string& s) {
-    const auto a = s.find_first_not_of(" \t\r\n");
-    if (a == std::string::npos) return "";
-    return s.substr(a, s.find_last_not_of(" \t\r\n") - a + 1);
-}
-
-std::string number_text(double v) {
-    std::ostringstream os;
-    os.precision(10);
-    os << v;
-    return os.str();
-}
-
-// "1,2,4" or "1:16:x2" or "0.5:2:+0.5".
-std::vector<std::string> expand(const std::string& key, const std::string& spec) {
+// "1,2,4" or "1:16:x2" or "0.5:2:+0.5"; a range is counted before it is made, and refused if
+// it has more than `max_values` values.
+std::vector<std::string> expand(const std::string& key, const std::string& spec,
+                                std::size_t max_values) {
     std::vector<std::string> out;
     const auto c1 = spec.find(':');
     if (c1 != std::string::npos && spec.find(',') == std::string::npos) {
         const auto c2 = spec.find(':', c1 + 1);
         if (c2 == std::string::npos)
             throw std::runtime_error("--sweep " + key + ": a range is a:b:+step or a:b:xfactor");
-        char* end = nullptr;
-        const double a = std::strtod(spec.substr(0, c1).c_str(), &end);
-        const double b = std::strtod(spec.substr(c1 + 1, c2 - c1 - 1).c_str(), &end);
         const std::string step = spec.substr(c2 + 1);
+        double a = 0, b = 0, s = 0;
         if (step.size() < 2 || (step[0] != '+' && step[0] != 'x'))
             throw std::runtime_error("--sweep " + key + ": the step is +s or xf, got '" + step +
                                      "'");
-        const double s = std::strtod(step.c_str() + 1, &end);
-        if (*end != '\0' || !(s > 0) || (step[0] == 'x' && !(s > 1)) || !(a <= b))
-            throw std::runtime_error("--sweep " + key + ": bad range '" + spec + "'");
-        for (double v = a; v <= b * (1 + 1e-12) && out.size() < 10000;
-             v = step[0] == '+' ? v + s : v * s)
-            out.push_back(number_text(v));
+        const bool add = step[0] == '+';
+        if (!parse_number(spec.substr(0, c1), a) ||
+            !parse_number(spec.substr(c1 + 1, c2 - c1 - 1), b) ||
+            !parse_number(step.substr(1), s) || !(s > 0) || (!add && !(s > 1)) || !(a <= b) ||
+            (!add && !(a > 0)))
+            throw std::runtime_error(
+                "--sweep " + key + ": bad range '" + spec + "'" +
+                (!add && !(a > 0) ? " (a multiplying range starts above 0)" : ""));
+        const double count =
+            1 + std::floor((add ? (b - a) / s : std::log(b / a) / std::log(s)) + 1e-9);
+        if (!(count <= static_cast<double>(max_values)))
+            throw std::runtime_error("--sweep " + key + ": the range '" + spec + "' has " +
+                                     number_text(count) + " values, more than --max-points " +
+                                     std::to_string(max_values));
+        for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i)
+            out.push_back(number_text(add ? a + static_cast<double>(i) * s
+                                          : a * std::pow(s, static_cast<double>(i))));
         return out;
     }
     std::stringstream ss(spec);
@@ -93,32 +107,21 @@ std::vector<std::string> expand(const std::string& key, const std::string& spec)
     return out;
 }
 
-Axis parse_axis(const std::string& text) {
+Axis parse_axis(const std::string& text, std::size_t max_values) {
     const auto eq = text.find('=');
     if (eq == std::string::npos)
         throw std::runtime_error("--sweep expects key=values, got '" + text + "'");
     Axis a{trim(text.substr(0, eq)), {}};
-    a.values = expand(a.key, trim(text.substr(eq + 1)));
+    a.values = expand(a.key, trim(text.substr(eq + 1)), max_values);
     return a;
 }
 
-bool exists(const std::string& p) {
-    struct stat st {};
-    return stat(p.c_str(), &st) == 0;
-}
-
-std::string slurp(const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-// A shell word.
-std::string quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
+// The folder a path is in ("." for a bare name).
+std::string parent_of(std::string p) {
+    while (p.size() > 1 && p.back() == '/') p.pop_back();
+    const auto slash = p.rfind('/');
+    if (slash == std::string::npos) return ".";
+    return slash == 0 ? "/" : p.substr(0, slash);
 }
 
 std::string absolute(const std::string& p) {
@@ -129,170 +132,82 @@ std::string absolute(const std::string& p) {
     return s;
 }
 
-struct Point {
-    std::string name;                                      // folder under DIR/points
-    std::vector<std::pair<std::string, std::string>> set;  // the swept values
-    std::string dir, command;
-};
-
-// Safe as a folder name: key=value pairs joined by '_'.
-std::string point_name(std::size_t index,
-                       const std::vector<std::pair<std::string, std::string>>& set) {
-    char buf[16];
-    std::snprintf(buf, sizeof buf, "%04zu", index);
-    std::string n = buf;
-    for (const auto& [k, v] : set) {
-        n += "_" + k + "=" + v;
+// --out: a new folder in an existing one, an empty folder, or a sweep of ours (its marker, or
+// the points/ and results.json of a sweep made before the marker).
+void check_out(const std::string& out) {
+    if (is_folder(out)) {
+        if (!exists(out + "/" + kMarker) &&
+            !(is_folder(out + "/points") && exists(out + "/results.json"))) {
+            if (!is_empty_folder(out))
+                throw std::runtime_error("--out '" + out +
+                                         "' is a folder that is neither empty nor a sweep "
+                                         "(no " +
+                                         kMarker + " in it); choose another --out");
+        }
+    } else if (exists(out)) {
+        throw std::runtime_error("--out '" + out + "' is a file, not a folder");
+    } else if (!is_folder(parent_of(out))) {
+        throw std::runtime_error("the folder of --out '" + out + "' ('" + parent_of(out) +
+                                 "') does not exist");
     }
-    for (char& c : n)
-        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '=' || c == '_' ||
-              c == '-'))
-            c = '-';
-    return n;
+    if (access(is_folder(out) ? out.c_str() : parent_of(out).c_str(), W_OK) != 0)
+        throw std::runtime_error("cannot write in '" + (is_folder(out) ? out : parent_of(out)) +
+                                 "': " + std::strerror(errno));
 }
 
-bool done(const Point& p) {
-    return exists(p.dir + "/exit_code");
+// Every distinct value of every axis at once, with the base configuration, --frames and
+// --sim-args: binofeat-sim --list-params reads them all (a later --set replaces an earlier one,
+// each is checked as it is read) and says the first it refuses.
+void check_values(const std::string& sim, const std::vector<std::string>& base,
+                  const std::vector<Axis>& axes, const std::string& frames,
+                  const std::string& sim_args) {
+    std::vector<std::string> check = {"/bin/sh", "-c", "exec \"$0\" \"$@\" " + sim_args, sim,
+                                      "--list-params"};
+    check.insert(check.end(), base.begin(), base.end());
+    for (const Axis& a : axes) {
+        std::set<std::string> seen;
+        for (const std::string& v : a.values)
+            if (seen.insert(v).second) check.insert(check.end(), {"--set", a.key + "=" + v});
+    }
+    if (!frames.empty()) check.insert(check.end(), {"--frames", frames});
+    std::string output;
+    if (run(check, output) != 0) {
+        std::string line = output.substr(0, output.find('\n'));
+        std::stringstream ss(output);
+        for (std::string l; std::getline(ss, l);)
+            if (l.find("error: ") != std::string::npos) {
+                line = l.substr(l.find("error: ") + 7);
+                break;
+            }
+        throw std::runtime_error(trim(line).empty() ? "binofeat-sim refused the parameters"
+                                                    : trim(line));
+    }
 }
 
-// The figures of one point, as a row of the results table.
-Json row_of(const Point& p) {
-    Json r;
-    r["point"] = p.name;
-    for (const auto& [k, v] : p.set) {
-        char* end = nullptr;
-        const double d = std::strtod(v.c_str(), &end);
-        r[k] = *end == '\0' && !v.empty() ? Json(d) : Json(v);
-    }
-    const std::string code = trim(slurp(p.dir + "/exit_code"));
-    r["exit_code"] = code.empty() ? Json() : Json(std::atoi(code.c_str()));
-    Json s;
-    try {
-        s = Json::parse(slurp(p.dir + "/stats.json"));
-    } catch (const std::exception&) {
-        s = Json();
-    }
-    if (!s.is_object()) {
-        const std::string err = slurp(p.dir + "/stderr.txt");
-        r["status"] = "failed";
-        r["reason"] = trim(err.substr(0, err.find('\n')));
-        return r;
-    }
-    r["status"] = s["status"];
-    r["reason"] = s["reason"];
-    r["fps"] = s["fps"];
-    r["exit_fps"] = s["exit_fps"];
-    r["bottleneck"] = s["bottleneck"];
-    r["steady_state"] = s["steady_state"];
-    r["frames_processed"] = s["frames_processed"];
-    r["matches"] = s["matches"];
-    const Json& lat = s["latency_cycles"];
-    r["latency_p50_cycles"] = lat.value("p50", Json());
-    r["latency_p99_cycles"] = lat.value("p99", Json());
-    for (const auto& [b, st] : s["stages"].items())
-        if (st.contains("window_utilisation")) r["utilisation." + b] = st["window_utilisation"];
-    for (const auto& [b, buf] : s["buffers"].items()) r["max." + b] = buf["max"];
-    for (const auto& [k, v] : s["drops"].items()) r["drops." + k] = v;
-    const Json& ddr = s["ddr"];
-    r["ddr.utilisation"] = ddr.value("utilisation", Json());
-    const double sec =
-        s.value("simulated_cycles", 0.0) / (s["config"].value("soc.pl_clock_mhz", 100.0) * 1e6);
-    const double bytes = ddr.value("bytes_read", 0.0) + ddr.value("bytes_written", 0.0);
-    r["ddr.MBps"] = sec > 0 ? bytes / sec / 1e6 : 0.0;
-    if (ddr.contains("device")) r["ddr.efficiency"] = ddr["device"]["efficiency"];
-    if (s.contains("accuracy")) {
-        for (const char* kind : {"stereo", "trace"}) {
-            r[std::string(kind) + "_precision"] = s["accuracy"][kind]["precision"];
-            r[std::string(kind) + "_recall"] = s["accuracy"][kind]["recall"];
+// The engine's programs, and for Slurm a controller that answers.
+void check_engine(const std::string& engine) {
+    if (engine == "parallel" && in_path("parallel").empty())
+        throw std::runtime_error(
+            "--engine parallel: GNU parallel is not installed (no 'parallel' in PATH)");
+    if (engine == "slurm") {
+        for (const char* tool : {"sbatch", "scancel", "scontrol"})
+            if (in_path(tool).empty())
+                throw std::runtime_error(std::string("--engine slurm: no '") + tool +
+                                         "' in PATH (is Slurm installed?)");
+        std::string output;
+        const int rc = run({"scontrol", "ping"}, output);
+        if (rc != 0 || output.find("is UP") == std::string::npos) {
+            // The line that says it ("... is DOWN", "fatal: ..."), else the first one.
+            std::string why = trim(output.substr(0, output.find('\n')));
+            std::stringstream lines(output);
+            for (std::string l; std::getline(lines, l);)
+                if (l.find("is DOWN") != l.npos || l.find("fatal:") != l.npos) why = trim(l);
+            throw std::runtime_error(
+                "--engine slurm: the Slurm controller does not answer "
+                "(scontrol ping: " +
+                (why.empty() ? "exit " + std::to_string(rc) : why) + ")");
         }
     }
-    if (s.contains("resources") && s["resources"].contains("total"))
-        for (const auto& [k, v] : s["resources"]["total"].items()) r["resources." + k] = v;
-    return r;
-}
-
-void write_results(const std::string& out, const std::vector<Point>& points) {
-    Json rows = Json::array();
-    std::vector<std::string> columns;
-    for (const Point& p : points) {
-        if (!done(p)) continue;
-        Json r = row_of(p);
-        for (const auto& [k, v] : r.items())
-            if (std::find(columns.begin(), columns.end(), k) == columns.end()) columns.push_back(k);
-        rows.push_back(r);
-    }
-    std::ofstream js(out + "/results.json");
-    js << rows.dump(2) << "\n";
-    std::ofstream csv(out + "/results.csv");
-    for (std::size_t i = 0; i < columns.size(); ++i) csv << (i ? "," : "") << columns[i];
-    csv << "\n";
-    for (const Json& r : rows) {
-        for (std::size_t i = 0; i < columns.size(); ++i) {
-            if (i) csv << ",";
-            const Json v = r.contains(columns[i]) ? r[columns[i]] : Json();
-            if (v.is_null()) continue;
-            if (v.is_string()) {
-                std::string t = v.get<std::string>();
-                if (t.find_first_of(",\"\n") != std::string::npos) {
-                    std::string q = "\"";
-                    for (char c : t) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-                    t = q + "\"";
-                }
-                csv << t;
-            } else if (v.is_number_float()) {
-                csv << number_text(v.get<double>());
-            } else {
-                csv << v.dump();
-            }
-        }
-        csv << "\n";
-    }
-}
-
-int run_shell(const std::string& cmd) {
-    const int rc = std::system(cmd.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128;
-}
-
-// Local engine: up to `jobs` points at once, with a progress line.
-void run_local(std::vector<Point*>& todo, int jobs, std::size_t skipped) {
-    std::mutex m;
-    std::size_t next = 0, finished = 0, running = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    auto progress = [&] {
-        const double el =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const std::size_t left = todo.size() - finished - running;
-        const double eta = finished > 0 ? el / static_cast<double>(finished) *
-                                              static_cast<double>(todo.size() - finished)
-                                        : 0;
-        std::fprintf(
-            stderr,
-            "\rbinofeat-explore: %zu done (%zu skipped), %zu running, %zu left, ETA %.0f s   ",
-            finished + skipped, skipped, running, left, eta);
-    };
-    std::vector<std::thread> pool;
-    for (int w = 0; w < jobs; ++w) {
-        pool.emplace_back([&] {
-            while (true) {
-                Point* p = nullptr;
-                {
-                    std::lock_guard<std::mutex> lock(m);
-                    if (next >= todo.size()) return;
-                    p = todo[next++];
-                    ++running;
-                    progress();
-                }
-                run_shell(p->command);
-                std::lock_guard<std::mutex> lock(m);
-                --running;
-                ++finished;
-                progress();
-            }
-        });
-    }
-    for (auto& t : pool) t.join();
-    std::fprintf(stderr, "\n");
 }
 
 }  // namespace
@@ -300,9 +215,16 @@ void run_local(std::vector<Point*>& todo, int jobs, std::size_t skipped) {
 int main(int argc, char** argv) {
     const char* prog = "binofeat-explore";
     try {
-        std::vector<std::string> base;  // --config / --set arguments passed on
+        watch_stop_signals();
+    } catch (const std::exception& e) {
+        return binofeat::cli::fail(prog, e.what());
+    }
+    try {
+        std::vector<std::string> base;                           // --config / --set, passed on
+        std::vector<std::pair<std::string, std::string>> specs;  // axis text, where it came from
         std::vector<Axis> axes;
         std::string out = "explore", engine = "local", sshlogins, sim_args, frames, slurm_args;
+        std::size_t max_points = kDefaultMaxPoints;
         // The simulator beside this program (found through /proc, so a call through PATH works).
         std::string self = absolute("/proc/self/exe");
         if (self == "/proc/self/exe") self = absolute(argv[0]);
@@ -314,14 +236,16 @@ int main(int argc, char** argv) {
             const std::string opt = args.next_option();
             if (opt == "--config") {
                 const std::string f = args.value(opt);
-                if (!exists(f)) throw std::runtime_error("cannot read config file '" + f + "'");
-                base.push_back("--config " + quote(absolute(f)));
+                if (!is_file(f)) throw std::runtime_error("cannot read config file '" + f + "'");
+                base.insert(base.end(), {"--config", absolute(f)});
             } else if (opt == "--set") {
-                base.push_back("--set " + quote(args.value(opt)));
+                base.insert(base.end(), {"--set", args.value(opt)});
             } else if (opt == "--sweep") {
-                axes.push_back(parse_axis(args.value(opt)));
+                specs.emplace_back(args.value(opt), "");
             } else if (opt == "--sweep-file") {
                 const std::string f = args.value(opt);
+                if (is_folder(f))
+                    throw std::runtime_error("--sweep-file '" + f + "' is a folder, not a file");
                 std::ifstream in(f);
                 if (!in) throw std::runtime_error("cannot read sweep file '" + f + "'");
                 int n = 0;
@@ -330,13 +254,16 @@ int main(int argc, char** argv) {
                     const auto hash = line.find('#');
                     if (hash != std::string::npos) line.resize(hash);
                     line = trim(line);
-                    if (line.empty()) continue;
-                    try {
-                        axes.push_back(parse_axis(line));
-                    } catch (const std::exception& e) {
-                        throw std::runtime_error(f + ":" + std::to_string(n) + ": " + e.what());
-                    }
+                    if (!line.empty()) specs.emplace_back(line, f + ":" + std::to_string(n) + ": ");
                 }
+                if (in.bad()) throw std::runtime_error("cannot read sweep file '" + f + "'");
+            } else if (opt == "--max-points") {
+                const std::string v = args.value(opt);
+                if (v.empty() || v.size() > 9 || v.find_first_not_of("0123456789") != v.npos ||
+                    std::stoul(v) < 1)
+                    throw std::runtime_error("--max-points needs a whole number >= 1, got '" + v +
+                                             "'");
+                max_points = std::stoul(v);
             } else if (opt == "--frames") {
                 frames = args.value(opt);
             } else if (opt == "--sim-args") {
@@ -353,7 +280,7 @@ int main(int argc, char** argv) {
                 if (jobs < 1) throw std::runtime_error("--jobs needs at least 1");
             } else if (opt == "--sshloginfile") {
                 sshlogins = args.value(opt);
-                if (!exists(sshlogins))
+                if (!is_file(sshlogins))
                     throw std::runtime_error("cannot read ssh login file '" + sshlogins + "'");
             } else if (opt == "--slurm-args") {
                 slurm_args = args.value(opt);
@@ -370,38 +297,51 @@ int main(int argc, char** argv) {
                 throw std::runtime_error("unknown option '" + opt + "' (see --help)");
             }
         }
+        // Everything is checked before anything is made: the axes and the grid's size, then
+        // --out, every value of every axis (one binofeat-sim --list-params), then the engine.
+        for (const auto& [text, where] : specs) {
+            try {
+                axes.push_back(parse_axis(text, max_points));
+            } catch (const std::exception& e) {
+                throw std::runtime_error(where + e.what());
+            }
+        }
         if (axes.empty()) throw std::runtime_error("no --sweep axis (see --help)");
-        if (engine == "parallel" && sshlogins.empty())
-            throw std::runtime_error("--engine parallel needs --sshloginfile FILE");
-        if (!exists(sim)) throw std::runtime_error("no simulator at '" + sim + "' (use --sim)");
         for (std::size_t i = 0; i < axes.size(); ++i)
             for (std::size_t j = 0; j < i; ++j)
                 if (axes[i].key == axes[j].key)
                     throw std::runtime_error("axis '" + axes[i].key + "' is swept twice");
-        // Check every parameter name (and the base configuration) before anything runs.
-        {
-            std::string check = quote(sim);
-            for (const std::string& b : base) check += " " + b;
-            for (const Axis& a : axes) check += " --set " + quote(a.key + "=" + a.values.front());
-            if (run_shell(check + " --list-params >/dev/null 2>" + quote(out + ".check.txt") +
-                          "") != 0) {
-                const std::string err = slurp(out + ".check.txt");
-                std::remove((out + ".check.txt").c_str());
-                throw std::runtime_error(trim(err.substr(
-                    err.rfind("error: ") == std::string::npos ? 0 : err.rfind("error: ") + 7)));
-            }
-            std::remove((out + ".check.txt").c_str());
+        double grid = 1;
+        std::string shape;
+        for (const Axis& a : axes) {
+            grid *= static_cast<double>(a.values.size());
+            shape += (shape.empty() ? "" : " x ") + std::to_string(a.values.size());
         }
-        mkdir(out.c_str(), 0777);
-        mkdir((out + "/points").c_str(), 0777);
+        if (grid > static_cast<double>(max_points))
+            throw std::runtime_error("the grid has " + number_text(grid) + " points (" + shape +
+                                     "), more than --max-points " + std::to_string(max_points));
+        if (engine == "parallel" && sshlogins.empty())
+            throw std::runtime_error("--engine parallel needs --sshloginfile FILE");
+        if (!is_file(sim) || access(sim.c_str(), X_OK) != 0)
+            throw std::runtime_error("no simulator at '" + sim + "' (use --sim)");
+        check_out(out);
+        check_values(sim, base, axes, frames, sim_args);
+        check_engine(engine);
+        if (stop_signal() != 0) return 128 + stop_signal();
+        // The sweep's folder, marked as one.
+        if (!is_folder(out) && mkdir(out.c_str(), 0777) != 0)
+            throw std::runtime_error("cannot create '" + out + "': " + std::strerror(errno));
         const std::string abs_out = absolute(out);
+        if (!exists(abs_out + "/" + kMarker))
+            write_atomically(abs_out + "/" + kMarker,
+                             "A binofeat-explore sweep: points/<name>/ holds each design point, "
+                             "results.csv and results.json gather them (docs/explore.md).\n");
+        if (!is_folder(abs_out + "/points") && mkdir((abs_out + "/points").c_str(), 0777) != 0)
+            throw std::runtime_error("cannot create '" + abs_out +
+                                     "/points': " + std::strerror(errno));
         // The grid.
         std::vector<Point> points;
-        std::size_t total = 1;
-        for (const Axis& a : axes) total *= a.values.size();
-        if (total > 100000)
-            throw std::runtime_error("the grid has " + std::to_string(total) +
-                                     " points (at most 100000)");
+        const std::size_t total = static_cast<std::size_t>(grid);
         for (std::size_t i = 0; i < total; ++i) {
             Point p;
             std::vector<std::size_t> idx(axes.size());
@@ -421,71 +361,64 @@ int main(int argc, char** argv) {
                 if (const char* v = std::getenv(var))
                     cmd += std::string(var) + "=" + quote(v) + " ";
             cmd += quote(sim) + " --quiet --out " + quote(p.dir);
-            for (const std::string& b : base) cmd += " " + b;
+            for (const std::string& b : base) cmd += " " + quote(b);
             for (const auto& [k, v] : p.set) cmd += " --set " + quote(k + "=" + v);
             if (!frames.empty()) cmd += " --frames " + quote(frames);
             if (!sim_args.empty()) cmd += " " + sim_args;
             // The exit code marks the point done; a point's stderr is kept beside its results.
-            p.command = "mkdir -p " + quote(p.dir) + " && " + cmd + " >" +
-                        quote(p.dir + "/summary.txt") + " 2>" + quote(p.dir + "/stderr.txt") +
-                        "; echo $? >" + quote(p.dir + "/exit_code");
+            // The shell traps the stop signals, so it outlives them: it waits for binofeat-sim
+            // (which stops at a frame boundary, 130/143/129) and records its exit code.
+            const std::string code = quote(p.dir + "/exit_code");
+            p.command = "trap : INT TERM HUP; mkdir -p " + quote(p.dir) + " && rm -f " + code +
+                        " && " + cmd + " >" + quote(p.dir + "/summary.txt") + " 2>" +
+                        quote(p.dir + "/stderr.txt") + "; echo $? >" + code + ".tmp && mv -f " +
+                        code + ".tmp " + code;
             points.push_back(p);
         }
-        std::vector<Point*> todo;
-        for (Point& p : points)
-            if (!done(p)) todo.push_back(&p);
+        std::vector<std::string> todo;
+        for (const Point& p : points)
+            if (!done(p)) todo.push_back(p.command);
         const std::size_t skipped = points.size() - todo.size();
         std::fprintf(stderr,
                      "binofeat-explore: %zu points, %zu already done, %zu to run (%s engine)\n",
                      points.size(), skipped, todo.size(), engine.c_str());
         if (!todo.empty()) {
             const std::string list = abs_out + "/commands.txt";
-            {
-                std::ofstream cmds(list);
-                for (const Point* p : todo) cmds << p->command << "\n";
-            }
+            std::string commands;
+            for (const std::string& command : todo) commands += command + "\n";
+            write_atomically(list, commands);
             if (engine == "local") {
                 run_local(todo, jobs, skipped);
             } else if (engine == "parallel") {
                 // GNU parallel runs the commands on the ssh logins (the paths must be the same
                 // there: a shared folder); --joblog keeps what ran where.
-                const int rc = run_shell("parallel --will-cite --jobs " + std::to_string(jobs) +
-                                         " --sshloginfile " + quote(absolute(sshlogins)) +
-                                         " --joblog " + quote(abs_out + "/parallel.log") +
-                                         " :::: " + quote(list) + " >/dev/null");
-                if (rc != 0)
-                    std::fprintf(stderr, "binofeat-explore: parallel exited with %d\n", rc);
+                run_parallel(list, jobs, absolute(sshlogins), abs_out + "/parallel.log");
             } else {
-                // One Slurm array task per point; sbatch --wait returns when all have finished.
                 const std::string script = abs_out + "/slurm_job.sh";
-                {
-                    std::ofstream sh(script);
-                    sh << "#!/bin/bash\n#SBATCH --job-name=binofeat-explore\n#SBATCH --output="
-                       << abs_out << "/points/slurm-%A_%a.log\n"
-                       << "line=$((SLURM_ARRAY_TASK_ID + 1))\n"
-                       << "eval \"$(sed -n \"${line}p\" " << quote(list) << ")\"\n";
-                }
-                const int rc =
-                    run_shell("sbatch --wait --quiet --array=0-" + std::to_string(todo.size() - 1) +
-                              " " + slurm_args + " " + quote(script) + " >/dev/null");
-                if (rc != 0) std::fprintf(stderr, "binofeat-explore: sbatch exited with %d\n", rc);
+                std::ostringstream sh;
+                sh << "#!/bin/bash\n#SBATCH --job-name=binofeat-explore\n#SBATCH --output="
+                   << abs_out << "/points/slurm-%A_%a.log\n"
+                   << "line=$((SLURM_ARRAY_TASK_ID + 1))\n"
+                   << "eval \"$(sed -n \"${line}p\" " << quote(list) << ")\"\n";
+                write_atomically(script, sh.str());
+                run_slurm(script, todo.size(), slurm_args);
             }
         }
-        write_results(abs_out, points);
-        std::size_t rows = 0;
-        for (const Point& p : points) rows += done(p) ? 1 : 0;
-        std::printf("%zu of %zu points in %s/results.csv\n", rows, points.size(), out.c_str());
+        const Json rows = write_results(abs_out, points);
+        const Summary summary = summarise(rows, points.size());
+        std::printf("%s; %s/results.csv\n", summary.line(points.size()).c_str(), out.c_str());
+        std::fflush(stdout);
         if (report) {
             const std::string tool = std::string(BINOFEAT_SOURCE_DIR) + "/tools/report.py";
-            if (exists("/usr/bin/python3") && exists(tool)) {
-                if (run_shell("/usr/bin/python3 " + quote(tool) + " sweep " + quote(abs_out) +
-                              " >/dev/null") != 0)
+            if (exists("/usr/bin/python3") && exists(tool) && !rows.empty()) {
+                if (run_quietly({"/usr/bin/python3", tool, "sweep", abs_out}) != 0)
                     std::fprintf(
                         stderr,
                         "binofeat-explore: the sweep page could not be drawn (tools/report.py)\n");
             }
         }
-        return rows == points.size() ? 0 : 1;
+        if (stop_signal() != 0) return 128 + stop_signal();
+        return summary.failed + summary.interrupted + summary.not_run == 0 ? 0 : kExitPointsFailed;
     } catch (const std::exception& e) {
         return binofeat::cli::fail(prog, e.what());
     }
