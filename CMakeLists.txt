@@ -66,7 +66,7 @@ target_link_libraries(binofeat_core PRIVATE PkgConfig::HWY)
 target_compile_definitions(binofeat_core PRIVATE HWY_COMPILE_ONLY_STATIC=1)
 
 # Described parameters (--set, config files) and the algorithm's own: no OpenCV.
-add_library(binofeat_params STATIC src/io/params.cpp src/io/algo_params.cpp)
+add_library(binofeat_params STATIC src/io/params.cpp src/io/algo_params.cpp src/io/files.cpp)
 target_link_libraries(binofeat_params PUBLIC binofeat_core)
 
 add_library(binofeat_scene STATIC

@@ -70,7 +70,6 @@ const char* kUsage =
     "stops at once and leaves --out as it was).\n";
 
 constexpr int kExitWatchdog = 3;
-constexpr int kExitBaseline = 4;
 
 // SIGINT, SIGTERM, SIGHUP: the first asks the run to stop at the next frame boundary; a second
 // one, or any once the simulation is over (the files are being written), stops at once and
@@ -641,7 +640,7 @@ int sc_main(int argc, char** argv) {
                             baseline::table(rows).c_str());
                 std::fprintf(stderr, "%s: figures moved outside the tolerance of baseline %s\n",
                              prog, o.baseline.c_str());
-                return kExitBaseline;
+                return baseline::kExitMoved;
             }
             std::printf("%-28s %s: every figure within its tolerance\n", "baseline",
                         o.baseline.c_str());

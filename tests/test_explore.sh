@@ -146,6 +146,8 @@ local_checks() {
     refused "a grid with more points than --max-points" "6 points (3 x 2), more than --max-points 5" \
         "$tmp/r_grid" "${paper[@]}" --max-points 5 --sweep me.cores=1,2,3 --sweep algo.threshold=5,6
     mkdir -p "$tmp/a_folder"
+    refused "a value given twice on an axis" "'2' is given twice" "$tmp/r_twice" "${paper[@]}" --sweep me.cores=1,2,2
+    refused "--jobs that is not a whole number" "--jobs needs a whole number" "$tmp/r_jobs" "${paper[@]}" --sweep me.cores=1 --jobs 2x
     refused "a sweep file that is a folder" "is a folder" "$tmp/r_file" "${paper[@]}" --sweep-file "$tmp/a_folder"
     refused "a missing parent of --out" "does not exist" "$tmp/no_such/sweep" "${paper[@]}" --sweep me.cores=1
     mkdir -p "$tmp/foreign" && echo "mine" >"$tmp/foreign/notes.txt"
@@ -198,7 +200,7 @@ SH
         check "a full disk: one line naming the file" ends_in_error_line "$tmp/full.txt" "cannot write '.*results.json': the disk is full"
         check "a full disk: results.json as it was" cmp -s "$tmp/results.before" "$tmp/small_disk/s/results.json"
         /usr/bin/python3 "$src/tools/report.py" sweep "$tmp/small_disk/s" >/dev/null 2>"$tmp/full_page.txt"
-        check "a full disk: the page cannot be drawn" grep -q "index.html': the disk is full" "$tmp/full_page.txt"
+        check "a full disk: the page cannot be drawn" grep -q "cannot write '$tmp/small_disk/s/.*': the disk is full" "$tmp/full_page.txt"
         check "a full disk: index.html as it was" cmp -s "$tmp/index.before" "$tmp/small_disk/s/index.html"
         check "a full disk: no temporary file left" test -z "$(ls -A "$tmp/small_disk/s" | grep tmp)"
         umount "$tmp/small_disk" && mounted=""

@@ -101,6 +101,9 @@ std::vector<std::string> expand(const std::string& key, const std::string& spec,
         v = trim(v);
         if (v.empty())
             throw std::runtime_error("--sweep " + key + ": an empty value in '" + spec + "'");
+        if (std::find(out.begin(), out.end(), v) != out.end())
+            throw std::runtime_error("--sweep " + key + ": the value '" + v +
+                                     "' is given twice (two points would run the same design)");
         out.push_back(v);
     }
     if (out.empty()) throw std::runtime_error("--sweep " + key + " has no values");
@@ -276,8 +279,12 @@ int main(int argc, char** argv) {
                     throw std::runtime_error("--engine is local, parallel or slurm, got '" +
                                              engine + "'");
             } else if (opt == "--jobs") {
-                jobs = std::atoi(args.value(opt).c_str());
-                if (jobs < 1) throw std::runtime_error("--jobs needs at least 1");
+                const std::string v = args.value(opt);
+                double n = 0;
+                if (!parse_number(v, n) || n < 1 || n > 4096 || n != std::floor(n))
+                    throw std::runtime_error("--jobs needs a whole number from 1 to 4096, got '" +
+                                             v + "'");
+                jobs = static_cast<int>(n);
             } else if (opt == "--sshloginfile") {
                 sshlogins = args.value(opt);
                 if (!is_file(sshlogins))

@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "io/files.hpp"
 #include "stop_signals.hpp"
 
 extern char** environ;
@@ -263,34 +264,7 @@ int run_quietly(const std::vector<std::string>& argv) {
 
 void write_atomically(const std::string& path, const std::string& content) {
     std::lock_guard<std::mutex> lock(g_write_mutex);
-    const auto slash = path.rfind('/');
-    const std::string temp = path.substr(0, slash + 1) + "." + path.substr(slash + 1) + ".tmp" +
-                             std::to_string(getpid());
-    const auto failure = [&](int error) {
-        unlink(temp.c_str());
-        return std::runtime_error(
-            "cannot write '" + path + "': " +
-            (error == ENOSPC || error == EDQUOT ? "the disk is full" : std::strerror(error)));
-    };
-    const int fd = open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-    if (fd < 0) throw failure(errno);
-    for (std::size_t done = 0; done < content.size();) {
-        const ssize_t n = write(fd, content.data() + done, content.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            const int error = n < 0 ? errno : EIO;
-            close(fd);
-            throw failure(error);
-        }
-        done += static_cast<std::size_t>(n);
-    }
-    if (fsync(fd) != 0) {
-        const int error = errno;
-        close(fd);
-        throw failure(error);
-    }
-    if (close(fd) != 0) throw failure(errno);
-    if (rename(temp.c_str(), path.c_str()) != 0) throw failure(errno);
+    binofeat::write_file_atomically(path, content);
 }
 
 void run_local(const std::vector<std::string>& todo, int jobs, std::size_t skipped) {

@@ -10,45 +10,13 @@
 #include "algorithm/feature.hpp"
 #include "algorithm/image.hpp"
 #include "algorithm/match.hpp"
+#include "io/files.hpp"     // InputError, PendingFile, write_file_atomically
 #include "io/image_io.hpp"  // load_grey, decode_grey
 
 namespace binofeat {
 
-// Any input problem; the message is one line and names the file.
-class InputError : public std::runtime_error {
-  public:
-    using std::runtime_error::runtime_error;
-};
-
 // Expands shell-style patterns ('*', '?') in each argument; a plain path is kept as it is.
 std::vector<std::string> expand_globs(const std::vector<std::string>& args);
-
-// What a failed write(2), fsync(2), close(2) or rename(2) of `path` says, in one line: "cannot
-// write 'PATH': the disk is full" for ENOSPC, the system's words otherwise.
-std::string write_error(const std::string& path, int error);
-
-// A whole file written under a temporary name beside `path` (".NAME.binofeat-PID.tmp"), every
-// write checked and synced, then renamed onto `path` by publish(): readers see the old file or
-// the whole new one, never a part, and a failure leaves `path` as it was. Destroyed
-// unpublished, the temporary file is removed.
-class PendingFile {
-  public:
-    // Messages name the file as `shown` if given (a staging folder's file by its final place).
-    PendingFile(std::string path, const std::string& content, std::string shown = "");
-    ~PendingFile();
-    PendingFile(const PendingFile&) = delete;
-    PendingFile& operator=(const PendingFile&) = delete;
-    void publish();
-    const std::string& path() const { return path_; }
-
-  private:
-    std::string path_, temporary_, shown_;
-    bool published_ = false;
-};
-
-// PendingFile(path, content).publish().
-void write_file_atomically(const std::string& path, const std::string& content,
-                           const std::string& shown = "");
 
 // A destination directory; created on first write.
 class OutputDir {

@@ -1,5 +1,6 @@
 """Shared pieces of the report tool: the HTML page, CSV reading, method styles, saving."""
 import csv
+import errno
 import html
 import math
 import os
@@ -68,8 +69,27 @@ class Page:
         doc = (f"<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>"
                f"{html.escape(self.title)}</title><style>{CSS}</style></head><body>"
                f"<h1>{html.escape(self.title)}</h1>{''.join(self.parts)}</body></html>\n")
-        with open(path, "w") as f:
-            f.write(doc)
+        def put(temp):
+            with open(temp, "w") as f:
+                f.write(doc)
+        write_whole(path, put)
+
+
+def write_whole(path, write):
+    """write(temp) makes the file under a temporary name in path's folder, which then takes
+    path's name: a reader sees the old file or the whole new one, and a failure leaves the old
+    one. A full disk is a ReportError that names the file."""
+    folder, name = os.path.split(path)
+    temp = os.path.join(folder, f".{name}.binofeat-{os.getpid()}.tmp")
+    try:
+        write(temp)
+        os.replace(temp, path)
+    except OSError as e:
+        if os.path.exists(temp):
+            os.remove(temp)
+        if e.errno in (errno.ENOSPC, errno.EDQUOT):
+            raise ReportError(f"cannot write '{path}': the disk is full") from e
+        raise
 
 
 def _looks_numeric(v):
@@ -129,9 +149,13 @@ def methods_in(rows):
     return known + [m for m in seen if m not in known]
 
 
-def save(fig, path):
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
+def save(fig, path, dpi=DPI):
+    """The figure as a whole file (write_whole), in the format path's extension names."""
+    fmt = os.path.splitext(path)[1].lstrip(".") or "png"
+    try:
+        write_whole(path, lambda temp: fig.savefig(temp, dpi=dpi, format=fmt))
+    finally:
+        plt.close(fig)
 
 
 def attempt(page, what, fn, *args):

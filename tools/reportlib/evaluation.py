@@ -240,8 +240,7 @@ def plot_pair(d, pair, method, rows, out):
              f"{len(bad)} wrong (red), precision {prec:.1f} %", va="top", fontsize=11)
     fig.text(0.01, top - 0.3 / (img_h + band), f"{names[0]}: {pair['image0']}    |    {names[1]}: {pair['image1']}",
              va="top", fontsize=9, color="#444")
-    fig.savefig(out, dpi=100)
-    plt.close(fig)
+    save(fig, out, dpi=100)
 
 
 def flatten(obj, prefix=""):

@@ -1,7 +1,6 @@
 """The HTML page of a binofeat-explore sweep: the results table, one plot per swept axis of
 each figure (the bottleneck of every point marked), and Pareto fronts of fps against the FPGA
 resources when the points report them."""
-import errno
 import json
 import math
 import os
@@ -136,16 +135,5 @@ def cmd_sweep(d):
         page.note("No point reports FPGA resources (stats.json 'resources'): no Pareto fronts.")
     page.text("Every point's own folder (points/<name>/) holds its stats.json, CSVs and pcap; "
               "tools/report.py run points/<name> draws its report.")
-    # Whole or not at all: a temporary file in the same folder takes index.html's name.
-    final = os.path.join(d, "index.html")
-    temp = os.path.join(d, f".index.html.tmp{os.getpid()}")
-    try:
-        page.write(temp)
-        os.replace(temp, final)
-    except OSError as e:
-        if os.path.exists(temp):
-            os.remove(temp)
-        if e.errno in (errno.ENOSPC, errno.EDQUOT):
-            raise ReportError(f"cannot write '{final}': the disk is full") from e
-        raise
+    page.write(os.path.join(d, "index.html"))  # whole or not at all (common.write_whole)
     return page
