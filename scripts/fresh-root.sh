@@ -59,7 +59,8 @@ mkdir -p "$root" "$logs"
 cleanup() {
   local rc=$?
   if [ "$keep" -eq 0 ]; then
-    rm -rf --one-file-system "$dir"
+    rm -rf --one-file-system "$root"
+    echo "fresh-root.sh: the logs are in $logs"
   else
     echo "fresh-root.sh: the root is in $root, the logs in $logs"
   fi
@@ -126,4 +127,7 @@ for i in 0 1; do
 done
 echo "fresh-root.sh: on a fresh Debian 12 root ($(( $(seconds) - t0 )) s in all):"
 printf '  %s\n' "${summary[@]}"
+# What the tests said of themselves: ctest's verdict, and every test or check that was skipped.
+grep -h -E '^[0-9]+% tests passed|SKIPPED|Skipped|\[  SKIPPED \]' "$logs/command2.log" |
+  sort | uniq -c | sed 's/^/  /' || true
 exit "$status"
