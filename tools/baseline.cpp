@@ -1,9 +1,13 @@
 #include "baseline.hpp"
 
+#include <fnmatch.h>
+
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 namespace binofeat::baseline {
 
@@ -51,21 +55,83 @@ std::string kind(const Json& j) {
     return "an object";
 }
 
+// `actual` against `expected` in %, signed: one decimal from 1 % up ("-27.9 %"), two significant
+// digits below ("+0.37 %", "+0.0012 %"), "0 %" if equal; "-" where there is no relative change
+// (not numbers, a figure on one side only, an expected 0).
+std::string change(const Json& expected, const Json& actual) {
+    if (!expected.is_number() || !actual.is_number()) return "-";
+    const double e = expected.get<double>(), a = actual.get<double>();
+    if (a == e) return "0 %";
+    if (e == 0) return "-";
+    const double percent = 100 * (a - e) / std::fabs(e);
+    char out[32];
+    std::snprintf(out, sizeof out, std::fabs(percent) >= 1 ? "%+.1f %%" : "%+.2g %%", percent);
+    return out;
+}
+
+// The comma-separated globs of `list` ("fps, latency_cycles.*"), each trimmed of blanks.
+std::vector<std::string> split_patterns(const std::string& list) {
+    std::vector<std::string> out;
+    std::size_t begin = 0;
+    while (true) {
+        const std::size_t end = list.find(',', begin);
+        std::string p = list.substr(begin, end == std::string::npos ? end : end - begin);
+        const std::size_t first = p.find_first_not_of(" \t"), last = p.find_last_not_of(" \t");
+        out.push_back(first == std::string::npos ? "" : p.substr(first, last - first + 1));
+        if (end == std::string::npos) return out;
+        begin = end + 1;
+    }
+}
+
+bool matches(const std::string& pattern, const std::string& name) {
+    return fnmatch(pattern.c_str(), name.c_str(), 0) == 0;
+}
+
+// Whether figure `name` counts in a comparison with `doc`: every figure of a run or of a
+// baseline made of every figure; with a baseline's "figure_patterns", the ones they match.
+bool in_scope(const Json& doc, const std::string& name) {
+    if (!doc.is_object() || !doc.contains("figure_patterns") || !problem(doc).empty()) return true;
+    for (const Json& p : doc["figure_patterns"])
+        if (matches(p.get<std::string>(), name)) return true;
+    return false;
+}
+
 // Every figure of `expected` ({name: {"value", "tolerance"}}) against `actual` ({name: value}),
-// with the tolerances of `tolerances` (the same form; a figure it lacks is exact). A figure on
-// one side only is a failure.
-std::vector<Row> rows_of(const Json& expected, const Json& actual, const Json& tolerances) {
+// with the tolerances of `tolerances` (the same form; a figure it lacks is exact), leaving out
+// the figures outside the scope of `scope_a` or `scope_b` (in_scope()). A figure on one side
+// only is a failure.
+std::vector<Row> rows_of(const Json& expected, const Json& actual, const Json& tolerances,
+                         const Json& scope_a, const Json& scope_b) {
+    const auto counts = [&](const std::string& name) {
+        return in_scope(scope_a, name) && in_scope(scope_b, name);
+    };
     std::vector<Row> rows;
     for (const auto& [name, entry] : expected.items()) {
+        if (!counts(name)) continue;
         const Json e = entry.value("value", Json());
         const double tol =
             tolerances.contains(name) ? tolerances[name].value("tolerance", 0.0) : 0.0;
         const Json a = actual.contains(name) ? actual[name] : Json();
-        rows.push_back({name, text(e), text(a), tol, !a.is_null() && within(e, a, tol)});
+        rows.push_back(
+            {name, text(e), text(a), change(e, a), tol, !a.is_null() && within(e, a, tol)});
     }
     for (const auto& [name, v] : actual.items())
-        if (!expected.contains(name)) rows.push_back({name, "(none)", text(v), 0, false});
+        if (!expected.contains(name) && counts(name))
+            rows.push_back({name, "(none)", text(v), "-", 0, false});
     return rows;
+}
+
+// The figure names a "matches no figure" message gives as examples.
+const char* kExampleFigures = "(e.g. fps, latency_cycles.p99, ...)";
+
+// The relative tolerance of a tolerance spec's REL: a finite number >= 0.
+double relative_tolerance(const std::string& spec, const std::string& rel) {
+    char* end = nullptr;
+    const double v = rel.empty() ? -1 : std::strtod(rel.c_str(), &end);
+    if (rel.empty() || *end != '\0' || !std::isfinite(v) || v < 0)
+        throw std::invalid_argument("--tolerance: '" + spec + "': '" + rel +
+                                    "' is not a relative tolerance >= 0 (0.01 is 1 %)");
+    return v;
 }
 
 // A run's or a baseline's figures as {name: value}.
@@ -83,6 +149,12 @@ std::string problem(const Json& b) {
     if (!b.is_object()) return "is " + kind(b) + ", not a baseline" + what;
     if (!b.contains("figures") || !b["figures"].is_object())
         return "is not a baseline: it has no \"figures\" object" + what;
+    if (b.contains("figure_patterns")) {
+        bool strings = b["figure_patterns"].is_array();
+        for (const Json& p : b["figure_patterns"]) strings = strings && p.is_string();
+        if (!strings)
+            return "is not a baseline: its \"figure_patterns\" are not an array of strings" + what;
+    }
     for (const auto& [name, entry] : b["figures"].items()) {
         if (!entry.is_object() || !entry.contains("value") ||
             !(entry["value"].is_number() || entry["value"].is_string() ||
@@ -174,10 +246,72 @@ Json make(const Json& stats, const std::string& command) {
     return b;
 }
 
+Json make(const Json& stats, const std::string& command,
+          const std::vector<std::string>& figure_patterns,
+          const std::vector<std::string>& tolerance_specs) {
+    Json b = make(stats, command);
+    if (!figure_patterns.empty()) {
+        const Json& figs = b["figures"];
+        std::vector<std::string> globs;
+        for (const std::string& list : figure_patterns)
+            for (const std::string& p : split_patterns(list)) globs.push_back(p);
+        Json kept = Json::object();
+        for (const std::string& p : globs) {
+            bool any = false;
+            for (const auto& [name, entry] : figs.items()) any = any || matches(p, name);
+            if (!any)
+                throw std::invalid_argument("--figures: '" + p + "' matches no figure " +
+                                            kExampleFigures);
+        }
+        for (const auto& [name, entry] : figs.items())
+            for (const std::string& p : globs)
+                if (matches(p, name)) {
+                    kept[name] = entry;
+                    break;
+                }
+        Json chosen;
+        chosen["comment"] =
+            "binofeat-sim regression baseline of the figures its figure_patterns choose, each "
+            "with a relative tolerance (0: exact); a run's other figures are not compared. "
+            "Re-make it on purpose with --write-baseline when a change is meant to move a figure.";
+        chosen["command"] = command;
+        chosen["figure_patterns"] = globs;
+        chosen["figures"] = kept;
+        b = chosen;
+    }
+    Json& figs = b["figures"];
+    for (const std::string& spec : tolerance_specs) {
+        const std::size_t eq = spec.find('=');
+        if (eq == std::string::npos)
+            throw std::invalid_argument("--tolerance: '" + spec +
+                                        "' is not PATTERN=REL (e.g. '*=0.01' or "
+                                        "'latency_cycles.*=0.05')");
+        const double tolerance = relative_tolerance(spec, spec.substr(eq + 1));
+        for (const std::string& p : split_patterns(spec.substr(0, eq))) {
+            if (p.empty())
+                throw std::invalid_argument("--tolerance: '" + spec +
+                                            "' has an empty pattern (e.g. '*=0.01')");
+            bool any = false;
+            for (auto& [name, entry] : figs.items()) {
+                if (!matches(p, name)) continue;
+                any = true;
+                // Strings and booleans compare exactly whatever their tolerance says.
+                if (entry["value"].is_number()) entry["tolerance"] = tolerance;
+            }
+            if (!any)
+                throw std::invalid_argument(
+                    "--tolerance: '" + spec + "': '" + p + "' matches no figure" +
+                    (figure_patterns.empty() ? std::string(" ") + kExampleFigures
+                                             : std::string(" that --figures keeps")));
+        }
+    }
+    return b;
+}
+
 std::vector<Row> compare(const Json& baseline, const Json& stats) {
     if (!problem(baseline).empty())
-        return {{"figures", "(a baseline)", "(not a baseline file)", 0, false}};
-    return rows_of(baseline["figures"], figures(stats), baseline["figures"]);
+        return {{"figures", "(a baseline)", "(not a baseline file)", "-", 0, false}};
+    return rows_of(baseline["figures"], figures(stats), baseline["figures"], baseline, stats);
 }
 
 std::vector<Row> compare_runs(const Json& a, const Json& b) {
@@ -188,16 +322,17 @@ std::vector<Row> compare_files(const Json& a, const Json& b) {
     const bool a_baseline = problem(a).empty(), b_baseline = problem(b).empty();
     const Json expected = a_baseline ? a["figures"] : make(a, "")["figures"];
     const Json tolerances = a_baseline ? a["figures"] : b_baseline ? b["figures"] : Json::object();
-    return rows_of(expected, values_of(b), tolerances);
+    return rows_of(expected, values_of(b), tolerances, a, b);
 }
 
 std::string table(const std::vector<Row>& rows, bool all) {
-    std::size_t w = 6, we = 8, wa = 6;
+    std::size_t w = 6, we = 8, wa = 6, wc = 6;
     for (const Row& r : rows) {
         if (!all && r.ok) continue;
         w = std::max(w, r.name.size());
         we = std::max(we, r.expected.size());
         wa = std::max(wa, r.actual.size());
+        wc = std::max(wc, r.change.size());
     }
     std::ostringstream os;
     bool any = false;
@@ -206,7 +341,8 @@ std::string table(const std::vector<Row>& rows, bool all) {
         if (!any) {
             os << std::left << std::setw(static_cast<int>(w) + 2) << "figure"
                << std::setw(static_cast<int>(we) + 2) << "baseline"
-               << std::setw(static_cast<int>(wa) + 2) << "actual"
+               << std::setw(static_cast<int>(wa) + 2) << "actual" << std::right
+               << std::setw(static_cast<int>(wc)) << "change" << std::left << "  "
                << "tolerance  verdict\n";
             any = true;
         }
@@ -218,8 +354,9 @@ std::string table(const std::vector<Row>& rows, bool all) {
         }
         os << std::left << std::setw(static_cast<int>(w) + 2) << r.name
            << std::setw(static_cast<int>(we) + 2) << r.expected
-           << std::setw(static_cast<int>(wa) + 2) << r.actual << std::setw(11) << tol.str()
-           << (r.ok ? "ok" : "MOVED") << '\n';
+           << std::setw(static_cast<int>(wa) + 2) << r.actual << std::right
+           << std::setw(static_cast<int>(wc)) << r.change << std::left << "  " << std::setw(11)
+           << tol.str() << (r.ok ? "ok" : "MOVED") << '\n';
     }
     return os.str();
 }
