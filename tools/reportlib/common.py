@@ -31,14 +31,21 @@ img{max-width:100%;border:1px solid #ddd}figure{margin:1em 0}figcaption{color:#5
 
 
 class Page:
-    def __init__(self, title):
+    """An HTML page built part by part; extra_css follows the shared CSS (so it can override)."""
+
+    def __init__(self, title, extra_css=""):
         self.title, self.parts, self.notes, self.pictures = title, [], [], []
+        self.extra_css = extra_css
 
     def h2(self, text):
         self.parts.append(f"<h2>{html.escape(text)}</h2>")
 
     def text(self, text):
         self.parts.append(f"<p>{html.escape(text)}</p>")
+
+    def html(self, fragment):
+        """An HTML fragment the caller has escaped."""
+        self.parts.append(fragment)
 
     def note(self, text):
         self.notes.append(text)
@@ -67,7 +74,7 @@ class Page:
 
     def write(self, path):
         doc = (f"<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>"
-               f"{html.escape(self.title)}</title><style>{CSS}</style></head><body>"
+               f"{html.escape(self.title)}</title><style>{CSS}{self.extra_css}</style></head><body>"
                f"<h1>{html.escape(self.title)}</h1>{''.join(self.parts)}</body></html>\n")
         def put(temp):
             with open(temp, "w") as f:
