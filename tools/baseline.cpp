@@ -55,9 +55,9 @@ std::string kind(const Json& j) {
     return "an object";
 }
 
-// `actual` against `expected` in %, signed: one decimal from 1 % up ("-27.9 %"), two significant
-// digits below ("+0.37 %", "+0.0012 %"), "0 %" if equal; "-" where there is no relative change
-// (not numbers, a figure on one side only, an expected 0).
+// `actual` against `expected` in %, signed: one decimal from 1 % up ("-27.9 %", "-1.0 %"), two
+// significant digits below ("+0.37 %", "-0.20 %", "+0.0012 %"), "0 %" if equal; "-" where there
+// is no relative change (not numbers, a figure on one side only, an expected 0).
 std::string change(const Json& expected, const Json& actual) {
     if (!expected.is_number() || !actual.is_number()) return "-";
     const double e = expected.get<double>(), a = actual.get<double>();
@@ -65,7 +65,7 @@ std::string change(const Json& expected, const Json& actual) {
     if (e == 0) return "-";
     const double percent = 100 * (a - e) / std::fabs(e);
     char out[32];
-    std::snprintf(out, sizeof out, std::fabs(percent) >= 1 ? "%+.1f %%" : "%+.2g %%", percent);
+    std::snprintf(out, sizeof out, std::fabs(percent) >= 0.995 ? "%+.1f %%" : "%#+.2g %%", percent);
     return out;
 }
 
