@@ -5,7 +5,7 @@ pkgs=(build-essential cmake pkg-config libsystemc-dev libopencv-dev opencv-doc l
       libbenchmark-dev libboost-dev nlohmann-json3-dev gtkwave tshark python3-matplotlib python3-numpy python3-opencv
       parallel slurm-wlm munge openssh-server openssh-client libjpeg62-turbo-dev libpng-dev
       clang libclang-rt-14-dev libtbb-dev libhwy-dev time
-      libopenblas0-pthread debootstrap iproute2)
+      libopenblas0-pthread debootstrap iproute2 chromium)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
