@@ -8,8 +8,10 @@ namespace binofeat::model {
 
 void register_params(ParamTable& t, SocConfig& c) {
     t.add("soc.mode", &c.mode, {"binocular", "monocular"}, "two cameras or one");
-    t.add("soc.width", &c.width, 1, 1024, "px", "image width (10-bit record coordinates)");
-    t.add("soc.height", &c.height, 1, 1024, "px", "image height");
+    // The windows need 2 x kBorder + 1 pixels each way; records have 10-bit coordinates.
+    const int min_side = 2 * kBorder + 1;
+    t.add("soc.width", &c.width, min_side, 1024, "px", "image width (10-bit record coordinates)");
+    t.add("soc.height", &c.height, min_side, 1024, "px", "image height");
     t.add("soc.pl_clock_mhz", &c.pl_clock_mhz, 1, 1000, "MHz", "programmable-logic clock");
     t.add("soc.check_mode", &c.check_mode,
           "check mode: the processing chain (rectifier output, feature extractor, match "
@@ -44,7 +46,8 @@ void register_params(ParamTable& t, SocConfig& c) {
     t.add("camera.hblank", &c.camera.hblank, 0, 100000, "pclk", "horizontal blanking per line");
     t.add("camera.vblank", &c.camera.vblank, 0, 100000, "lines", "vertical blanking per frame");
     t.add("camera.fps", &c.camera.fps, 0, 100000, "fps",
-          "sensor frame-rate limit; 0: as fast as pclk and blanking allow");
+          "sensor frame-rate limit; 0: as fast as pclk and blanking allow (a faster limit is an "
+          "error)");
     t.add("capture.fifo_lines", &c.capture.fifo_lines, 1, 1024, "lines",
           "line FIFO of each capture block");
     t.add("capture.cdc_cycles", &c.capture.cdc_cycles, 0, 100, "cycles",
@@ -79,7 +82,7 @@ void register_params(ParamTable& t, SocConfig& c) {
           "1: one extractor takes the left then the right image; 2: one per camera, in parallel");
     t.add("fe.pipeline_cycles", &c.fe.pipeline_cycles, 0, 100000, "cycles",
           "feature extractor pipeline depth after the window that completes a key point");
-    t.add("me.cores", &c.me.cores, 0, 4096, "groups",
+    t.add("me.cores", &c.me.cores, 1, 4096, "groups",
           "match-core groups (a trace and a stereo core each)");
     t.add("me.core_latency", &c.me.core_latency, 0, 100, "cycles",
           "match core latency after the last candidate");
@@ -103,6 +106,7 @@ void register_params(ParamTable& t, SocConfig& c) {
 void validate(SocConfig& c) {
     c.algo.extractor.datapath = c.datapath_text == "float" ? Datapath::Float : Datapath::Fixed;
     binofeat::validate(c.algo, c.width, c.height);
+    // The table's range refuses 0 already; this guards a SocConfig built in code.
     if (c.me.cores < 1)
         throw ParamError("me.cores must be at least 1 (got " + std::to_string(c.me.cores) + ")");
     if (c.fe.count == 2 && !c.binocular())

@@ -1,9 +1,10 @@
 // binofeat-sim: builds the SoC from a configuration, runs it for --frames processed frames (or
 // until the figures converge, or the input ends) and writes stats.json, features.csv,
-// matches.csv, ethernet.pcap (and trace.vcd) into --out DIR. Exit status: 0 the run finished,
-// 2 bad input or configuration (nothing written), 3 the watchdog stopped a run that could not
-// keep up or stalled (everything measured until then is written, with its status and reason),
-// 4 a figure moved outside its baseline, 130 / 143 / 129 interrupted by SIGINT / SIGTERM /
+// matches.csv, ethernet.pcap (and trace.vcd) into --out DIR. Exit status: 0 the run finished
+// (ok, degraded or unconverged; 6 for the last two with --strict), 2 bad input or configuration
+// (nothing written), 3 the watchdog stopped a run that could not keep up or stalled
+// (everything measured until then is written, with its status and reason), 4 a figure moved
+// outside its baseline, 130 / 143 / 129 interrupted by SIGINT / SIGTERM /
 // SIGHUP (the frames done are written, status "interrupted"; a second signal leaves --out as it
 // was). The output folder is replaced as a whole when the run ends (output_set.hpp).
 #include <signal.h>
@@ -46,30 +47,59 @@ using namespace binofeat::model;
 namespace {
 
 const char* kUsage =
-    "usage: binofeat-sim [--config FILE] [--set key=value]... [--frames N|auto] [--out DIR]\n"
+    "usage: binofeat-sim [--config FILE]... [--set key=value]... [--frames N|auto]\n"
+    "                    [--max-frames N] [--out DIR] [--strict] [--quiet] [--threads N]\n"
     "                    [--left L... --right R... | --image I... | --video A [B]]\n"
-    "                    [--vcd] [--vcd-start CYCLE] [--vcd-end CYCLE] [--vcd-frames A[:B]]\n"
-    "                    [--vcd-blocks a,b,...]\n"
-    "                    [--baseline FILE] [--write-baseline FILE] [--accuracy] [--threads N]\n"
-    "                    [--quiet]\n"
-    "       binofeat-sim [--config FILE] [--set key=value]... --list-params\n"
-    "Without an input option the built-in generated stereo sequence is used. Image files and\n"
-    "videos are processed once each, in order; --frames defaults to 10 for the generated\n"
-    "sequence and to the whole input otherwise. --frames auto runs until the figures converge\n"
-    "(at most --max-frames, default 1000).\n"
-    "--out DIR/config.cfg repeats a run's parameters (--config DIR/config.cfg). --baseline FILE\n"
-    "compares the run's figures with a stored baseline and prints what moved; --write-baseline\n"
-    "FILE stores them (docs/baselines.md). --accuracy (generated sequence only) scores the\n"
-    "stereo and trace matches against the sequence's ground truth. --threads N (default: the\n"
-    "machine's cores) reads the frames and runs the extractor's algorithm on them ahead of the\n"
-    "simulation on N worker threads; --threads 1 does all of it on the simulation thread. The\n"
-    "outputs are the same either way.\n"
-    "Exit status: 0 done, 2 bad input or configuration, 3 stopped by the watchdog (stats.json\n"
-    "says why), 4 a figure moved outside its baseline's tolerance, 130/143/129 interrupted by\n"
+    "                    [--vcd [--vcd-start CYCLE] [--vcd-end CYCLE] [--vcd-frames A[:B]]\n"
+    "                           [--vcd-blocks BLOCK,...]]\n"
+    "                    [--baseline FILE] [--write-baseline FILE [--figures PATTERNS]...\n"
+    "                                                         [--tolerance PATTERN=REL]...]\n"
+    "                    [--accuracy]\n"
+    "       binofeat-sim [--config FILE]... [--set key=value]... --list-params\n"
+    "       binofeat-sim --help\n"
+    "Options:\n"
+    "  --config FILE        a file of 'key = value' lines; several apply in the order given\n"
+    "  --set key=value      one parameter (--list-params); every --set applies after every\n"
+    "                       --config, in the order given, wherever they stand\n"
+    "  --list-params        every parameter with its value, unit, meaning and range; exit 0\n"
+    "  --frames N|auto      processed frames (1..65535; default 10 for the generated sequence,\n"
+    "                       the whole input otherwise); auto: until the figures converge\n"
+    "  --max-frames N       the cap of --frames auto (8..65535, default 1000)\n"
+    "  --out DIR            the output folder (default out), replaced as a whole at the end\n"
+    "  --left L... --right R...  stereo image files (lists or globs), one pair per frame\n"
+    "  --image I...         monocular image files; --video A [B]: one (monocular) or two videos\n"
+    "                       (without an input: the built-in generated stereo sequence)\n"
+    "  --vcd                write DIR/trace.vcd; --vcd-start/--vcd-end CYCLE keep a window of PL\n"
+    "                       cycles, --vcd-frames A[:B] the span of processed frames A..B,\n"
+    "                       --vcd-blocks keeps some blocks (camera_L, camera_R, capture_L,\n"
+    "                       capture_R, frame_buffers, ddr, rectifier, feature_extractor,\n"
+    "                       multi_buffer, match_executor, tx_fifo, dma, arm, ethernet)\n"
+    "  --baseline FILE      compare the figures with a stored baseline (docs/baselines.md)\n"
+    "  --write-baseline FILE  store the figures as a baseline; with --figures PATTERNS (glob\n"
+    "                       patterns over figure names, comma-separated, repeatable) only those,\n"
+    "                       with --tolerance PATTERN=REL (repeatable) their relative tolerance\n"
+    "  --accuracy           score the matches against the generated sequence's ground truth\n"
+    "  --threads N          worker threads that read and extract ahead (1..256; default: the\n"
+    "                       cores; 1: none); the outputs are the same either way\n"
+    "  --strict             a degraded or unconverged run exits 6 instead of 0\n"
+    "  --quiet              no progress line on stderr (a terminal gets a rewritten line, a\n"
+    "                       log or pipe a plain line at most every 5 s)\n"
+    "  --help, -h           this text; exit 0\n"
+    "DIR/config.cfg repeats a run's parameters (--config DIR/config.cfg).\n"
+    "Status (the summary's first line, stats.json's \"status\"; docs/timing.md): ok; degraded\n"
+    "(completed but lost data: key-point records, results, camera frames or capture lines;\n"
+    "the reason names each loss with its count); unconverged (--frames auto reached\n"
+    "--max-frames first); unsustainable or stalled (the watchdog); interrupted (a signal).\n"
+    "Exit status: 0 ok, degraded or unconverged; 6 degraded or unconverged with --strict;\n"
+    "2 bad input or configuration (nothing written); 3 unsustainable or stalled (stats.json\n"
+    "says why); 4 a figure moved outside its baseline's tolerance; 130/143/129 interrupted by\n"
     "SIGINT/SIGTERM/SIGHUP at a frame boundary (the frames done are written; a second signal\n"
     "stops at once and leaves --out as it was).\n";
 
 constexpr int kExitWatchdog = 3;
+constexpr int kExitStrict = 6;  // --strict: the run completed but is degraded or unconverged
+// Progress to a stream that is not a terminal: a plain line at most this often.
+constexpr double kProgressSeconds = 5;
 
 // SIGINT, SIGTERM, SIGHUP: the first asks the run to stop at the next frame boundary; a second
 // one, or any once the simulation is over (the files are being written), stops at once and
@@ -106,6 +136,8 @@ struct Options {
     bool list_params = false, accuracy = false;
     std::vector<std::string> left, right, images, videos;
     bool vcd = false, quiet = false;
+    bool strict = false;  // a degraded or unconverged run exits kExitStrict
+    std::vector<std::string> figure_patterns, tolerance_specs;  // --write-baseline's selection
     std::uint64_t vcd_start = 0, vcd_end = ~std::uint64_t{0};
     std::vector<std::string> vcd_blocks;
     int vcd_first_frame = -1, vcd_last_frame = -1;  // --vcd-frames A:B
@@ -247,12 +279,21 @@ int sc_main(int argc, char** argv) {
         int seed = static_cast<int>(o.scene.seed);
         register_scene(table, o.scene, seed);
         cli::Args args(argc, argv);
+        // Every --config (in the order given), then every --set (in the order given), wherever
+        // they stand on the command line.
+        std::vector<std::string> configs, sets;
         while (!args.done()) {
             const std::string opt = args.next_option();
             if (opt == "--config") {
-                table.load_file(args.value(opt));
+                configs.push_back(args.value(opt));
             } else if (opt == "--set") {
-                table.set_assignment(args.value(opt));
+                sets.push_back(args.value(opt));
+            } else if (opt == "--strict") {
+                o.strict = true;
+            } else if (opt == "--figures") {
+                o.figure_patterns.push_back(args.value(opt));
+            } else if (opt == "--tolerance") {
+                o.tolerance_specs.push_back(args.value(opt));
             } else if (opt == "--frames") {
                 // The UDP payload numbers frames with 16 bits.
                 const std::string v = args.value(opt);
@@ -312,6 +353,10 @@ int sc_main(int argc, char** argv) {
                 throw ParamError("unknown option '" + opt + "' (see --help)");
             }
         }
+        for (const std::string& file : configs) table.load_file(file);
+        for (const std::string& assignment : sets) table.set_assignment(assignment);
+        if ((!o.figure_patterns.empty() || !o.tolerance_specs.empty()) && o.write_baseline.empty())
+            throw ParamError("--figures and --tolerance need --write-baseline");
         const bool vcd_options = o.vcd_start != 0 || o.vcd_end != ~std::uint64_t{0} ||
                                  !o.vcd_blocks.empty() || o.vcd_first_frame >= 0;
         if (vcd_options && !o.vcd)
@@ -410,15 +455,26 @@ int sc_main(int argc, char** argv) {
         const auto wall0 = std::chrono::steady_clock::now();
         const std::uint64_t cpu0 = thread_cpu_ns();
         // Run in slices so that long runs show progress; the SoC stops itself.
+        // A terminal gets one line rewritten after every slice (and cleared at the end, so the
+        // summary's first line is the status); a log or a pipe gets a plain line at most every
+        // kProgressSeconds.
         const sc_core::sc_time slice = pl_period * 5e6;
+        const bool terminal = isatty(STDERR_FILENO) != 0;
+        auto last_line = wall0;
         while (!soc.stopped() && sc_core::sc_get_status() != sc_core::SC_STOPPED) {
             sc_core::sc_start(slice);
-            if (!o.quiet) {
-                std::fprintf(stderr, "\r%s: %d frames done, %.1f ms simulated", prog,
-                             soc.stats.frames_done(), sc_core::sc_time_stamp().to_seconds() * 1e3);
+            if (o.quiet || soc.stopped()) continue;
+            const int done = soc.stats.frames_done();
+            const double ms = sc_core::sc_time_stamp().to_seconds() * 1e3;
+            if (terminal) {
+                std::fprintf(stderr, "\r%s: %d frames done, %.1f ms simulated", prog, done, ms);
+            } else if (const auto now = std::chrono::steady_clock::now();
+                       std::chrono::duration<double>(now - last_line).count() >= kProgressSeconds) {
+                last_line = now;
+                std::fprintf(stderr, "%s: %d frames done, %.1f ms simulated\n", prog, done, ms);
             }
         }
-        if (!o.quiet) std::fprintf(stderr, "\n");
+        if (!o.quiet && terminal) std::fprintf(stderr, "\r\033[K");
         g_at_once = true;  // from here on a signal leaves the output folder as it was
         soc.advance_trace(true);
         soc.stats.flush();
@@ -428,7 +484,7 @@ int sc_main(int argc, char** argv) {
         const bool trace_reached =
             !o.vcd ||
             (tracer.finish() && tracer.figures().start_ps <= sc_core::sc_time_stamp().value());
-        if (!trace_reached && soc.status == "ok") {
+        if (!trace_reached && soc.completed()) {
             const std::string window = o.vcd_first_frame >= 0
                                            ? "--vcd-frames " + std::to_string(o.vcd_first_frame) +
                                                  ":" + std::to_string(o.vcd_last_frame)
@@ -546,17 +602,19 @@ int sc_main(int argc, char** argv) {
         // baseline as they were.
         std::optional<PendingFile> new_baseline;
         if (!o.write_baseline.empty())
-            new_baseline.emplace(
-                o.write_baseline,
-                baseline::make(baseline::Json::parse(js.dump()), command).dump(2) + "\n");
+            new_baseline.emplace(o.write_baseline,
+                                 baseline::make(baseline::Json::parse(js.dump()), command,
+                                                o.figure_patterns, o.tolerance_specs)
+                                         .dump(2) +
+                                     "\n");
         out.commit();
         if (new_baseline) new_baseline->publish();
 
-        for (const std::string& line : cut_short)
-            std::fprintf(stderr, "%s: warning: %s; the run used the frames before the cut\n", prog,
-                         line.c_str());
-        const bool ok = soc.status == "ok";
         std::printf("%-28s %s\n", "status", (soc.status + ": " + soc.reason).c_str());
+        std::string lost_line;
+        for (const Soc::Loss& l : soc.losses())
+            lost_line += (lost_line.empty() ? "" : ", ") + l.what;
+        std::printf("%-28s %s\n", "lost", lost_line.empty() ? "nothing" : lost_line.c_str());
         std::printf("%-28s %s, %s cameras\n", "mode", o.cfg.mode.c_str(),
                     o.cfg.camera.mode.c_str());
         std::printf("%-28s %s%s\n", "input", source->describe().c_str(),
@@ -633,6 +691,10 @@ int sc_main(int argc, char** argv) {
                 "%-28s %s/trace.vcd: %zu changes%s\n", "trace", o.out.c_str(), t.changes_written,
                 t.late_changes ? " (SOME CHANGES ARRIVED TOO LATE: see stats.json trace)" : "");
         }
+        std::fflush(stdout);
+        for (const std::string& line : cut_short)
+            std::fprintf(stderr, "%s: warning: %s; the run used the frames before the cut\n", prog,
+                         line.c_str());
         if (!o.baseline.empty()) {
             const auto rows = baseline::compare(stored, baseline::Json::parse(js.dump()));
             if (!baseline::passed(rows)) {
@@ -650,10 +712,15 @@ int sc_main(int argc, char** argv) {
                          prog, cli::signal_name(g_signal), soc.stats.frames_done(), o.out.c_str());
             return 128 + g_signal;
         }
-        if (!ok) {
+        if (!soc.completed()) {
             std::fprintf(stderr, "%s: %s: %s (figures so far in %s/stats.json)\n", prog,
                          soc.status.c_str(), soc.reason.c_str(), o.out.c_str());
             return kExitWatchdog;
+        }
+        if (soc.status != "ok" && o.strict) {
+            std::fprintf(stderr, "%s: --strict: the run is %s: %s\n", prog, soc.status.c_str(),
+                         soc.reason.c_str());
+            return kExitStrict;
         }
         return 0;
     } catch (const std::exception& e) {

@@ -183,9 +183,32 @@ Performance Soc::performance() const {
     return analyse(stats, cfg_.pl_clock_mhz, blocks());
 }
 
+std::vector<Soc::Loss> Soc::losses() const {
+    const auto n = [this](const char* k) { return stats.counter(k); };
+    const std::uint64_t lines = n("capture_L.lost_lines") + n("capture_R.lost_lines");
+    const std::vector<Loss> all = {
+        {"camera_frames_no_bank", n("frames_dropped_no_bank"), "camera frames without a free bank"},
+        {"camera_frames_overwritten", n("frames_overwritten"), "camera frames overwritten"},
+        {"camera_frames_overflow", n("frames_dropped_overflow"),
+         "camera frames lost to a capture overflow"},
+        {"capture_lost_lines", lines, "capture lines"},
+        {"records", n("records_dropped"), "key-point records (full multi-buffer section)"},
+        {"results", n("dma.results_dropped"), "results (result ring)"}};
+    std::vector<Loss> out;
+    for (const Loss& l : all)
+        if (l.count > 0) out.push_back({l.kind, l.count, std::to_string(l.count) + " " + l.what});
+    return out;
+}
+
 void Soc::stop(const std::string& st, const std::string& why) {
     status = st;
     reason = why;
+    const std::vector<Loss> lost = losses();
+    if (!lost.empty()) {
+        if (status == "ok" || status == "unconverged") status = "degraded";
+        reason += "; lost ";
+        for (std::size_t i = 0; i < lost.size(); ++i) reason += (i ? ", " : "") + lost[i].what;
+    }
     sc_core::sc_stop();
 }
 
@@ -210,9 +233,12 @@ void Soc::control() {
             return;
         }
         if (done >= length_.frames) {
-            stop("ok", length_.until_steady ? "frame cap of " + std::to_string(length_.frames) +
-                                                  " reached before the figures converged"
-                                            : std::to_string(done) + " frames processed");
+            if (length_.until_steady) {
+                stop("unconverged", "frame cap of " + std::to_string(length_.frames) +
+                                        " reached before the figures converged");
+            } else {
+                stop("ok", std::to_string(done) + " frames processed");
+            }
             return;
         }
         if (input_frames_ >= 0 && done + frame_buffers->discarded() >= frame_buffers->admitted()) {

@@ -84,13 +84,35 @@ class Soc : public sc_core::sc_module {
     // the caller at the end); with --vcd-frames it also finds the window as the frames run.
     void advance_trace(bool end = false);
 
-    // Why the run stopped: status "ok" (reason: target reached, input exhausted, converged),
-    // "unsustainable" / "stalled" (the watchdog) or "interrupted". Empty while running.
+    // Why the run stopped (docs/timing.md, "When a run stops"): status "ok" (reason: target
+    // reached, input exhausted, converged), "degraded" (it ended so but lost data),
+    // "unconverged" (--frames auto reached its cap first), "unsustainable" / "stalled" (the
+    // watchdog) or "interrupted". The reason names each loss with its count. Empty while
+    // running.
     std::string status, reason;
     bool stopped() const { return !status.empty(); }
+    // Whether the run ended as asked (ok, degraded or unconverged), not by the watchdog or a
+    // signal.
+    bool completed() const {
+        return status == "ok" || status == "degraded" || status == "unconverged";
+    }
+
+    // One kind of data the run lost: its key in stats.json's "drops", its count, and the
+    // words the reason and the summary use ("14745 key-point records (full multi-buffer
+    // section)").
+    struct Loss {
+        std::string kind;
+        std::uint64_t count = 0;
+        std::string what;
+    };
+    // Every kind of loss that occurred so far, in pipeline order (docs/timing.md, "What is a
+    // loss").
+    std::vector<Loss> losses() const;
 
   private:
     void control();
+    // Ends the run with `st` and `why`; a run that would be "ok" but lost data is "degraded",
+    // and every status's reason names the losses.
     void stop(const std::string& st, const std::string& why);
 
     SocConfig cfg_;

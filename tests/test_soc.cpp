@@ -73,7 +73,18 @@ TEST(Soc, FeaturesAndMatchesEqualTheReference) {
     const std::string sm = slurp("sim_eq/matches.csv"), rm = slurp("ref_eq/matches.csv");
     EXPECT_GT(std::count(rm.begin(), rm.end(), '\n'), 100);
     EXPECT_EQ(rm, sm);
-    EXPECT_EQ("ok", js["status"]);
+    // The reference drops the same records a full section drops (the default 1024 records are
+    // a few short for these images): the run lost them, and says so.
+    const json summary = json::parse(slurp("ref_eq/summary.json"));
+    std::uint64_t dropped = 0;
+    for (const json& f : summary["frames"])
+        dropped += f["dropped_left"].get<std::uint64_t>() + f["dropped_right"].get<std::uint64_t>();
+    EXPECT_GT(dropped, 0u);
+    EXPECT_EQ(dropped, js["drops"]["records"].get<std::uint64_t>());
+    EXPECT_EQ("degraded", js["status"]);
+    EXPECT_NE(std::string::npos,
+              js["reason"].get<std::string>().find(std::to_string(dropped) + " key-point records"))
+        << js["reason"];
     EXPECT_EQ(3, js["frames_processed"]);
 }
 

@@ -20,7 +20,24 @@ const char* kUsage =
     "usage: binofeat-ref (--left L... --right R... | --image I...) --out DIR\n"
     "                    [--datapath fixed|float] [--set key=value]... [--calib FILE]\n"
     "                    [--dump-stages]\n"
-    "       binofeat-ref --list-params | --write-pattern FILE\n";
+    "       binofeat-ref [--set key=value]... --list-params\n"
+    "       binofeat-ref --write-pattern FILE\n"
+    "       binofeat-ref --help\n"
+    "The reference algorithm alone on image files: writes DIR/features.csv, matches.csv and\n"
+    "summary.json (docs/formats.md).\n"
+    "Options:\n"
+    "  --left L... --right R...  stereo image files (lists or globs), one pair per frame\n"
+    "  --image I...         monocular image files\n"
+    "  --out DIR            the output folder (required with an input)\n"
+    "  --set key=value      one algo.* parameter (--list-params); applied in the order given\n"
+    "  --datapath fixed|float  the same as --set algo.datapath=...\n"
+    "  --calib FILE         rectify first with this stereo calibration (OpenCV YAML/XML)\n"
+    "  --dump-stages        also write each frame's rectified images as PGM files\n"
+    "  --list-params        every parameter with its value, unit, meaning and range; exit 0\n"
+    "  --write-pattern FILE the BRIEF pattern as CSV; exit 0\n"
+    "  --help, -h           this text; exit 0\n"
+    "Exit status: 0 done, 2 bad input or configuration (nothing written; also without any\n"
+    "option).\n";
 
 std::string pattern_csv() {
     std::ostringstream os;
@@ -69,7 +86,7 @@ int main(int argc, char** argv) {
         register_params(table, params, datapath);
         std::vector<std::string> lefts, rights, images;
         std::string out_dir, calib;
-        bool dump = false;
+        bool dump = false, list_params = false;
         cli::Args args(argc, argv);
         if (args.done()) {
             std::fputs(kUsage, stderr);
@@ -94,8 +111,7 @@ int main(int argc, char** argv) {
             } else if (opt == "--dump-stages") {
                 dump = true;
             } else if (opt == "--list-params") {
-                std::cout << table.describe();
-                return 0;
+                list_params = true;
             } else if (opt == "--write-pattern") {
                 const std::string path = args.value(opt);
                 const auto slash = path.rfind('/');
@@ -107,8 +123,12 @@ int main(int argc, char** argv) {
                 std::cout << kUsage;
                 return 0;
             } else {
-                throw ParamError("unknown option '" + opt + "'");
+                throw ParamError("unknown option '" + opt + "' (see --help)");
             }
+        }
+        if (list_params) {  // the values after every --set, wherever --list-params stands
+            std::cout << table.describe();
+            return 0;
         }
         params.extractor.datapath = datapath == "float" ? Datapath::Float : Datapath::Fixed;
         const bool binocular = images.empty();

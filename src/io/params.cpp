@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -43,7 +44,39 @@ double parse_number(const std::string& key, const std::string& text) {
     return v;
 }
 
+// The Levenshtein distance between a and b (insertions, deletions, substitutions).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t above = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+            diagonal = above;
+        }
+    }
+    return row[b.size()];
+}
+
 }  // namespace
+
+std::string ParamTable::nearest(const std::string& key) const {
+    // Close means at most one edit per four characters of the key (one at least, three at
+    // most): 'me.core' finds 'me.cores', 'ddr.beat' does not find 'ddr.beat_bytes'.
+    const std::size_t allowed = std::clamp<std::size_t>(key.size() / 4, 1, 3);
+    std::string best;
+    std::size_t best_distance = allowed + 1;
+    for (const auto& e : entries_) {
+        const std::size_t d = edit_distance(key, e.name);
+        if (d < best_distance) {
+            best_distance = d;
+            best = e.name;
+        }
+    }
+    return best;
+}
 
 void ParamTable::push(Entry e) {
     for (const auto& other : entries_) {
@@ -93,7 +126,12 @@ const ParamTable::Entry* ParamTable::find(const std::string& key) const {
 
 void ParamTable::set(const std::string& key, const std::string& raw) {
     const Entry* e = find(key);
-    if (e == nullptr) throw ParamError("unknown parameter '" + key + "' (see --list-params)");
+    if (e == nullptr) {
+        const std::string near = nearest(key);
+        throw ParamError("unknown parameter '" + key + "' (" +
+                         (near.empty() ? "see --list-params" : "did you mean '" + near + "'?") +
+                         ")");
+    }
     const std::string text = trim(raw);
     auto check_range = [&](double v) {
         if (v < e->min || v > e->max) {

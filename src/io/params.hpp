@@ -55,6 +55,9 @@ class ParamTable {
     void load_file(const std::string& path);
 
     bool has(const std::string& key) const { return find(key) != nullptr; }
+    // The parameter whose name is closest to `key` by edit distance, if it is close (a typo,
+    // not another parameter): "" otherwise. set() names it for an unknown key.
+    std::string nearest(const std::string& key) const;
     std::string value_text(const Entry& e) const;
     // Whether the value is a JSON number or bool (true) or a string (false).
     static bool is_numeric(const Entry& e);
