@@ -248,6 +248,8 @@ set_tests_properties(test_wireshark PROPERTIES TIMEOUT 120 LABELS system
 add_test(NAME test_report COMMAND bash -c
   "$<TARGET_FILE:binofeat-sim> --quiet --frames 4 --vcd --out report_run >/dev/null 2>&1 && bash ${CMAKE_SOURCE_DIR}/tests/test_report.sh report_run")
 set_tests_properties(test_report PROPERTIES TIMEOUT 300 LABELS system)
+add_test(NAME test_sweep_page COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_sweep_page.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(test_sweep_page PROPERTIES TIMEOUT 300 LABELS system SKIP_REGULAR_EXPRESSION "SKIPPED:")
 
 # The GTKWave views (traces/soc*.gtkw, traces/filters/) in GTKWave under Xvfb on real runs: the
 # opening window, the state names, a screenshot; skipped when Xvfb cannot start.

@@ -428,8 +428,13 @@ def plot_axis(sw, axis, out):
                                 markeredgecolor="#f2b600", markeredgewidth=2.5, label="answer"))
     if sw.goals:
         marks.append(plt.Line2D([], [], color="#c62828", ls="--", lw=1.3, label="goal"))
-    line_cols = math.ceil(len(lines) / 6)
-    legend_rows = max(math.ceil(len(lines) / line_cols), len(shapes), len(marks))
+    if not others:
+        lines = []  # one line: nothing to tell apart
+    line_cols = max(1, math.ceil(len(lines) / 6))
+    shape_cols = 1 if len(shapes) <= 3 else 2
+    mark_cols = 1 if len(marks) <= 3 else 2
+    legend_rows = max(math.ceil(len(lines) / line_cols), math.ceil(len(shapes) / shape_cols),
+                      math.ceil(len(marks) / mark_cols))
     legend_h = 0.17 * legend_rows + 0.3
     panel_h = 3.1
     fig_h = nrows * panel_h + legend_h
@@ -470,9 +475,9 @@ def plot_axis(sw, axis, out):
         ax.set_title(ylabel, fontsize=10)
         ax.tick_params(axis="y", labelsize=8)
         ax.grid(alpha=0.3)
-    for x, hs, title, nc in ((0.01, lines, "line: " + (", ".join(others) or "one line"),
-                              line_cols), (0.45, shapes, "marker shape: bottleneck", 1),
-                             (0.7, marks, "marker: status", 1)):
+    for x, hs, title, nc in ((0.01, lines, "line: " + ", ".join(others), line_cols),
+                             (0.38, shapes, "marker shape: bottleneck", shape_cols),
+                             (0.62, marks, "marker: status", mark_cols)):
         if hs:
             fig.legend(handles=hs, loc="upper left", bbox_to_anchor=(x, 1), ncol=nc, fontsize=8,
                        title=title, title_fontsize=8, frameon=False, alignment="left",
