@@ -241,6 +241,29 @@ TEST(Options, PrintedRangesAreTheEnforcedOnes) {
                          "[57, 1024]"));
 }
 
+// Every option a program's parser takes is in its --help, and so are the exit codes.
+TEST(Options, HelpListsEveryOptionAndTheExitCodes) {
+    const std::pair<std::string, std::string> programs[] = {
+        {kSim, BINOFEAT_SOURCE_DIR "/sc_main/binofeat_sim.cpp"},
+        {kRef, BINOFEAT_SOURCE_DIR "/tools/binofeat_ref.cpp"}};
+    for (const auto& [program, source] : programs) {
+        ASSERT_EQ(0, WEXITSTATUS(std::system((program + " --help > status_help.txt").c_str())));
+        const std::string help = slurp("status_help.txt"), code = slurp(source);
+        const std::regex option("opt == \"(-[-a-z]+)\"");
+        int options = 0;
+        for (auto it = std::sregex_iterator(code.begin(), code.end(), option);
+             it != std::sregex_iterator(); ++it, ++options)
+            EXPECT_TRUE(contains(help, (*it)[1].str())) << program << ": " << (*it)[1].str();
+        EXPECT_GT(options, 8) << source;
+        EXPECT_TRUE(contains(help, "Exit status: 0 ")) << program;
+        EXPECT_TRUE(contains(help, "2 bad input or configuration")) << program;
+    }
+    ASSERT_EQ(0, WEXITSTATUS(std::system((kSim + " --help > status_help.txt").c_str())));
+    for (const char* code :
+         {" 3 unsustainable or stalled", " 4 a figure moved", "6 degraded", "130/143/129"})
+        EXPECT_TRUE(contains(slurp("status_help.txt"), code)) << code;
+}
+
 // docs/parameters.md lists exactly what --list-params prints with the defaults.
 TEST(Options, ParametersDocIsTheListParamsOutput) {
     ASSERT_EQ(0, WEXITSTATUS(std::system((kSim + " --list-params > status_doc.txt").c_str())));
