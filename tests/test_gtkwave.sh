@@ -44,6 +44,7 @@ done
 tmp="$(mktemp -d /tmp/test_gtkwave.XXXXXX)"
 xvfb_pid=""
 gtkwave_pid=""
+# shellcheck disable=SC2317  # called by the trap
 cleanup() {
   [ -n "$gtkwave_pid" ] && kill "$gtkwave_pid" 2>/dev/null && wait "$gtkwave_pid" 2>/dev/null
   [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null && wait "$xvfb_pid" 2>/dev/null
@@ -90,7 +91,8 @@ if ! grep -q . "$tmp/display" 2>/dev/null; then
   echo "SKIPPED: Xvfb did not start: $(tail -3 "$tmp/xvfb.log" | tr '\n' ' ')"
   exit 0
 fi
-export DISPLAY=":$(head -1 "$tmp/display")"
+DISPLAY=":$(head -1 "$tmp/display")"
+export DISPLAY
 # A GTKWave of its own: no user rc file, no accessibility bus.
 export HOME="$tmp/home" NO_AT_BRIDGE=1
 unset XDG_CONFIG_HOME
@@ -278,8 +280,8 @@ if __name__ == "__main__":
 EOF
 
 # (a) The shipped views are the generator's output for these runs.
-for pair in "paper soc.gtkw" "mono soc_monocular.gtkw"; do
-  set -- $pair
+while read -r run view; do
+  set -- "$run" "$view"
   if ! "$py" "$src/traces/make_gtkw.py" "$tmp/$1/trace.vcd" "$tmp/$2" 2>"$tmp/make_$1.err"; then
     bad "make_gtkw.py on the $1 trace: $(cat "$tmp/make_$1.err")"
   elif ! diff -q "$tmp/$2" "$src/traces/$2" >/dev/null; then
@@ -292,7 +294,8 @@ for pair in "paper soc.gtkw" "mono soc_monocular.gtkw"; do
     [ -f "$src/$f" ] || echo "$f"
   done)
   if [ -n "$missing" ]; then bad "traces/$2 names missing filter files: $missing"; else ok; fi
-done
+done <<<"paper soc.gtkw
+mono soc_monocular.gtkw"
 
 # (b) The view's window and the names, read back from GTKWave itself.
 gtkwave_tcl() { # LABEL TRACE VIEW: runs the planned script in GTKWave, from $tmp/elsewhere
@@ -333,8 +336,18 @@ else
   h=${geometry#*x}
   h=${h%+}
   if [ "$w" -ge 1000 ] && [ "$h" -ge 700 ]; then ok; else bad "GTKWave window is ${w}x$h"; fi
-  sleep 3 # let it draw the waves
-  if xwd -root -silent >"$tmp/shot.xwd" && "$py" "$tmp/check.py" shot "$tmp/shot.xwd" "$shot_out"; then
+  # Let it draw the waves; a loaded machine gets a few more tries.
+  drawn=""
+  for _ in 1 2 3 4 5; do
+    sleep 2
+    if xwd -root -silent >"$tmp/shot.xwd" &&
+      "$py" "$tmp/check.py" shot "$tmp/shot.xwd" "$shot_out" >"$tmp/shot.log"; then
+      drawn=1
+      break
+    fi
+  done
+  cat "$tmp/shot.log"
+  if [ -n "$drawn" ]; then
     ok
     echo "screenshot: $shot_out"
   else
