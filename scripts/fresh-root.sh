@@ -127,7 +127,10 @@ for i in 0 1; do
 done
 echo "fresh-root.sh: on a fresh Debian 12 root ($(( $(seconds) - t0 )) s in all):"
 printf '  %s\n' "${summary[@]}"
-# What the tests said of themselves: ctest's verdict, and every test or check that was skipped.
-grep -h -E '^[0-9]+% tests passed|SKIPPED|Skipped|\[  SKIPPED \]' "$logs/command2.log" |
-  sort | uniq -c | sed 's/^/  /' || true
+# What the tests said of themselves: ctest's verdict, and every test or check inside a test that
+# was skipped (ctest keeps every test's output in LastTest.log, kept beside the logs).
+cp "$root/root/binofeat/build/Testing/Temporary/LastTest.log" "$logs/ctest.log" 2>/dev/null || true
+grep -h -E '^[0-9]+% tests passed' "$logs/command2.log" | sed 's/^/  /' || true
+skips=$(grep -h -E 'SKIPPED|\[  SKIPPED \]' "$logs/ctest.log" 2>/dev/null | sort | uniq -c || true)
+echo "  skipped inside the tests: ${skips:-nothing}"
 exit "$status"
