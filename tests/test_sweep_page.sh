@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Tests the sweep page (tools/report.py sweep, docs/report.md) in a real browser: three sweeps
-# made by hand from two binofeat-sim runs (results.json as an object with goals, an answer, a
-# degraded, a failed, an unsustainable and an interrupted point, with --reports; the same with no
-# answer and its reason; the old plain array) and a small real sweep of binofeat-explore (two
-# points, three frames). Each page is rendered by headless Chromium at 1400x900: from the rendered DOM (a copy
-# of the page with a checking script added) the table (a row per point, the status colours, the
-# loss columns, one number format per column, a sticky header, no horizontal scrolling), the
-# answer at the top and every image (naturalWidth > 0) are checked; the page itself must log
-# nothing on the console; a screenshot must not be blank. Two twins prove the checks catch a
-# broken image and a script error. Skipped (exit 0, "SKIPPED: ...") only if Chromium cannot start.
+# made by hand from two binofeat-sim runs (results.json as an object with goals in explore's
+# form, an answer, a degraded, a failed, an unsustainable and an interrupted point, with
+# --reports; the same with no answer and its reason and goals as text; the old plain array) and a
+# small real sweep of binofeat-explore (two points, three frames). Each page is rendered by
+# headless Chromium at 1400x900: from the rendered DOM (a copy of the page with a checking script
+# added) the table (a row per point, the status colours, the loss columns, one number format per
+# column, a sticky header, no sideways scrolling, links), the answer at the top and every image
+# (naturalWidth > 0) are checked; the page itself must log nothing on the console; a screenshot
+# must not be blank. Two twins prove the checks catch a broken image and a script error.
+# Skipped (exit 0, "SKIPPED: ...") only if Chromium cannot start.
 #   bash tests/test_sweep_page.sh [BUILD_DIR]      KEEP=1 keeps the temporary folder
 set -uo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
@@ -108,7 +109,9 @@ extra = [(4, {"status": "degraded", "reason": "lost data: 14745 key-point record
          (16, {"status": "unsustainable", "reason": "the multi buffer never drained", "fps": 40.5,
                "resources.lut": 90000}),
          (32, dict(none_, status="interrupted", exit_code=130, reason="stopped by SIGINT"))]
-goals = ["fps>=90", "latency_cycles.p99<=2000000"]
+goals = [{"goal": "fps>=90", "figure": "fps", "op": ">=", "value": 90.0},  # as explore writes them
+         {"goal": "latency_cycles.p99<=2000000", "figure": "latency_cycles.p99", "op": "<=",
+          "value": 2000000.0}]
 d, rows = sweep("answer", extra)
 ans = min((r for r in rows if r["status"] == "ok"), key=lambda r: r["resources.lut"])
 json.dump({"points": rows, "goals": goals, "minimize": "resources.lut",
@@ -307,6 +310,9 @@ done
 check "answer: the answer is at the top, its row marked" verify "$tmp/answer" check answer
 check "noanswer: the reason is at the top" verify "$tmp/noanswer" check noanswer
 check "array: the old results.json says no question was asked" verify "$tmp/array" check unasked
+case " $pages " in
+  *" real "*) check "real: a sweep without --goal says no question was asked" verify "$tmp/real" check unasked ;;
+esac
 
 # The twins: a broken picture and a script error must be caught by the same checks.
 d="$tmp/answer"

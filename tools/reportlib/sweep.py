@@ -67,7 +67,6 @@ def status_class(row):
     return STATUS_CLASS.get(str(row.get("status")), "none")
 
 
-# --- reading results.json -----------------------------------------------------------------------
 
 class Sweep:
     """results.json in either shape: the old plain array of rows, or an object with 'points',
@@ -92,7 +91,6 @@ class Sweep:
         if not rows:
             raise ReportError(f"{path}: no points")
         self.dir, self.rows, self.shape = d, rows, "object" if meta else "array"
-        self.goals = [Goal(g) for g in meta.get("goals") or []]
         self.minimize = meta.get("minimize")
         self.answer = meta.get("answer") if isinstance(meta.get("answer"), dict) else None
         self.answer_reason = meta.get("answer_reason")
@@ -103,6 +101,7 @@ class Sweep:
         for r in rows:
             self.columns += [k for k in r if k not in self.columns]
         self.mhz = {r.get("point"): clock_mhz(d, r) for r in rows}
+        self.goals = [Goal(g, self.columns) for g in meta.get("goals") or []]
 
     def point_dir(self, row):
         return os.path.join(self.dir, "points", str(row.get("point")))
@@ -134,21 +133,29 @@ def clock_mhz(d, row):
         return None
 
 
-GOAL_RE = re.compile(r"^\s*([A-Za-z0-9_.\[\]-]+)\s*(>=|<=|==|!=|>|<|=)\s*([-+]?[\d.]+(?:[eE][-+]?\d+)?)\s*$")
+GOAL_RE = re.compile(r"^\s*([A-Za-z0-9_.\[\]-]+)\s*(>=|<=|==|!=|>|<|=)\s*"
+                     r"([-+]?[\d.]+(?:[eE][-+]?\d+)?)\s*$")
 
 
 class Goal:
-    """One --goal 'FIGURE OP NUMBER'; FIGURE is a results column ('latency_cycles.p99' is read
-    as the column latency_p99_cycles)."""
+    """One goal: the text 'FIGURE OP NUMBER' or binofeat-explore's object {"goal", "figure",
+    "op", "value"}. FIGURE is a results column; 'latency_cycles.pNN' is read as the column
+    latency_pNN_cycles when the table has it (the same figure, drawn in the same panel)."""
 
-    def __init__(self, text):
-        self.text = str(text)
-        m = GOAL_RE.match(self.text)
-        self.figure, self.op, self.value = (None, None, None) if not m else \
-            (m.group(1), m.group(2), float(m.group(3)))
+    def __init__(self, g, columns=()):
+        if isinstance(g, dict):
+            self.text = str(g.get("goal") or f"{g.get('figure')}{g.get('op')}{g.get('value')}")
+            fig, op, value = g.get("figure"), g.get("op"), _num(g.get("value"))
+            ok = fig and op in (">=", "<=", ">", "<", "==", "=", "!=") and _ok(value)
+            self.figure, self.op, self.value = (fig, op, value) if ok else (None, None, None)
+        else:
+            self.text = str(g)
+            m = GOAL_RE.match(self.text)
+            self.figure, self.op, self.value = (None, None, None) if not m else \
+                (m.group(1), m.group(2), float(m.group(3)))
         if self.figure:
             lm = re.fullmatch(r"latency_cycles\.(p\d+|mean|min|max)", self.figure)
-            if lm:
+            if lm and (f"latency_{lm.group(1)}_cycles" in columns or not columns):
                 self.figure = f"latency_{lm.group(1)}_cycles"
 
     def met(self, v):
@@ -160,7 +167,6 @@ class Goal:
                 "!=": v != self.value}[self.op]
 
 
-# --- formats: one per column ----------------------------------------------------------------------
 
 def column_format(key, values, plain=False):
     """A format function for every value of one column; plain: no thousands separator (swept
@@ -173,7 +179,7 @@ def column_format(key, values, plain=False):
     integral = all(x == int(x) for x in nums)
     if key in ("fps", "exit_fps"):
         spec = ",.2f"
-    elif key.endswith("_cycles"):
+    elif key.endswith("_cycles") or is_latency(key):
         spec = ",.0f"
     elif key == "ddr.MBps":
         spec = ",.1f"
@@ -200,7 +206,6 @@ def _breakable(name):
     return re.sub(r"([._,])", r"\1<wbr>", html.escape(str(name)))
 
 
-# --- the table --------------------------------------------------------------------------------------
 
 def loss_columns(sw):
     """Every loss column (drops.*, lost.*, losses.*) that is non-zero at some point."""
@@ -307,7 +312,7 @@ def answer_box(sw):
                 f"<br>point {link}" + (f"; {figs}" if figs else "")
                 + (f'<br><span class="small">question: {question}; among the ok points that '
                    f"meet every goal</span>" if question else "") + "</div>")
-    if asked or sw.answer_reason:
+    if asked:
         reason = html.escape(str(sw.answer_reason or "no point qualifies"))
         return (f'<div class="answer none" id="answer"><b>No answer:</b> {reason}'
                 + (f'<br><span class="small">question: {question}</span>' if question else "")
@@ -330,7 +335,6 @@ def status_summary(sw):
             f"&#9733; the answer</p>")
 
 
-# --- pictures ---------------------------------------------------------------------------------------
 
 def plot_figures(sw):
     figs = list(FIGURES) + [f for f in ACCURACY if f[0] in sw.columns]
@@ -342,7 +346,8 @@ def plot_figures(sw):
 
 
 def is_latency(key):
-    return key.startswith("latency") and key.endswith("_cycles")
+    """A latency in PL cycles (latency_p99_cycles, latency_cycles.p99): drawn in ms."""
+    return key.startswith("latency") and (key.endswith("_cycles") or "_cycles." in key)
 
 
 def plot_value(sw, row, key):
@@ -362,7 +367,7 @@ def goal_line(sw, g):
     return g.value / (clocks.pop() * 1e3) if len(clocks) == 1 else None
 
 
-def mark(ax, x, y, cls, colour, shape, ymissing=None):
+def mark(ax, x, y, cls, colour, shape):
     """A point as its status says: ok filled, degraded hollow, the rest a cross (red: does not
     work, grey: no verdict); a point without a value is crossed at the bottom of the panel."""
     if math.isnan(y):
@@ -403,12 +408,13 @@ def plot_axis(sw, axis, out):
     groups = {}
     for r in sw.rows:
         groups.setdefault(tuple(str(r.get(o)) for o in others), []).append(r)
+    order = sorted(groups, key=lambda g: [(0, _num(v), "") if _ok(v) else (1, 0, v) for v in g])
     bottlenecks = sorted({str(r.get("bottleneck")) for r in sw.rows
                           if r.get("bottleneck") not in (None, "")})
     classes = [c for c, _ in LEGEND if any(status_class(r) == c for r in sw.rows)]
     answer = sw.answer_name()
     lines = []
-    for i, g in enumerate(sorted(groups)):
+    for i, g in enumerate(order):
         name = ", ".join(f"{o}={column_format(o, [r.get(o) for r in sw.rows], True)(v)}"
                          for o, v in zip(others, g)) or "all points"
         lines.append(plt.Line2D([], [], color=LINE_COLOURS[i % len(LINE_COLOURS)], lw=2,
@@ -442,7 +448,7 @@ def plot_axis(sw, axis, out):
     for ax in panels.flat[len(figures):]:
         ax.set_visible(False)
     for ax, (key, label) in zip(panels.flat, figures):
-        for i, g in enumerate(sorted(groups)):
+        for i, g in enumerate(order):
             colour = LINE_COLOURS[i % len(LINE_COLOURS)]
             members = sorted(groups[g], key=lambda r: xpos(r.get(axis)))
             pts = [(xpos(r.get(axis)), plot_value(sw, r, key), r) for r in members]
@@ -531,7 +537,8 @@ def plot_pareto(sw, out, figure="fps"):
         ax.tick_params(labelsize=8)
         ax.grid(alpha=0.3)
     handles = [plt.Line2D([], [], marker="o", ls="", color="#999", label="ok point"),
-               plt.Line2D([], [], marker="o", color="#1f5fbf", label="Pareto front of the ok points")]
+               plt.Line2D([], [], marker="o", color="#1f5fbf",
+                          label="Pareto front of the ok points")]
     if "warn" in seen:
         handles.append(plt.Line2D([], [], marker="o", ls="", markerfacecolor="white",
                                   markeredgecolor="#999", markeredgewidth=2,
@@ -552,7 +559,6 @@ def plot_pareto(sw, out, figure="fps"):
     save(fig, out)
 
 
-# --- the page ---------------------------------------------------------------------------------------
 
 def make_reports(sw, page):
     """tools/report.py run on every point that has a stats.json; a point whose report fails
@@ -603,11 +609,13 @@ def cmd_sweep(d, reports=False):
     for axis in sw.axes:
         page.h2(f"Figures against {axis}")
         out = os.path.join(d, f"axis_{axis}.png")
-        attempt(page, os.path.basename(out), lambda a=axis, o=out: (plot_axis(sw, a, o), page.picture(
-            o, f"Every figure against {a}: one line per value of the other axes (legend), the "
-               "marker's shape the bottleneck block, hollow a degraded point, a cross a point "
-               "that did not finish ok (at the bottom when it has no value), dashed red a goal, "
-               "the gold ring the answer.")))
+        attempt(page, os.path.basename(out), lambda a=axis, o=out: (
+            plot_axis(sw, a, o), page.picture(o, f"Every figure against {a}: one line per value "
+                                              "of the other axes (legend), the marker's shape the "
+                                              "bottleneck block, hollow a degraded point, a cross "
+                                              "a point that did not finish ok (at the bottom when "
+                                              "it has no value), dashed red a goal, the gold ring "
+                                              "the answer.")))
     page.h2("Pareto fronts")
     out = os.path.join(d, "pareto.png")
     if any(_ok(r.get(k)) for r in sw.rows for k, _ in COSTS):
