@@ -44,7 +44,7 @@ sweep=(--config "$src/configs/paper.cfg" --sweep me.cores=1,2,4 --set algo.thres
 table() {
     /usr/bin/python3 - "$1" <<'PY'
 import json, sys
-rows = json.load(open(sys.argv[1] + "/results.json"))
+rows = json.load(open(sys.argv[1] + "/results.json"))["points"]
 for r in rows:
     r.pop("point", None)
 print(json.dumps(rows, sort_keys=True))
@@ -54,7 +54,12 @@ PY
 # One figure of every row of DIR/results.json, space-separated: rows DIR FIELD.
 rows() {
     /usr/bin/python3 -c 'import json, sys
-print(" ".join(str(r.get(sys.argv[2])) for r in json.load(open(sys.argv[1] + "/results.json"))))' "$1" "$2"
+print(" ".join(str(r.get(sys.argv[2])) for r in json.load(open(sys.argv[1] + "/results.json"))["points"]))' "$1" "$2"
+}
+# One field of DIR/results.json's object, as JSON with sorted keys: result DIR FIELD.
+result() {
+    /usr/bin/python3 -c 'import json, sys
+print(json.dumps(json.load(open(sys.argv[1] + "/results.json")).get(sys.argv[2]), sort_keys=True))' "$1" "$2"
 }
 # The file is one line, "binofeat-explore: error: ..." matching the pattern.
 one_error_line() {  # one_error_line FILE PATTERN
@@ -105,6 +110,130 @@ wait_sweep() {  # wait_sweep SECONDS: sets sweep_rc, 124 if the sweep did not en
         sweep_rc=$?
     fi
     groups=()  # ended: its number may be reused, so it is not signalled again
+}
+
+# The question of issue 19: which design keeps 162 fps at algo.threshold=5 with room for 4096
+# records a multi-buffer section? The fewest match cores that do: 8 (1, 2 and 4 cores give
+# about 30, 59 and 118 fps at 4 frames, as at 8).
+question_checks() {
+    local q=(--config "$src/configs/paper.cfg" --set algo.threshold=5 --set algo.max_records=4096
+             --sweep me.cores=1,2,4,8,16 --sweep eth.rate_mbps=100,1000 --goal 'fps>=162'
+             --minimize me.cores --frames 4 --jobs 2 --no-report)
+    "$explore" "${q[@]}" --out "$tmp/question" >"$tmp/question.out" 2>"$tmp/question.err"
+    check "the question: exit 0" test $? -eq 0
+    check "the question: one line answers me.cores=8" test "$(grep -c '^answer: me.cores=8, eth.rate_mbps=100: fps 162.76, me.cores 8 ' "$tmp/question.out")" -eq 1
+    /usr/bin/python3 - "$tmp/question" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1] + "/results.json"))
+a = d["answer"]
+ok = a["point"] == "0006_me.cores=8_eth.rate_mbps=100" and a["values"] == {"me.cores": 8, "eth.rate_mbps": 100}
+ok = ok and a["figures"]["fps"] >= 162 and a["figures"]["me.cores"] == 8 and d["answer_reason"] is None
+ok = ok and d["goals"] == [{"goal": "fps>=162", "figure": "fps", "op": ">=", "value": 162}]
+ok = ok and d["minimize"] == "me.cores" and len(d["points"]) == 10 and d["nearest"] == []
+sys.exit(0 if ok else 1)
+EOF
+    check "the question: results.json holds the answer, the goals and the rows" test $? -eq 0
+    # A goal no point meets: no answer, the nearest points and what they missed. The goals are
+    # not part of a point's key: nothing runs again.
+    "$explore" "${q[@]}" --goal 'fps>=170' --out "$tmp/question" >"$tmp/none.out" 2>"$tmp/none.err"
+    check "no answer: exit 0" test $? -eq 0
+    check "no answer: nothing runs again" grep -q "10 already done, 0 to run" "$tmp/none.err"
+    check "no answer: one line saying the nearest and what they missed" grep -q "^answer: none: no point is ok and meets fps>=162, fps>=170; the nearest: 0006_me.cores=8_eth.rate_mbps=100 (fps 162.76, not >=170)" "$tmp/none.out"
+    /usr/bin/python3 - "$tmp/question" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1] + "/results.json"))
+n = d["nearest"]
+ok = d["answer"] is None and "fps>=170" in d["answer_reason"] and len(n) == 3
+ok = ok and n[0]["point"] == "0006_me.cores=8_eth.rate_mbps=100" and n[0]["status"] == "ok"
+ok = ok and [m["goal"] for m in n[0]["missed"]] == ["fps>=170"] and 162 < n[0]["missed"][0]["value"] < 163
+sys.exit(0 if ok else 1)
+EOF
+    check "no answer: results.json says why (answer null, answer_reason, nearest)" test $? -eq 0
+    # A degraded point never qualifies (a wrapper marks the 8-core point degraded): 16 cores.
+    cat >"$tmp/sim_degraded" <<SH
+#!/bin/bash
+args=("\$@")
+"$build/binofeat-sim" "\$@"
+rc=\$?
+for ((i = 0; i < \${#args[@]}; i++)); do [ "\${args[i]}" = --out ] && out=\${args[i + 1]}; done
+case " \$* " in
+*" me.cores=8 "*) sed -i '0,/"status": "ok"/s//"status": "degraded"/' "\$out/stats.json" ;;
+esac
+exit \$rc
+SH
+    chmod +x "$tmp/sim_degraded"
+    "$explore" --config "$src/configs/paper.cfg" --set algo.threshold=5 --set algo.max_records=4096 \
+        --sweep me.cores=4,8,16 --goal 'fps>=162' --goal 'drops.records==0' --minimize me.cores \
+        --frames 2 --jobs 2 --no-report --sim "$tmp/sim_degraded" --out "$tmp/degraded" >"$tmp/degraded.out" 2>&1
+    check "a degraded point: counted" grep -q "3 points: 2 ok, 1 degraded" "$tmp/degraded.out"
+    check "a degraded point never qualifies" grep -q "^answer: me.cores=16: fps 162.76, drops.records 0, me.cores 16 " "$tmp/degraded.out"
+    # The figures are checked before anything runs.
+    local one=(--config "$src/configs/paper.cfg" --frames 2 --sweep me.cores=1)
+    refused "an unknown figure in --goal, with close names" "--goal 'fsp>=162': unknown figure 'fsp' (close names: fps" \
+        "$tmp/r_goal" "${one[@]}" --goal 'fsp>=162'
+    refused "an unknown per-block figure" "unknown figure 'utilisation.match_exec' (close names: utilisation.match_executor" \
+        "$tmp/r_block" "${one[@]}" --goal 'utilisation.match_exec<=0.5'
+    refused "an unknown figure in --minimize" "--minimize resources.lutt: unknown figure 'resources.lutt' (close names: resources.lut" \
+        "$tmp/r_minimize" "${one[@]}" --minimize resources.lutt
+    refused "a goal that is not FIGURE OP NUMBER" "--goal 'fps': expected FIGURE OP NUMBER" "$tmp/r_syntax" "${one[@]}" --goal fps
+    refused "a goal whose number is not one" "'fast' is not a number" "$tmp/r_number" "${one[@]}" --goal 'fps>=fast'
+    refused "a goal on a column that is not a number" "'bottleneck' is not a number" "$tmp/r_text" "${one[@]}" --goal 'bottleneck==1'
+}
+
+# Resuming never reuses results of another configuration: a point is done only if its
+# point.json (every effective parameter, --frames, --sim-args, input files, the simulator's
+# hash) is what would run now.
+resume_checks() {
+    cp -a "$tmp/local" "$tmp/resume"
+    "$explore" "${sweep[@]}" --set algo.threshold=6 --no-report --out "$tmp/resume" >/dev/null 2>"$tmp/resume.err"
+    check "a resume with another --set: exit 0" test $? -eq 0
+    check "a resume with another --set runs every point again" grep -q "0 already done, 3 to run" "$tmp/resume.err"
+    check "and says why in one line" grep -qx "binofeat-explore: 3 points re-run: the configuration changed (algo.threshold 5 -> 6)" "$tmp/resume.err"
+    /usr/bin/python3 - "$tmp/resume" "$tmp/local" <<'EOF'
+import json, sys
+new, old = (json.load(open(d + "/results.json"))["points"] for d in sys.argv[1:3])
+ok = len(new) == 3
+for r in new:
+    stats = json.load(open(sys.argv[1] + "/points/" + r["point"] + "/stats.json"))
+    ok = ok and stats["config"]["algo.threshold"] == 6
+ok = ok and [r["matches"] for r in new] != [r["matches"] for r in old]
+sys.exit(0 if ok else 1)
+EOF
+    check "no row is from the old configuration" test $? -eq 0
+    "$explore" "${sweep[@]}" --set algo.threshold=6 --no-report --out "$tmp/resume" >/dev/null 2>"$tmp/resume2.err"
+    check "the same command again runs nothing" grep -q "3 already done, 0 to run" "$tmp/resume2.err"
+    "$explore" "${sweep[@]}" --set algo.threshold=6 --frames 4 --no-report --out "$tmp/resume" >/dev/null 2>"$tmp/resume3.err"
+    check "another --frames runs every point again" grep -qx "binofeat-explore: 3 points re-run: --frames changed (8 -> 4)" "$tmp/resume3.err"
+    rm "$(ls -d "$tmp"/resume/points/0001*)/point.json"
+    "$explore" "${sweep[@]}" --set algo.threshold=6 --frames 4 --no-report --out "$tmp/resume" >/dev/null 2>"$tmp/resume4.err"
+    check "a point without point.json (an older sweep) runs again" grep -qx "binofeat-explore: 1 point re-run: no point.json (made by an older binofeat-explore)" "$tmp/resume4.err"
+    # Another simulator binary (a wrapper edited), an input file that changed (a DDR timing file).
+    printf '#!/bin/bash\nexec "%s/binofeat-sim" "$@"\n' "$build" >"$tmp/sim_wrapper" && chmod +x "$tmp/sim_wrapper"
+    cp "$src/configs/ddr3/zc706_ddr3_1066_x32.cfg" "$tmp/timing.cfg"
+    local small=(--config "$src/configs/paper.cfg" --sweep me.cores=4 --frames 2 --no-report
+                 --sim "$tmp/sim_wrapper" --set ddr.timing="$tmp/timing.cfg" --out "$tmp/rebuilt")
+    "$explore" "${small[@]}" >/dev/null 2>&1
+    echo "# rebuilt" >>"$tmp/sim_wrapper"
+    "$explore" "${small[@]}" >/dev/null 2>"$tmp/rebuilt.err"
+    check "another simulator binary runs the point again" grep -qx "binofeat-explore: 1 point re-run: the simulator binary changed" "$tmp/rebuilt.err"
+    echo "# edited" >>"$tmp/timing.cfg"
+    "$explore" "${small[@]}" >/dev/null 2>"$tmp/input.err"
+    check "an input file that changed runs the point again" grep -qx "binofeat-explore: 1 point re-run: an input file changed ($tmp/timing.cfg)" "$tmp/input.err"
+}
+
+# Progress: a plain line at most every 5 seconds and no carriage return when stderr is not a
+# terminal; on a terminal one line rewritten in place, the ETA only once a point has finished.
+progress_checks() {
+    check "progress in a log: no carriage return" test "$(grep -c $'\r' "$tmp/local.txt")" -eq 0
+    check "progress in a log: one line a 5 s, and the last" test "$(grep -c '^binofeat-explore: .* done (' "$tmp/local.txt")" -le 3
+    check "progress in a log: the last line" grep -q "^binofeat-explore: 3 done (0 skipped) in [0-9]* s$" "$tmp/local.txt"
+    if script -qec true /dev/null >/dev/null 2>&1; then
+        script -qec "$(printf '%q ' "$explore" "${slow[@]}" --frames 2 --out "$tmp/tty")" /dev/null >"$tmp/tty.txt" 2>&1
+        check "progress on a terminal: the line is rewritten" grep -q $'\rbinofeat-explore: 1 done (0 skipped), 1 running, 0 left, ETA' "$tmp/tty.txt"
+        check "progress on a terminal: no ETA before a point finished" test "$(tr '\r' '\n' <"$tmp/tty.txt" | grep -c '^binofeat-explore: 0 done.*ETA')" -eq 0
+    else
+        echo "SKIPPED: progress on a terminal: 'script' cannot make one here"
+    fi
 }
 
 local_checks() {
@@ -217,7 +346,7 @@ for engine in "${engines[@]}"; do
         check "three rows" test "$(($(wc -l <"$tmp/local/results.csv") - 1))" -eq 3
         /usr/bin/python3 - "$tmp/local" <<'PY'
 import json, sys
-rows = json.load(open(sys.argv[1] + "/results.json"))
+rows = json.load(open(sys.argv[1] + "/results.json"))["points"]
 fps = [r["fps"] for r in sorted(rows, key=lambda r: r["me.cores"])]
 bott = [r["bottleneck"] for r in sorted(rows, key=lambda r: r["me.cores"])]
 print("fps", fps, "bottlenecks", bott)
@@ -237,6 +366,9 @@ PY
         check "an unknown parameter is an error" test $? -ne 0
         check "the error names it" grep -q "me.coresx" "$tmp/bad.txt"
         check "nothing was run" test ! -e "$tmp/bad"
+        progress_checks
+        question_checks
+        resume_checks
         local_checks
         ;;
     parallel)

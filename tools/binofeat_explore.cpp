@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <set>
@@ -38,24 +39,52 @@ constexpr std::size_t kDefaultMaxPoints = 10000;
 constexpr const char* kMarker = ".binofeat-explore";  // marks DIR as a sweep of ours
 
 const char* kUsage =
-    "usage: binofeat-explore [--config FILE] [--set key=value]... --sweep key=values...\n"
-    "                        [--sweep-file FILE] [--max-points N] [--frames N|auto]\n"
-    "                        [--sim-args \"...\"] [--out DIR] [--engine local|parallel|slurm]\n"
-    "                        [--jobs N] [--sshloginfile FILE] [--slurm-args \"...\"] [--sim PATH]\n"
-    "                        [--accuracy] [--no-report]\n"
-    "values: v1,v2,...   or a range a:b:+step (add) or a:b:xfactor (multiply), b included.\n"
-    "A sweep file has one axis per line, in the config format: key = v1, v2, ... (or a range).\n"
-    "Several axes make a grid of at most --max-points points (default 10000). Each point runs\n"
-    "binofeat-sim in DIR/points/<name>; DIR/results.csv, DIR/results.json and DIR/index.html\n"
-    "gather them. Every value, DIR and the engine are checked before anything runs; DIR is new,\n"
-    "empty or an earlier sweep, whose points already done are not run again.\n"
+    "usage: binofeat-explore --sweep key=VALUES... [options]\n"
+    "Runs a grid of design points, one binofeat-sim run each, gathers their figures into\n"
+    "DIR/results.csv, DIR/results.json and DIR/index.html, and answers --goal/--minimize.\n"
+    "The grid:\n"
+    "  --sweep key=VALUES      an axis: v1,v2,... or a range a:b:+step (add) or a:b:xfactor\n"
+    "                          (multiply), b included; several make a grid, the last fastest\n"
+    "  --sweep-file FILE       axes, one a line in the config format: key = v1, v2 (or a range)\n"
+    "  --max-points N          refuse a range or a grid of more than N points (default 10000)\n"
+    "What every point runs:\n"
+    "  --config FILE           the base configuration, as for binofeat-sim\n"
+    "  --set key=value         a base parameter (repeatable; a later one replaces an earlier)\n"
+    "  --frames N|auto         binofeat-sim's --frames (default: binofeat-sim's)\n"
+    "  --sim-args \"...\"        more binofeat-sim options (shell words), e.g. the inputs\n"
+    "  --accuracy              score every point's matches (binofeat-sim --accuracy)\n"
+    "  --sim PATH              the simulator (default: the binofeat-sim beside this program)\n"
+    "The question:\n"
+    "  --goal FIGURE OP NUMBER a goal (repeatable): OP one of >= <= > < == (== within 1e-9\n"
+    "                          relative), FIGURE a numeric column of results.csv, e.g.\n"
+    "                          'fps>=162', 'latency_cycles.p99<=2000000', 'drops.records==0'\n"
+    "  --minimize FIGURE       among the points whose status is ok and that meet every goal,\n"
+    "                          the answer is the one with the least FIGURE (ties, and without\n"
+    "                          --minimize: the first in grid order); printed as 'answer: ...'\n"
+    "                          and kept in results.json's \"answer\"\n"
+    "Where and how:\n"
+    "  --out DIR               the sweep's folder (default explore): new, empty or a sweep\n"
+    "  --engine local|parallel|slurm\n"
+    "                          local processes (default), GNU parallel on ssh logins, or one\n"
+    "                          Slurm array task per point (the paths shared by every machine)\n"
+    "  --jobs N                points at once (local), per login (parallel); default: the cores\n"
+    "  --sshloginfile FILE     --engine parallel: one [cores/]sshlogin a line\n"
+    "  --slurm-args \"...\"      --engine slurm: more sbatch options (partition, time limit)\n"
+    "  --no-report             do not draw DIR/index.html\n"
+    "  --help, -h              this text\n"
+    "Everything (every value of every axis, the figures of --goal and --minimize, DIR, the\n"
+    "engine) is checked before anything runs or is made; one frame of the first point runs in a\n"
+    "temporary folder for it. Resuming (the same DIR again) runs only the points not done: a\n"
+    "point is done when it finished and its point.json (every effective parameter, --frames,\n"
+    "--sim-args, the input files' sizes and times, the simulator's hash) equals what would run\n"
+    "now; the others run again and the console says why.\n"
     "SIGINT, SIGTERM, SIGHUP: no new point starts, the running ones stop at a frame boundary\n"
     "(through GNU parallel they finish), the results are written; a second signal: the points\n"
     "stop at once and nothing is gathered. An interrupted point runs again on resume.\n"
-    "Exit status: 0 every point ran (ok, degraded, unsustainable, ...), 2 bad input (nothing\n"
-    "run or written) or a result file that cannot be written, 5 a point failed (no stats.json,\n"
-    "or binofeat-sim exited 2), was interrupted or did not run, 130/143/129 stopped by\n"
-    "SIGINT/SIGTERM/SIGHUP.\n";
+    "Exit status: 0 every point ran (ok, degraded, unsustainable, ...; with or without an\n"
+    "answer), 2 bad input (nothing run or written) or a result file that cannot be written,\n"
+    "5 a point failed (no stats.json, or binofeat-sim exited 2), was interrupted or did not\n"
+    "run, 130/143/129 stopped by SIGINT/SIGTERM/SIGHUP.\n";
 
 struct Axis {
     std::string key;
@@ -125,14 +154,6 @@ std::string parent_of(std::string p) {
     const auto slash = p.rfind('/');
     if (slash == std::string::npos) return ".";
     return slash == 0 ? "/" : p.substr(0, slash);
-}
-
-std::string absolute(const std::string& p) {
-    char* r = realpath(p.c_str(), nullptr);
-    if (r == nullptr) return p;
-    std::string s = r;
-    std::free(r);
-    return s;
 }
 
 // --out: a new folder in an existing one, an empty folder, or a sweep of ours (its marker, or
@@ -213,6 +234,76 @@ void check_engine(const std::string& engine) {
     }
 }
 
+// One frame of the first point in a temporary folder (removed after): its stats.json has every
+// effective parameter and every figure the points' rows will have, before anything is made.
+Json probe(const std::string& sim, const std::vector<std::string>& base, const Point& first,
+           const std::string& sim_args) {
+    const char* tmpdir = std::getenv("TMPDIR");
+    std::string folder =
+        std::string(tmpdir && *tmpdir ? tmpdir : "/tmp") + "/binofeat-explore-probe.XXXXXX";
+    if (mkdtemp(folder.data()) == nullptr)
+        throw std::runtime_error("cannot make a temporary folder in '" + parent_of(folder) +
+                                 "': " + std::strerror(errno));
+    std::vector<std::string> command = {
+        "/bin/sh", "-c",           "exec \"$0\" \"$@\" " + sim_args, sim, "--quiet",
+        "--out",   folder + "/run"};
+    command.insert(command.end(), base.begin(), base.end());
+    for (const auto& [k, v] : first.set) command.insert(command.end(), {"--set", k + "=" + v});
+    command.insert(command.end(), {"--frames", "1"});
+    std::string output;
+    Json stats;
+    try {
+        run(command, output);
+        stats = Json::parse(slurp(folder + "/run/stats.json"));
+    } catch (const std::exception&) {
+        stats = Json();
+    }
+    std::error_code ignored;
+    std::filesystem::remove_all(folder, ignored);
+    if (!stats.is_object()) {
+        std::string line = trim(output.substr(0, output.find('\n')));
+        std::stringstream lines(output);
+        for (std::string l; std::getline(lines, l);)
+            if (l.find("error: ") != std::string::npos) {
+                line = trim(l.substr(l.find("error: ") + 7));
+                break;
+            }
+        throw std::runtime_error("one frame of the first point (" + first.name +
+                                 ") gave no stats.json" + (line.empty() ? "" : ": " + line));
+    }
+    return stats;
+}
+
+// Every figure of --goal and --minimize is a numeric column the rows will have: the standard
+// figures, the probe's, a swept axis of numbers.
+void check_question(const Question& q, const std::vector<Axis>& axes, const Json& stats) {
+    std::vector<std::string> known = standard_figures(),
+                             text = {"point",  "exit_code",  "status",
+                                     "reason", "bottleneck", "steady_state"};
+    const Json figures = figures_of(stats);
+    for (const auto& [k, v] : figures.items()) {
+        if (std::find(text.begin(), text.end(), k) != text.end()) continue;
+        if (v.is_number() || v.is_null())
+            known.push_back(k);
+        else
+            text.push_back(k);
+    }
+    for (const Axis& a : axes) {
+        double d = 0;
+        const bool numbers = std::all_of(a.values.begin(), a.values.end(),
+                                         [&](const std::string& v) { return parse_number(v, d); });
+        (numbers ? known : text).push_back(a.key);
+    }
+    std::vector<std::pair<std::string, std::string>> named;
+    for (const Goal& g : q.goals) named.emplace_back(g.figure, "--goal '" + g.text + "'");
+    if (!q.minimize.empty()) named.emplace_back(q.minimize, "--minimize " + q.minimize);
+    for (const auto& [figure, option] : named) {
+        if (std::find(text.begin(), text.end(), figure) != text.end())
+            throw std::runtime_error(option + ": '" + figure + "' is not a number");
+        check_figure(figure, option, known);
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -228,9 +319,10 @@ int main(int argc, char** argv) {
         std::vector<Axis> axes;
         std::string out = "explore", engine = "local", sshlogins, sim_args, frames, slurm_args;
         std::size_t max_points = kDefaultMaxPoints;
+        Question question;
         // The simulator beside this program (found through /proc, so a call through PATH works).
-        std::string self = absolute("/proc/self/exe");
-        if (self == "/proc/self/exe") self = absolute(argv[0]);
+        std::string self = absolute_path("/proc/self/exe");
+        if (self == "/proc/self/exe") self = absolute_path(argv[0]);
         std::string sim = self.substr(0, self.rfind('/') + 1) + "binofeat-sim";
         int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
         bool report = true;
@@ -240,7 +332,7 @@ int main(int argc, char** argv) {
             if (opt == "--config") {
                 const std::string f = args.value(opt);
                 if (!is_file(f)) throw std::runtime_error("cannot read config file '" + f + "'");
-                base.insert(base.end(), {"--config", absolute(f)});
+                base.insert(base.end(), {"--config", absolute_path(f)});
             } else if (opt == "--set") {
                 base.insert(base.end(), {"--set", args.value(opt)});
             } else if (opt == "--sweep") {
@@ -292,9 +384,18 @@ int main(int argc, char** argv) {
             } else if (opt == "--slurm-args") {
                 slurm_args = args.value(opt);
             } else if (opt == "--sim") {
-                sim = absolute(args.value(opt));
+                sim = absolute_path(args.value(opt));
             } else if (opt == "--accuracy") {
                 sim_args += " --accuracy";
+            } else if (opt == "--goal") {
+                question.goals.push_back(parse_goal(args.value(opt)));
+            } else if (opt == "--minimize") {
+                const std::string figure = trim(args.value(opt));
+                if (!question.minimize.empty())
+                    throw std::runtime_error("--minimize is given twice ('" + question.minimize +
+                                             "', '" + figure + "')");
+                if (figure.empty()) throw std::runtime_error("--minimize needs a figure");
+                question.minimize = figure;
             } else if (opt == "--no-report") {
                 report = false;
             } else if (opt == "--help" || opt == "-h") {
@@ -304,8 +405,7 @@ int main(int argc, char** argv) {
                 throw std::runtime_error("unknown option '" + opt + "' (see --help)");
             }
         }
-        // Everything is checked before anything is made: the axes and the grid's size, then
-        // --out, every value of every axis (one binofeat-sim --list-params), then the engine.
+        // The axes and the grid's size.
         for (const auto& [text, where] : specs) {
             try {
                 axes.push_back(parse_axis(text, max_points));
@@ -331,21 +431,6 @@ int main(int argc, char** argv) {
             throw std::runtime_error("--engine parallel needs --sshloginfile FILE");
         if (!is_file(sim) || access(sim.c_str(), X_OK) != 0)
             throw std::runtime_error("no simulator at '" + sim + "' (use --sim)");
-        check_out(out);
-        check_values(sim, base, axes, frames, sim_args);
-        check_engine(engine);
-        if (stop_signal() != 0) return 128 + stop_signal();
-        // The sweep's folder, marked as one.
-        if (!is_folder(out) && mkdir(out.c_str(), 0777) != 0)
-            throw std::runtime_error("cannot create '" + out + "': " + std::strerror(errno));
-        const std::string abs_out = absolute(out);
-        if (!exists(abs_out + "/" + kMarker))
-            write_atomically(abs_out + "/" + kMarker,
-                             "A binofeat-explore sweep: points/<name>/ holds each design point, "
-                             "results.csv and results.json gather them (docs/explore.md).\n");
-        if (!is_folder(abs_out + "/points") && mkdir((abs_out + "/points").c_str(), 0777) != 0)
-            throw std::runtime_error("cannot create '" + abs_out +
-                                     "/points': " + std::strerror(errno));
         // The grid.
         std::vector<Point> points;
         const std::size_t total = static_cast<std::size_t>(grid);
@@ -360,7 +445,32 @@ int main(int argc, char** argv) {
             for (std::size_t a = 0; a < axes.size(); ++a)
                 p.set.emplace_back(axes[a].key, axes[a].values[idx[a]]);
             p.name = point_name(i, p.set);
+            points.push_back(p);
+        }
+        // Everything is checked before anything is made: the axes and the grid's size, then
+        // --out, every value of every axis (one binofeat-sim --list-params), the engine, then
+        // one frame of the first point for the effective parameters and the figures.
+        check_out(out);
+        check_values(sim, base, axes, frames, sim_args);
+        check_engine(engine);
+        const Json stats = probe(sim, base, points.front(), sim_args);
+        check_question(question, axes, stats);
+        const Setup setup = setup_of(sim, stats, frames, sim_args);
+        if (stop_signal() != 0) return 128 + stop_signal();
+        // The sweep's folder, marked as one.
+        if (!is_folder(out) && mkdir(out.c_str(), 0777) != 0)
+            throw std::runtime_error("cannot create '" + out + "': " + std::strerror(errno));
+        const std::string abs_out = absolute_path(out);
+        if (!exists(abs_out + "/" + kMarker))
+            write_atomically(abs_out + "/" + kMarker,
+                             "A binofeat-explore sweep: points/<name>/ holds each design point, "
+                             "results.csv and results.json gather them (docs/explore.md).\n");
+        if (!is_folder(abs_out + "/points") && mkdir((abs_out + "/points").c_str(), 0777) != 0)
+            throw std::runtime_error("cannot create '" + abs_out +
+                                     "/points': " + std::strerror(errno));
+        for (Point& p : points) {
             p.dir = abs_out + "/points/" + p.name;
+            p.key = point_key(setup, p);
             // Sanitizer options reach the points on other machines too (ssh does not pass the
             // environment on).
             std::string cmd;
@@ -372,20 +482,29 @@ int main(int argc, char** argv) {
             for (const auto& [k, v] : p.set) cmd += " --set " + quote(k + "=" + v);
             if (!frames.empty()) cmd += " --frames " + quote(frames);
             if (!sim_args.empty()) cmd += " " + sim_args;
-            // The exit code marks the point done; a point's stderr is kept beside its results.
-            // The shell traps the stop signals, so it outlives them: it waits for binofeat-sim
-            // (which stops at a frame boundary, 130/143/129) and records its exit code.
+            // A point starts in an empty folder with its key (point.json); the exit code marks
+            // it done; its stderr is kept beside its results. The shell traps the stop signals,
+            // so it outlives them: it waits for binofeat-sim (which stops at a frame boundary,
+            // 130/143/129) and records its exit code.
             const std::string code = quote(p.dir + "/exit_code");
-            p.command = "trap : INT TERM HUP; mkdir -p " + quote(p.dir) + " && rm -f " + code +
-                        " && " + cmd + " >" + quote(p.dir + "/summary.txt") + " 2>" +
-                        quote(p.dir + "/stderr.txt") + "; echo $? >" + code + ".tmp && mv -f " +
-                        code + ".tmp " + code;
-            points.push_back(p);
+            const std::string key = quote(p.dir + "/point.json");
+            p.command = "trap : INT TERM HUP; rm -rf " + quote(p.dir) + " && mkdir -p " +
+                        quote(p.dir) + " && printf '%s\\n' " + quote(p.key) + " >" + key +
+                        ".tmp && mv -f " + key + ".tmp " + key + " && " + cmd + " >" +
+                        quote(p.dir + "/summary.txt") + " 2>" + quote(p.dir + "/stderr.txt") +
+                        "; echo $? >" + code + ".tmp && mv -f " + code + ".tmp " + code;
         }
-        std::vector<std::string> todo;
-        for (const Point& p : points)
-            if (!done(p)) todo.push_back(p.command);
+        std::vector<std::string> todo, reasons;
+        for (const Point& p : points) {
+            if (done(p)) continue;
+            todo.push_back(p.command);
+            if (!is_folder(p.dir)) continue;  // new
+            const std::string change = key_change(p);
+            reasons.push_back(change.empty() ? "interrupted" : change);
+        }
         const std::size_t skipped = points.size() - todo.size();
+        if (!reasons.empty())
+            std::fprintf(stderr, "binofeat-explore: %s\n", rerun_line(reasons).c_str());
         std::fprintf(stderr,
                      "binofeat-explore: %zu points, %zu already done, %zu to run (%s engine)\n",
                      points.size(), skipped, todo.size(), engine.c_str());
@@ -399,7 +518,7 @@ int main(int argc, char** argv) {
             } else if (engine == "parallel") {
                 // GNU parallel runs the commands on the ssh logins (the paths must be the same
                 // there: a shared folder); --joblog keeps what ran where.
-                run_parallel(list, jobs, absolute(sshlogins), abs_out + "/parallel.log");
+                run_parallel(list, jobs, absolute_path(sshlogins), abs_out + "/parallel.log");
             } else {
                 const std::string script = abs_out + "/slurm_job.sh";
                 std::ostringstream sh;
@@ -411,9 +530,14 @@ int main(int argc, char** argv) {
                 run_slurm(script, todo.size(), slurm_args);
             }
         }
-        const Json rows = write_results(abs_out, points);
+        const Json rows = gather(points);
+        std::vector<std::string> axis_keys;
+        for (const Axis& a : axes) axis_keys.push_back(a.key);
+        const Answer answer = answer_of(rows, axis_keys, question);
+        write_results(abs_out, rows, axis_keys, question, answer);
         const Summary summary = summarise(rows, points.size());
         std::printf("%s; %s/results.csv\n", summary.line(points.size()).c_str(), out.c_str());
+        if (question.asked()) std::printf("%s\n", answer.line.c_str());
         std::fflush(stdout);
         if (report) {
             const std::string tool = std::string(BINOFEAT_SOURCE_DIR) + "/tools/report.py";

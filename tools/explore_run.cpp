@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -162,17 +163,17 @@ void on_stop_signal(int sig) {
                                  : slurm    ? "cancelling the Slurm job " + g_slurm_job
                                             : "none is running";
         std::fprintf(stderr,
-                     "\nbinofeat-explore: %s: starting no more points; %s (again: at once)\n",
-                     cli::signal_name(sig), what.c_str());
+                     "%sbinofeat-explore: %s: starting no more points; %s (again: at once)\n",
+                     isatty(STDERR_FILENO) == 1 ? "\n" : "", cli::signal_name(sig), what.c_str());
         forward(sig, false);
         return;
     }
     forward(sig, true);
     std::lock_guard<std::mutex> writing(g_write_mutex);
     std::fprintf(stderr,
-                 "\nbinofeat-explore: %s again: the running points stop at once; the results are "
+                 "%sbinofeat-explore: %s again: the running points stop at once; the results are "
                  "not gathered (run the same command again to resume)\n",
-                 cli::signal_name(sig));
+                 isatty(STDERR_FILENO) == 1 ? "\n" : "", cli::signal_name(sig));
     std::fflush(stderr);
     _exit(128 + sig);
 }
@@ -210,6 +211,41 @@ bool is_empty_folder(const std::string& p) {
         empty = std::strcmp(e->d_name, ".") == 0 || std::strcmp(e->d_name, "..") == 0;
     closedir(dir);
     return empty;
+}
+
+FileIdentity identity(const std::string& p) {
+    struct stat st {};
+    FileIdentity id;
+    if (stat(p.c_str(), &st) != 0) return id;
+    id.bytes = static_cast<long long>(st.st_size);
+    id.mtime_ns = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+    return id;
+}
+
+std::string content_hash(const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    if (!in) return "";
+    std::uint64_t hash = 14695981039346656037ULL;  // FNV-1a, 64 bits
+    std::vector<char> buf(1 << 16);
+    while (in) {
+        in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+        for (std::streamsize i = 0; i < in.gcount(); ++i) {
+            hash ^= static_cast<unsigned char>(buf[static_cast<std::size_t>(i)]);
+            hash *= 1099511628211ULL;
+        }
+    }
+    if (in.bad()) return "";
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+    return text;
+}
+
+std::string absolute_path(const std::string& p) {
+    char* r = realpath(p.c_str(), nullptr);
+    if (r == nullptr) return p;
+    std::string s = r;
+    std::free(r);
+    return s;
 }
 
 std::string slurp(const std::string& p) {
@@ -268,20 +304,35 @@ void write_atomically(const std::string& path, const std::string& content) {
 }
 
 void run_local(const std::vector<std::string>& todo, int jobs, std::size_t skipped) {
+    using Clock = std::chrono::steady_clock;
     std::size_t next = 0, finished = 0, running = 0;
     std::string error;
-    const auto t0 = std::chrono::steady_clock::now();
-    auto progress = [&] {  // under g_mutex
-        const double el =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const std::size_t left = todo.size() - finished - running;
-        const double eta = finished > 0 ? el / static_cast<double>(finished) *
-                                              static_cast<double>(todo.size() - finished)
-                                        : 0;
-        std::fprintf(
-            stderr,
-            "\rbinofeat-explore: %zu done (%zu skipped), %zu running, %zu left, ETA %.0f s   ",
-            finished + skipped, skipped, running, left, eta);
+    const auto t0 = Clock::now();
+    const bool terminal = isatty(STDERR_FILENO) == 1;
+    auto last_line = t0 - std::chrono::hours(1);
+    // Under g_mutex. A terminal's line is rewritten at every change; anything else (a log, a
+    // pipe) gets a plain line at most every 5 seconds, and the last one.
+    auto progress = [&](bool last) {
+        const auto now = Clock::now();
+        if (!terminal && !last && now - last_line < std::chrono::seconds(5)) return;
+        last_line = now;
+        const double elapsed = std::chrono::duration<double>(now - t0).count();
+        char line[160];
+        if (last) {
+            std::snprintf(line, sizeof line, "%zu done (%zu skipped) in %.0f s", finished + skipped,
+                          skipped, elapsed);
+        } else {
+            const std::size_t left = todo.size() - finished - running;
+            int n =
+                std::snprintf(line, sizeof line, "%zu done (%zu skipped), %zu running, %zu left",
+                              finished + skipped, skipped, running, left);
+            if (finished > 0 && n > 0)  // the ETA once a point has finished
+                std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), ", ETA %.0f s",
+                              elapsed / static_cast<double>(finished) *
+                                  static_cast<double>(todo.size() - finished));
+        }
+        std::fprintf(stderr, terminal ? "\rbinofeat-explore: %s\033[K%s" : "binofeat-explore: %s%s",
+                     line, terminal && !last ? "" : "\n");
     };
     std::vector<std::thread> pool;
     for (int w = 0; w < jobs; ++w) {
@@ -304,18 +355,21 @@ void run_local(const std::vector<std::string>& todo, int jobs, std::size_t skipp
                     if (pid < 0) return;
                     lock.lock();
                     ++running;
-                    progress();
+                    progress(false);
                 }
                 wait_child(pid);
                 std::lock_guard<std::mutex> lock(g_mutex);
                 --running;
                 ++finished;
-                progress();
+                progress(false);
             }
         });
     }
     for (auto& t : pool) t.join();
-    std::fprintf(stderr, "\n");
+    {
+        std::lock_guard<std::mutex> lock(g_mutex);
+        progress(true);
+    }
     if (!error.empty()) throw std::runtime_error(error);
 }
 

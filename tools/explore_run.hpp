@@ -32,8 +32,9 @@ int run(const std::vector<std::string>& argv, std::string& output);
 // The same with stdout to /dev/null and stderr to this program's.
 int run_quietly(const std::vector<std::string>& argv);
 
-// Up to `jobs` of `commands` (shell commands, one point each) at once, with a progress line;
-// none starts after a stop signal.
+// Up to `jobs` of `commands` (shell commands, one point each) at once, none after a stop signal.
+// Progress on stderr: on a terminal one line rewritten in place, else a plain line at most every
+// 5 seconds (and the last one); the ETA once a point has finished.
 void run_local(const std::vector<std::string>& commands, int jobs, std::size_t skipped);
 // The commands of the file `list` through GNU parallel on the ssh logins of `sshlogins`.
 void run_parallel(const std::string& list, int jobs, const std::string& sshlogins,
@@ -47,12 +48,22 @@ void run_slurm(const std::string& script, std::size_t tasks, const std::string& 
 // the disk is full" (or the system's reason).
 void write_atomically(const std::string& path, const std::string& content);
 
+// A file's size and modification time (bytes -1: no such file).
+struct FileIdentity {
+    long long bytes = -1, mtime_ns = 0;
+};
+FileIdentity identity(const std::string& path);
+// The 64-bit FNV-1a hash of a file's bytes, 16 hex digits ("" if it cannot be read).
+std::string content_hash(const std::string& path);
+
 // Small file helpers.
 bool exists(const std::string& path);
 bool is_file(const std::string& path);
 bool is_folder(const std::string& path);
 bool is_empty_folder(const std::string& path);
 std::string slurp(const std::string& path);
+// The path with every symbolic link and '..' resolved (as given if it does not exist).
+std::string absolute_path(const std::string& path);
 // The program's path if PATH has it, else "".
 std::string in_path(const std::string& program);
 // A shell word.
