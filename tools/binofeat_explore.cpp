@@ -533,7 +533,7 @@ int main(int argc, char** argv) {
         const Json rows = gather(points);
         std::vector<std::string> axis_keys;
         for (const Axis& a : axes) axis_keys.push_back(a.key);
-        const Answer answer = answer_of(rows, axis_keys, question);
+        const Answer answer = answer_of(rows, axis_keys, question, points.size());
         write_results(abs_out, rows, axis_keys, question, answer);
         const Summary summary = summarise(rows, points.size());
         std::printf("%s; %s/results.csv\n", summary.line(points.size()).c_str(), out.c_str());

@@ -368,7 +368,8 @@ void check_figure(const std::string& figure, const std::string& option,
                              ")");
 }
 
-Answer answer_of(const Json& rows, const std::vector<std::string>& axes, const Question& q) {
+Answer answer_of(const Json& rows, const std::vector<std::string>& axes, const Question& q,
+                 std::size_t points) {
     Answer a;
     a.nearest = Json::array();
     if (!q.asked()) {
@@ -380,6 +381,9 @@ Answer answer_of(const Json& rows, const std::vector<std::string>& axes, const Q
         for (const std::string& k : axes) v[k] = row.contains(k) ? row[k] : Json();
         return v;
     };
+    // The points without results: not run (no row) or interrupted.
+    std::size_t unrun = points > rows.size() ? points - rows.size() : 0;
+    for (const Json& row : rows) unrun += row.value("status", "") == "interrupted";
     std::optional<std::size_t> best;
     double least = 0;
     struct Miss {
@@ -445,12 +449,17 @@ Answer answer_of(const Json& rows, const std::vector<std::string>& axes, const Q
             shown_figures += (shown_figures.empty() ? "" : ", ") + k + " " + shown(v);
         a.answer = {{"point", row["point"]}, {"values", point_values}, {"figures", figures}};
         a.line = "answer: " + values + ": " + shown_figures + " (" + row.value("point", "") + "; " +
-                 std::to_string(a.qualifying) + " of " + std::to_string(rows.size()) +
-                 " points are ok" + (goals.empty() ? "" : " and meet " + goals) + "; " +
+                 std::to_string(a.qualifying) + " of " + std::to_string(points) + " points are ok" +
+                 (goals.empty() ? "" : " and meet " + goals) + "; " +
                  (q.minimize.empty() ? "the first in grid order, --minimize FIGURE chooses by a "
                                        "figure"
                                      : "the least " + q.minimize) +
-                 ")";
+                 ")" +
+                 (unrun == 0 ? ""
+                             : "; " + std::to_string(unrun) +
+                                   " points have no results (not run or interrupted), a better one "
+                                   "may be among "
+                                   "them");
         return a;
     }
     std::stable_sort(misses.begin(), misses.end(),
@@ -464,8 +473,13 @@ Answer answer_of(const Json& rows, const std::vector<std::string>& axes, const Q
         rows.empty() ? "no point has results"
                      : "no point is ok" + (goals.empty() ? "" : " and meets " + goals) +
                            "; the nearest: " + listed(nearest, nearest.size());
-    a.reason = reason;
-    a.line = "answer: none: " + reason;
+    a.reason =
+        reason + (unrun == 0
+                      ? ""
+                      : "; " + std::to_string(unrun) + " of " + std::to_string(points) +
+                            " points have no results (not run or interrupted: resume to run them)");
+    const std::string& said = a.reason.get_ref<const std::string&>();
+    a.line = "answer: none: " + said;
     return a;
 }
 

@@ -100,7 +100,9 @@ struct Answer {
     std::size_t qualifying = 0;
     std::string line;  // the console's "answer: ..." line
 };
-Answer answer_of(const Json& rows, const std::vector<std::string>& axes, const Question& q);
+// The answer among `rows` of a grid of `points` points (the ones without a row have not run).
+Answer answer_of(const Json& rows, const std::vector<std::string>& axes, const Question& q,
+                 std::size_t points);
 
 // DIR/results.json ({"points", "axes", "goals", "minimize", "answer", "answer_reason",
 // "nearest"}) and DIR/results.csv (the rows), written whole.
