@@ -360,6 +360,10 @@ PY
         check "a point's own folder is kept" test -s "$(ls -d "$tmp"/local/points/0000*)/stats.json"
         "$explore" "${sweep[@]}" --out "$tmp/local" >"$tmp/local2.txt" 2>&1
         check "a second run skips every point" grep -q "3 already done, 0 to run" "$tmp/local2.txt"
+        # --reports: every point's run report, linked from the page.
+        "$explore" "${sweep[@]}" --reports --out "$tmp/local" >/dev/null 2>&1
+        check "--reports: a run report per point" test "$(ls "$tmp"/local/points/*/report.html 2>/dev/null | wc -l)" -eq 3
+        check "--reports: the page links them" grep -q "report.html" "$tmp/local/index.html"
         table "$tmp/local" >"$tmp/local.table"
         # A bad axis is one line naming it, before anything runs.
         "$explore" --sweep me.coresx=1,2 --out "$tmp/bad" >/dev/null 2>"$tmp/bad.txt"

@@ -71,6 +71,8 @@ const char* kUsage =
     "  --sshloginfile FILE     --engine parallel: one [cores/]sshlogin a line\n"
     "  --slurm-args \"...\"      --engine slurm: more sbatch options (partition, time limit)\n"
     "  --no-report             do not draw DIR/index.html\n"
+    "  --reports               also draw every point's run report (points/NAME/report.html,\n"
+    "                          linked from the page's table; about 1.5 s a point)\n"
     "  --help, -h              this text\n"
     "Everything (every value of every axis, the figures of --goal and --minimize, DIR, the\n"
     "engine) is checked before anything runs or is made; one frame of the first point runs in a\n"
@@ -325,7 +327,7 @@ int main(int argc, char** argv) {
         if (self == "/proc/self/exe") self = absolute_path(argv[0]);
         std::string sim = self.substr(0, self.rfind('/') + 1) + "binofeat-sim";
         int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-        bool report = true;
+        bool report = true, point_reports = false;
         binofeat::cli::Args args(argc, argv);
         while (!args.done()) {
             const std::string opt = args.next_option();
@@ -398,6 +400,8 @@ int main(int argc, char** argv) {
                 question.minimize = figure;
             } else if (opt == "--no-report") {
                 report = false;
+            } else if (opt == "--reports") {
+                point_reports = true;
             } else if (opt == "--help" || opt == "-h") {
                 std::cout << kUsage;
                 return 0;
@@ -542,7 +546,9 @@ int main(int argc, char** argv) {
         if (report) {
             const std::string tool = std::string(BINOFEAT_SOURCE_DIR) + "/tools/report.py";
             if (exists("/usr/bin/python3") && exists(tool) && !rows.empty()) {
-                if (run_quietly({"/usr/bin/python3", tool, "sweep", abs_out}) != 0)
+                std::vector<std::string> draw = {"/usr/bin/python3", tool, "sweep", abs_out};
+                if (point_reports) draw.push_back("--reports");
+                if (run_quietly(draw) != 0)
                     std::fprintf(
                         stderr,
                         "binofeat-explore: the sweep page could not be drawn (tools/report.py)\n");
