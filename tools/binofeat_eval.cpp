@@ -26,7 +26,10 @@ const char* kUsage =
     "\n"
     "  --quick     ORB as the only OpenCV peer, two error-analysis variants (for tests)\n"
     "  --set       an algo.* parameter of binofeat-ref (both datapaths use it)\n"
-    "  --aloe-threshold T  our detector threshold on the halved aloe pair (default 45)\n";
+    "  --aloe-threshold T  our detector threshold on the halved aloe pair (default 45)\n"
+    "  --list-params       every algo.* parameter with its default, range and meaning\n"
+    "  --help, -h          this text\n"
+    "Exit status: 0 done, 2 bad input or configuration.\n";
 
 }  // namespace
 

@@ -164,9 +164,21 @@ int run(const std::string& out_path, const std::string& dir) {
 
 }  // namespace
 
+const char* const kUsage =
+    "usage: calibrate-stereo OUTPUT.yml [DATA_DIR]\n"
+    "Calibrates the stereo rig of opencv-doc's chessboard pairs (DATA_DIR, default\n"
+    "/usr/share/doc/opencv-doc/examples/data) and writes OUTPUT.yml (written whole).\n"
+    "Exit status: 0 done, 1 bad arguments or an unreadable input, 2 the rectified corners are\n"
+    "further than 1 px apart on average.\n";
+
 int main(int argc, char** argv) {
-    if (argc < 2 || argc > 3) {
-        std::fprintf(stderr, "usage: %s OUTPUT.yml [DATA_DIR]\n", argv[0]);
+    const std::string first = argc > 1 ? argv[1] : "";
+    if (first == "--help" || first == "-h") {
+        std::fputs(kUsage, stdout);
+        return 0;
+    }
+    if (argc < 2 || argc > 3 || first.rfind("-", 0) == 0) {
+        std::fputs(kUsage, stderr);
         return 1;
     }
     try {
