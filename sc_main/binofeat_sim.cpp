@@ -8,9 +8,6 @@
 // SIGHUP (the frames done are written, status "interrupted"; a second signal leaves --out as it
 // was). The output folder is replaced as a whole when the run ends (output_set.hpp).
 #include <signal.h>
-#if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/asan_interface.h>
-#endif
 #include <tbb/global_control.h>
 #include <unistd.h>
 
@@ -103,19 +100,6 @@ constexpr int kExitWatchdog = 3;
 constexpr int kExitStrict = 6;  // --strict: the run completed but is degraded or unconverged
 // Progress to a stream that is not a terminal: a plain line at most this often.
 constexpr double kProgressSeconds = 5;
-
-// Under AddressSanitizer only: SystemC's coroutine switches leave stale poison in the shadow of
-// the main thread's stack below the frame that ran the simulation, and ASan then reports the
-// first exception thrown from deeper than that frame as a stack overflow (a false positive,
-// google/sanitizers issue 189: "ASan is ignoring requested __asan_handle_no_return"). Once the
-// simulation is over that part of the stack is dead, so its shadow is cleared.
-[[gnu::noinline]] void forget_dead_stack_poison() {
-#if defined(__SANITIZE_ADDRESS__)
-    constexpr std::size_t kDepth = std::size_t{1} << 20;
-    char* const here = static_cast<char*>(__builtin_frame_address(0));
-    __asan_unpoison_memory_region(here - kDepth, kDepth);
-#endif
-}
 
 // SIGINT, SIGTERM, SIGHUP: the first asks the run to stop at the next frame boundary; a second
 // one, or any once the simulation is over (the files are being written), stops at once and
@@ -492,7 +476,6 @@ int sc_main(int argc, char** argv) {
         }
         if (!o.quiet && terminal) std::fprintf(stderr, "\r\033[K");
         g_at_once = true;  // from here on a signal leaves the output folder as it was
-        forget_dead_stack_poison();
         soc.advance_trace(true);
         soc.stats.flush();
         results.finish();
@@ -618,14 +601,18 @@ int sc_main(int argc, char** argv) {
         // a baseline that cannot be written fails the run (exit 2) with --out and the earlier
         // baseline as they were.
         std::optional<PendingFile> new_baseline;
-        if (!o.write_baseline.empty())
+        if (!o.write_baseline.empty()) {
             new_baseline.emplace(o.write_baseline,
                                  baseline::make(baseline::Json::parse(js.dump()), command,
                                                 o.figure_patterns, o.tolerance_specs)
                                          .dump(2) +
                                      "\n");
+            if (!new_baseline->error().empty()) throw InputError(new_baseline->error());
+        }
         out.commit();
-        if (new_baseline) new_baseline->publish();
+        if (new_baseline)
+            if (const std::string error = new_baseline->publish(); !error.empty())
+                throw InputError(error);
 
         std::printf("%-28s %s\n", "status", (soc.status + ": " + soc.reason).c_str());
         std::string lost_line;

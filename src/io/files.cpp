@@ -24,14 +24,18 @@ PendingFile::PendingFile(std::string path, const std::string& content, std::stri
     temporary_ =
         folder + "." + name + ".binofeat-" + std::to_string(static_cast<long>(getpid())) + ".tmp";
     const int fd = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-    if (fd < 0) throw InputError(write_error(shown_, errno));
+    if (fd < 0) {
+        error_ = write_error(shown_, errno);
+        published_ = true;  // nothing to remove
+        return;
+    }
     int error = 0;
     for (std::size_t done = 0; done < content.size() && error == 0;) {
         const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
         if (n > 0) {
             done += static_cast<std::size_t>(n);
-        } else if (n < 0 && errno != EINTR) {
-            error = errno;
+        } else if (n == 0 || errno != EINTR) {
+            error = n == 0 ? EIO : errno;
         }
     }
     // A file system may report a full disk only when the data reach it.
@@ -39,7 +43,8 @@ PendingFile::PendingFile(std::string path, const std::string& content, std::stri
     if (::close(fd) != 0 && error == 0 && errno != EINTR) error = errno;
     if (error != 0) {
         ::unlink(temporary_.c_str());
-        throw InputError(write_error(shown_, error));
+        error_ = write_error(shown_, error);
+        published_ = true;
     }
 }
 
@@ -47,19 +52,21 @@ PendingFile::~PendingFile() {
     if (!published_) ::unlink(temporary_.c_str());
 }
 
-void PendingFile::publish() {
+std::string PendingFile::publish() {
+    if (!error_.empty()) return error_;
+    published_ = true;
     if (std::rename(temporary_.c_str(), path_.c_str()) != 0) {
         const int error = errno;
         ::unlink(temporary_.c_str());
-        published_ = true;  // nothing left to remove
-        throw InputError(write_error(shown_, error));
+        return write_error(shown_, error);
     }
-    published_ = true;
+    return "";
 }
 
 void write_file_atomically(const std::string& path, const std::string& content,
                            const std::string& shown) {
-    PendingFile(path, content, shown).publish();
+    PendingFile file(path, content, shown);
+    if (std::string error = file.publish(); !error.empty()) throw InputError(error);
 }
 
 }  // namespace binofeat

@@ -21,7 +21,10 @@ std::string write_error(const std::string& path, int error);
 // A whole file written under a temporary name beside `path` (".NAME.binofeat-PID.tmp"), every
 // write checked and synced, then renamed onto `path` by publish(): readers see the old file or
 // the whole new one, never a part, and a failure leaves `path` as it was. Destroyed
-// unpublished, the temporary file is removed.
+// unpublished, the temporary file is removed. It throws nothing: error() and publish() say
+// what failed, so that the caller throws from its own frame (binofeat-sim does, after the
+// simulation, where an exception from a deeper frame trips AddressSanitizer's false stack
+// reports under SystemC).
 class PendingFile {
   public:
     // Messages name the file as `shown` if given (a staging folder's file by its final place).
@@ -29,11 +32,14 @@ class PendingFile {
     ~PendingFile();
     PendingFile(const PendingFile&) = delete;
     PendingFile& operator=(const PendingFile&) = delete;
-    void publish();
+    // "" once the whole content is in the temporary file; else write_error()'s line.
+    const std::string& error() const { return error_; }
+    // Renames the temporary file onto `path`: "" done, else the line saying why not.
+    std::string publish();
     const std::string& path() const { return path_; }
 
   private:
-    std::string path_, temporary_, shown_;
+    std::string path_, temporary_, shown_, error_;
     bool published_ = false;
 };
 
