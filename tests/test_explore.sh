@@ -225,7 +225,11 @@ EOF
 # terminal; on a terminal one line rewritten in place, the ETA only once a point has finished.
 progress_checks() {
     check "progress in a log: no carriage return" test "$(grep -c $'\r' "$tmp/local.txt")" -eq 0
-    check "progress in a log: one line a 5 s, and the last" test "$(grep -c '^binofeat-explore: .* done (' "$tmp/local.txt")" -le 3
+    # At most one line per 5 s of the sweep's own time (its last line says how long it took; a
+    # sanitized or loaded run is slower), plus the last one.
+    local took
+    took=$(sed -n 's/^binofeat-explore: 3 done (0 skipped) in \([0-9]*\) s$/\1/p' "$tmp/local.txt")
+    check "progress in a log: one line a 5 s, and the last" test "$(grep -c '^binofeat-explore: .* done (' "$tmp/local.txt")" -le $(( ${took:-0} / 5 + 2 ))
     check "progress in a log: the last line" grep -q "^binofeat-explore: 3 done (0 skipped) in [0-9]* s$" "$tmp/local.txt"
     if script -qec true /dev/null >/dev/null 2>&1; then
         script -qec "$(printf '%q ' "$explore" "${slow[@]}" --frames 2 --out "$tmp/tty")" /dev/null >"$tmp/tty.txt" 2>&1
