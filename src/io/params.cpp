@@ -69,6 +69,11 @@ std::string ParamTable::nearest(const std::string& key) const {
     std::string best;
     std::size_t best_distance = allowed + 1;
     for (const auto& e : entries_) {
+        // Lengths further apart than the edits allowed cannot be close (and a long garbage key
+        // is not compared in full with every name).
+        const std::size_t apart =
+            key.size() > e.name.size() ? key.size() - e.name.size() : e.name.size() - key.size();
+        if (apart > allowed) continue;
         const std::size_t d = edit_distance(key, e.name);
         if (d < best_distance) {
             best_distance = d;
