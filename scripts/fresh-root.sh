@@ -4,18 +4,19 @@
 # commands run there as root with nothing of this machine's environment. Prints how long each
 # took; exits non-zero if either fails. docs/fresh_root.md.
 #
-#   bash scripts/fresh-root.sh [--keep] [--dir DIR] [--mirror URL]
+#   bash scripts/fresh-root.sh [--keep] [--dir DIR] [--mirror URL] [--offline]
 #
 # --keep leaves the root (and its build) in DIR for a look afterwards; --dir puts it there
 # (default: a new folder under /var/tmp); --mirror is the Debian mirror (default: the first one
-# this machine's apt sources name). Needs root. The first command runs with the network (it
-# installs packages); the second in a network namespace of its own with only a loopback, so the
-# tests' services (munge, Slurm, sshd) are the root's own and nothing is fetched.
+# this machine's apt sources name); --offline runs the second command in a network namespace of
+# its own with only a loopback (nothing can be fetched; in a gVisor sandbox Slurm cannot bind
+# there). Needs root. Each command has its own mount and PID namespaces.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$(pwd)
 
 keep=0
+offline=0
 dir=""
 mirror=""
 while [ $# -gt 0 ]; do
@@ -23,7 +24,8 @@ while [ $# -gt 0 ]; do
     --keep) keep=1 ;;
     --dir) dir="$2"; shift ;;
     --mirror) mirror="$2"; shift ;;
-    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --offline) offline=1 ;;
+    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "fresh-root.sh: error: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -111,7 +113,7 @@ status=0
 summary=()
 for i in 0 1; do
   command=${commands[$i]}
-  network=$([ "$i" -eq 0 ] && echo shared || echo isolated)
+  network=$([ "$i" -eq 1 ] && [ "$offline" -eq 1 ] && echo isolated || echo shared)
   log="$logs/command$((i + 1)).log"
   echo "fresh-root.sh: [$((i + 1))/2] $command (log: $log)"
   start=$(seconds)
