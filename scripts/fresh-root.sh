@@ -25,7 +25,7 @@ while [ $# -gt 0 ]; do
     --dir) dir="$2"; shift ;;
     --mirror) mirror="$2"; shift ;;
     --offline) offline=1 ;;
-    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "fresh-root.sh: error: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
