@@ -85,6 +85,10 @@ deb $mirror bookworm-updates main
 deb ${mirror%/debian*}/debian-security bookworm-security main
 EOF
 cp /etc/resolv.conf "$root/etc/resolv.conf"
+# The machine's name resolves on the machine, as Debian's installer and cloud images set it up
+# (debootstrap writes only localhost).
+printf '127.0.0.1\tlocalhost\n127.0.1.1\t%s\n::1\t\tlocalhost ip6-localhost ip6-loopback\n' \
+  "$(hostname)" >"$root/etc/hosts"
 # The committed state of this branch, as a clone gets it.
 git clone --quiet --no-hardlinks "$repo" "$root/root/binofeat"
 echo "fresh-root.sh: root ready in $(( $(seconds) - t0 )) s ($(git -C "$repo" rev-parse --short HEAD))"

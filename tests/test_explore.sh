@@ -446,7 +446,7 @@ CFG
         port=$((20000 + RANDOM % 20000))
         cat >"$s/slurm.conf" <<CFG
 ClusterName=binofeat
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmUser=$(id -un)
 SlurmdUser=root
 AuthType=auth/munge
@@ -468,7 +468,7 @@ SelectTypeParameters=CR_Core
 SchedulerType=sched/backfill
 MpiDefault=none
 ReturnToService=2
-NodeName=$host CPUs=$(nproc) State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
 PartitionName=explore Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CFG
         export SLURM_CONF=$s/slurm.conf

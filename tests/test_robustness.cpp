@@ -491,23 +491,34 @@ TEST_P(Interruption, SigtermIsExit143AndASecondSignalLeavesTheFolderAsItWas) {
     EXPECT_TRUE(staging_left("term_out").empty());
 
     // The cycle-level twin at 1024x768 takes about half a second a frame: the second signal comes
-    // once the first has been taken (two sent at once would be delivered as one) and long
-    // before the frame in progress ends.
-    earlier_run("twice_out");
-    const auto before = folder("twice_out");
-    pid = start("--quiet --config " + kSource +
-                    "/configs/paper.cfg --set soc.check_mode=true --set soc.width=1024 "
-                    "--set soc.height=768 --frames 20000 --out twice_out",
-                "twice.log");
-    std::this_thread::sleep_for(std::chrono::seconds(2));
-    kill(pid, SIGINT);
-    for (int i = 0; i < 200 && slurp("twice.log").find("stopping after") == std::string::npos; ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    kill(pid, SIGINT);
-    EXPECT_EQ(130, wait_exit(pid));
-    EXPECT_NE(std::string::npos, slurp("twice.log").find("the output folder is unchanged"));
-    EXPECT_TRUE(folder("twice_out") == before);
-    EXPECT_TRUE(staging_left("twice_out").empty());
+    // once the first has been taken (two sent at once would be delivered as one) and, nearly
+    // always, before the frame in progress ends. Where that frame ended first (the run then
+    // wrote its set before the second signal), the set must be whole, and the case is tried
+    // again: one of three tries must leave the folder as it was.
+    bool unchanged = false;
+    for (int attempt = 0; attempt < 3 && !unchanged; ++attempt) {
+        earlier_run("twice_out");
+        const auto before = folder("twice_out");
+        pid = start("--quiet --config " + kSource +
+                        "/configs/paper.cfg --set soc.check_mode=true --set soc.width=1024 "
+                        "--set soc.height=768 --frames 20000 --out twice_out",
+                    "twice.log");
+        std::this_thread::sleep_for(std::chrono::seconds(2));
+        kill(pid, SIGINT);
+        for (int i = 0; i < 200 && slurp("twice.log").find("stopping after") == std::string::npos;
+             ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        kill(pid, SIGINT);
+        EXPECT_EQ(130, wait_exit(pid));
+        EXPECT_TRUE(staging_left("twice_out").empty());
+        unchanged = slurp("twice.log").find("the output folder is unchanged") != std::string::npos;
+        if (unchanged) {
+            EXPECT_TRUE(folder("twice_out") == before);
+        } else {
+            expect_whole_set("twice_out", "the frame ended before the second signal");
+        }
+    }
+    EXPECT_TRUE(unchanged) << "no try's second signal came before its frame ended";
 }
 
 // A signal at any moment of a short run (starting, simulating, writing, replacing the folder)
