@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "explore_run.hpp"
+#include "io/params.hpp"
 
 namespace binofeat::explore {
 
@@ -323,22 +324,6 @@ double Goal::shortfall(double v) const {
 
 namespace {
 
-// The edit distance of two names (insertions, deletions, substitutions).
-std::size_t distance(const std::string& a, const std::string& b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        std::size_t diagonal = row[0];
-        row[0] = i;
-        for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-            diagonal = up;
-        }
-    }
-    return row[b.size()];
-}
-
 std::optional<double> number_in(const Json& row, const std::string& figure) {
     if (!row.contains(figure) || !row[figure].is_number()) return {};
     return row[figure].get<double>();
@@ -353,7 +338,7 @@ void check_figure(const std::string& figure, const std::string& option,
     std::vector<std::pair<std::size_t, std::string>> near;
     const std::string family = figure.substr(0, figure.find('.'));
     for (const std::string& k : known) {
-        const std::size_t d = distance(figure, k);
+        const std::size_t d = edit_distance(figure, k);
         if (d <= std::max<std::size_t>(2, figure.size() / 3) ||
             k.compare(0, family.size() + 1, family + ".") == 0 ||
             k.find(figure) != std::string::npos)

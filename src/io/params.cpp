@@ -44,7 +44,8 @@ double parse_number(const std::string& key, const std::string& text) {
     return v;
 }
 
-// The Levenshtein distance between a and b (insertions, deletions, substitutions).
+}  // namespace
+
 std::size_t edit_distance(const std::string& a, const std::string& b) {
     std::vector<std::size_t> row(b.size() + 1);
     for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -59,8 +60,6 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
     }
     return row[b.size()];
 }
-
-}  // namespace
 
 std::string ParamTable::nearest(const std::string& key) const {
     // Close means at most one edit per four characters of the key (one at least, three at

@@ -11,6 +11,10 @@
 
 namespace binofeat {
 
+// The Levenshtein distance between two names (insertions, deletions, substitutions): what
+// "did you mean" suggestions are ranked by (parameters here, sweep figures in binofeat-explore).
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
 // Raised for any bad parameter; the message is one line and names the parameter.
 class ParamError : public std::runtime_error {
   public:
