@@ -2,6 +2,7 @@
 import csv
 import errno
 import html
+import json
 import math
 import os
 import re
@@ -80,6 +81,18 @@ class Page:
             with open(temp, "w") as f:
                 f.write(doc)
         write_whole(path, put)
+
+
+def read_json(path, missing):
+    """The JSON document at path; a ReportError naming the file if it is absent (`missing`
+    says what the user should have) or cannot be read as JSON."""
+    if not os.path.isfile(path):
+        raise ReportError(f"{path}: {missing}")
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        raise ReportError(f"{path}: unreadable: {e}") from e
 
 
 def write_whole(path, write):

@@ -1,13 +1,12 @@
 """`report.py run DIR`: pictures and a page from a binofeat-sim --out directory."""
 import html
-import json
 import math
 import os
 import re
 
 import numpy as np
 
-from .common import Page, ReportError, attempt, plt, save
+from .common import Page, ReportError, attempt, plt, read_json, save
 from .vcd import Vcd
 
 # Rows of the timeline (paper Figure 4): (stage in frames[].stages, image side or None).
@@ -496,13 +495,7 @@ def stage_rows(run):
 
 def cmd_run(d):
     stats_path = os.path.join(d, "stats.json")
-    if not os.path.isfile(stats_path):
-        raise ReportError(f"{stats_path}: not found (expected a binofeat-sim --out directory)")
-    try:
-        with open(stats_path) as f:
-            stats = json.load(f)
-    except (OSError, ValueError) as e:
-        raise ReportError(f"{stats_path}: unreadable: {e}") from e
+    stats = read_json(stats_path, "not found (expected a binofeat-sim --out directory)")
     if not isinstance(stats, dict):
         raise ReportError(f"{stats_path}: not a JSON object")
     run = Run(d, stats)

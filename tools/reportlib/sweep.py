@@ -10,7 +10,7 @@ import os
 import re
 import urllib.parse
 
-from .common import Page, ReportError, attempt, plt, save
+from .common import Page, ReportError, attempt, plt, read_json, save
 
 FIGURES = [("fps", "fps"), ("latency_p50_cycles", "latency p50"),
            ("latency_p99_cycles", "latency p99"), ("ddr.MBps", "DDR traffic [MB/s]")]
@@ -74,13 +74,7 @@ class Sweep:
 
     def __init__(self, d):
         path = os.path.join(d, "results.json")
-        if not os.path.exists(path):
-            raise ReportError(f"{path}: no such file (run binofeat-explore first)")
-        try:
-            with open(path) as f:
-                data = json.load(f)
-        except ValueError as e:
-            raise ReportError(f"{path}: not JSON: {e}") from e
+        data = read_json(path, "no such file (run binofeat-explore first)")
         if isinstance(data, dict):
             rows = data.get("points")
             meta = data
