@@ -94,9 +94,17 @@ target_link_libraries(binofeat_io PUBLIC binofeat_params binofeat_scene opencv_c
                       opencv_calib3d PRIVATE JPEG::JPEG PNG::PNG TBB::tbb ${CMAKE_DL_LIBS})
 target_include_directories(binofeat_io PUBLIC ${OpenCV_INCLUDE_DIRS})
 
-# Hardware models without SystemC: the DDR3 device timing and the FPGA resource model.
-add_library(binofeat_hw STATIC models/ddr3_device.cpp models/resources.cpp models/config.cpp)
-target_include_directories(binofeat_hw PUBLIC models src)
+# The blocks' configurations (models/<block>/<block>_config.cpp, the SoC's in sc_main/) and the
+# hardware models without SystemC: the DDR3 device timing and the FPGA resource model.
+set(BINOFEAT_BLOCKS arm camera capture ddr dma ethernet feature_extractor frame_buffers
+    match_executor rectifier tx_fifo)
+set(BINOFEAT_BLOCK_CONFIGS)
+foreach(block ${BINOFEAT_BLOCKS})
+  list(APPEND BINOFEAT_BLOCK_CONFIGS models/${block}/${block}_config.cpp)
+endforeach()
+add_library(binofeat_hw STATIC ${BINOFEAT_BLOCK_CONFIGS} models/ddr/ddr3_device.cpp
+            models/common/resources.cpp sc_main/soc_config.cpp)
+target_include_directories(binofeat_hw PUBLIC models sc_main src)
 target_link_libraries(binofeat_hw PUBLIC binofeat_params)
 
 # The fuzz targets: libFuzzer programs with BINOFEAT_FUZZ (which builds nothing else), their seed
@@ -179,11 +187,13 @@ binofeat_test(test_resources LIBS binofeat_hw LABELS fast)
 # The SoC model: one SystemC module per block (models/), the top level (sc_main/).
 add_library(binofeat_models STATIC
   models/common/tracer.cpp models/common/stats.cpp models/common/performance.cpp
-  models/common/registers.cpp models/ddr.cpp models/frame_buffers.cpp
-  models/camera.cpp models/capture.cpp models/rectifier.cpp
-  models/multi_buffer.cpp models/feature_extractor.cpp models/match_executor.cpp models/dma.cpp
-  models/arm.cpp models/ethernet.cpp models/cycle/match_executor_cycle.cpp
-  models/cycle/feature_extractor_cycle.cpp models/cycle/rectifier_emit.cpp sc_main/soc.cpp)
+  models/common/registers.cpp models/ddr/ddr.cpp models/frame_buffers/frame_buffers.cpp
+  models/camera/camera.cpp models/capture/capture.cpp models/rectifier/rectifier.cpp
+  models/rectifier/rectifier_cycle.cpp models/multi_buffer/multi_buffer.cpp
+  models/feature_extractor/feature_extractor.cpp
+  models/feature_extractor/feature_extractor_cycle.cpp models/match_executor/match_executor.cpp
+  models/match_executor/match_executor_cycle.cpp models/tx_fifo/tx_fifo.cpp models/dma/dma.cpp
+  models/arm/arm.cpp models/ethernet/ethernet.cpp sc_main/soc.cpp)
 target_include_directories(binofeat_models PUBLIC models sc_main)
 target_include_directories(binofeat_models PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(binofeat_models PUBLIC binofeat_io binofeat_hw PkgConfig::SYSTEMC)

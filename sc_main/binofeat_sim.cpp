@@ -30,12 +30,12 @@
 
 #include "baseline.hpp"
 #include "cli.hpp"
+#include "common/resources.hpp"
 #include "eval/eval.hpp"
 #include "io/io.hpp"
 #include "io/params.hpp"
 #include "io/results.hpp"
 #include "output_set.hpp"
-#include "resources.hpp"
 #include "result_files.hpp"
 #include "scene/scene.hpp"
 #include "soc.hpp"

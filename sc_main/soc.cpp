@@ -30,10 +30,11 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     if (source.cameras() < cfg.cameras()) {
         throw InputError("binocular mode needs a right camera input (" + source.describe() + ")");
     }
-    if (cfg.rect.calib.empty()) {
-        maps_[0] = maps_[1] = RectifyMap::identity(cfg.width, cfg.height, cfg.rect.frac_bits);
+    if (cfg.rectifier.calib.empty()) {
+        maps_[0] = maps_[1] = RectifyMap::identity(cfg.width, cfg.height, cfg.rectifier.frac_bits);
     } else {
-        StereoMaps m = load_stereo_maps(cfg.rect.calib, cfg.width, cfg.height, cfg.rect.frac_bits);
+        StereoMaps m =
+            load_stereo_maps(cfg.rectifier.calib, cfg.width, cfg.height, cfg.rectifier.frac_bits);
         maps_[0] = std::move(m.left);
         maps_[1] = std::move(m.right);
     }
@@ -54,22 +55,28 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     const int cams = cfg.cameras();
     // The rectification LUTs a real map needs, unless they are held on chip.
     std::vector<std::uint8_t> luts[2];
-    if (cfg.rect.map == "lut_ddr") {
+    if (cfg.rectifier.map == "lut_ddr") {
         for (int c = 0; c < cams; ++c)
             if (!maps_[c].is_identity()) luts[c] = pack_lut(maps_[c]);
         address_map_.lut_bytes = std::max(luts[0].size(), luts[1].size());
     }
     ddr = std::make_unique<Ddr>("ddr", pl_, cfg.ddr, address_map_, stats, tracer);
     for (int c = 0; c < cams; ++c) ddr->preload(address_map_.lut(c), luts[c]);
-    frame_buffers = std::make_unique<FrameBuffers>("frame_buffers", cfg_, stats, tracer);
+    frame_buffers = std::make_unique<FrameBuffers>("frame_buffers", cfg.frame_buffers,
+                                                   cfg.cameras(), stats, tracer);
+    // What the blocks take from the others: the HP ports' shape (the DDR's), and the time the
+    // processor takes for an AXI-Lite access to a block's registers (the ARM's).
+    const AxiPort port = axi_port(cfg.ddr);
+    const int register_access_cycles = cfg.arm.reg_access_cycles;
     // The Zynq's ports: the PL masters on the four HP ports, the processor on its own.
     const char* hp[] = {"S_AXI_HP0", "S_AXI_HP1"};
     for (int c = 0; c < cams; ++c) {
         const std::string side = c ? "R" : "L";
-        camera[c] =
-            std::make_unique<Camera>(("camera_" + side).c_str(), c, cfg_, frames, stats, tracer);
-        capture[c] = std::make_unique<Capture>(("capture_" + side).c_str(), c, cfg_, pl_,
-                                               address_map_, *frame_buffers, stats, tracer);
+        camera[c] = std::make_unique<Camera>(("camera_" + side).c_str(), c, cfg.camera, cfg.width,
+                                             cfg.height, frames, stats, tracer);
+        capture[c] = std::make_unique<Capture>(
+            ("capture_" + side).c_str(), c, cfg.capture, cfg.width, cfg.camera.triggered(),
+            register_access_cycles, port, pl_, address_map_, *frame_buffers, stats, tracer);
         camera[c]->cam2cap.bind(capture[c]->cam2cap);
         ddr->add_port(hp[c], "capture_" + side);
         capture[c]->cap2ddr.bind(ddr->axi);
@@ -90,36 +97,48 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     };
     const RectifyMap* maps[2] = {&maps_[0], &maps_[1]};
     if (cfg.check_mode) pl_clock = std::make_unique<ClockTick>("pl_clock", pl_.period());
-    rectifier = std::make_unique<Rectifier>("rectifier", cfg_, pl_, address_map_, *frame_buffers,
-                                            maps, stats, tracer, pl_clock.get());
+    rectifier = std::make_unique<Rectifier>("rectifier", cfg.rectifier, cfg.width, cfg.height, cams,
+                                            cfg.feature_extractor.count, port, pl_, address_map_,
+                                            *frame_buffers, maps, stats, tracer, pl_clock.get());
+    // A section holds algo.max_records key-point records.
     multi_buffer = std::make_unique<MultiBuffer>(
-        "multi_buffer", cfg_, stats, tracer,
+        "multi_buffer", cfg.algo.max_records, cfg.binocular(), stats, tracer,
         [&results](ImageFeatures&& f) { results.image_features(std::move(f)); });
     if (cfg.check_mode) {
         std::vector<StreamWires*> wires;
         for (int l = 0; l < rectifier->lanes(); ++l) wires.push_back(&rectifier->stream_wires(l));
         feature_extractor_cycle = std::make_unique<FeatureExtractorCycle>(
-            "feature_extractor", cfg_, pl_, *pl_clock, wires, *multi_buffer, stats, tracer);
+            "feature_extractor", cfg.feature_extractor, cfg.width, cfg.height, cfg.algo.extractor,
+            pl_, *pl_clock, wires, *multi_buffer, stats, tracer);
     } else {
-        feature_extractor = std::make_unique<FeatureExtractor>("feature_extractor", cfg_, pl_,
-                                                               *multi_buffer, stats, tracer);
+        feature_extractor = std::make_unique<FeatureExtractor>(
+            "feature_extractor", cfg.feature_extractor, cfg.width, cfg.height, cfg.algo.extractor,
+            pl_, *multi_buffer, stats, tracer);
         if (work_) {
             feature_extractor->expected = [this](int camera, int n) {
                 return work_->expected(camera, n);
             };
         }
     }
-    tx_fifo = std::make_unique<TxFifo>("tx_fifo", cfg.me.tx_fifo_depth, stats, tracer);
+    tx_fifo = std::make_unique<TxFifo>("tx_fifo", cfg.tx_fifo.depth, stats, tracer);
     if (cfg.check_mode) {
         match_executor_cycle = std::make_unique<MatchExecutorCycle>(
-            "match_executor", cfg_, pl_, *pl_clock, *multi_buffer, *tx_fifo, stats, tracer);
+            "match_executor", cfg.match_executor, cfg.binocular(), register_access_cycles,
+            cfg.check_inject_cycles, pl_, *pl_clock, *multi_buffer, *tx_fifo, stats, tracer);
     } else {
-        match_executor = std::make_unique<MatchExecutor>("match_executor", cfg_, pl_, *multi_buffer,
-                                                         *tx_fifo, stats, tracer);
+        match_executor = std::make_unique<MatchExecutor>(
+            "match_executor", cfg.match_executor, cfg.binocular(), register_access_cycles, pl_,
+            *multi_buffer, *tx_fifo, stats, tracer);
     }
-    dma = std::make_unique<Dma>("dma", cfg_, pl_, *tx_fifo, stats, tracer);
-    arm = std::make_unique<Arm>("arm", cfg_, pl_, stats, tracer);
-    ethernet = std::make_unique<EthernetMac>("ethernet", cfg_, stats, tracer);
+    dma = std::make_unique<Dma>("dma", cfg.dma, register_access_cycles, port, pl_, *tx_fifo, stats,
+                                tracer);
+    // The driver's constants: the thresholds it programs, the cameras it enables, the result
+    // ring it reads and the UDP payload it fills.
+    const ArmSoftware software{cfg.algo.match, cfg.binocular(),
+                               static_cast<std::uint64_t>(cfg.dma.ring_bytes),
+                               cfg.ethernet.max_payload};
+    arm = std::make_unique<Arm>("arm", cfg.arm, software, port, pl_, stats, tracer);
+    ethernet = std::make_unique<EthernetMac>("ethernet", cfg.ethernet, stats, tracer);
     ethernet->on_sent = [&results](PcapRecord&& r) { results.packet(std::move(r)); };
     ddr->add_port("S_AXI_HP2", "rectifier");
     rectifier->rect2ddr.bind(ddr->axi);
@@ -158,8 +177,8 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     // after its time (at least: it grows with the longest frame latency, advance_trace).
     const double camera_ps =
         static_cast<double>(camera[0]->frame_period_pclk()) * 1e6 / cfg.camera.pclk_mhz;
-    const double extractor_ps = static_cast<double>(cams) / cfg.fe.count * cfg.width * cfg.height *
-                                static_cast<double>(stats.pl_ps());
+    const double extractor_ps = static_cast<double>(cams) / cfg.feature_extractor.count *
+                                cfg.width * cfg.height * static_cast<double>(stats.pl_ps());
     trace_lag_ps_ = static_cast<std::uint64_t>(4 * std::max(camera_ps, extractor_ps));
     watchdog_ps_ = cfg.watchdog_cycles > 0
                        ? static_cast<std::uint64_t>(cfg.watchdog_cycles) * stats.pl_ps()

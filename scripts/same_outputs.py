@@ -70,13 +70,13 @@ REGIMES = {
 # Written by the host, not the model: how fast the simulation ran, and (in "config") the
 # parameters under the names of the build's vocabulary, compared through config.cfg instead.
 HOST_KEYS = ("simulator", "config")
-ALIASES = {"rect.": "rectifier.", "fe.": "feature_extractor.", "me.": "match_executor.",
+ALIASES = {"me.tx_fifo_depth": "tx_fifo.depth", "rect.": "rectifier.", "fe.": "feature_extractor.", "me.": "match_executor.",
            "eth.": "ethernet."}
 
 
 def full_name(key):
     for short, full in ALIASES.items():
-        if key.startswith(short):
+        if key == short or (short.endswith(".") and key.startswith(short)):
             return full + key[len(short):]
     return key
 

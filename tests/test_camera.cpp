@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "camera.hpp"
+#include "camera/camera.hpp"
+#include "camera/camera_config.hpp"
 #include "common/stats.hpp"
 #include "common/stream.hpp"
 #include "common/tracer.hpp"
-#include "config.hpp"
 
 namespace binofeat::model {
 namespace {
@@ -102,7 +102,7 @@ struct Driver : sc_core::sc_module {
 };
 
 struct Bench {
-    SocConfig cfg;
+    CameraConfig cfg;
     BlankFrames frames;
     std::unique_ptr<Camera> camera;
     std::unique_ptr<Sink> sink;
@@ -110,17 +110,14 @@ struct Bench {
 
     Bench(const std::string& name, const Case& c, Stats& stats, Tracer& tracer)
         : frames(static_cast<int>(c.triggers.size())) {
-        cfg.mode = "monocular";
-        cfg.width = kWidth;
-        cfg.height = kHeight;
-        cfg.camera.mode = "trigger";
-        cfg.camera.pclk_mhz = kPclkMhz;
-        cfg.camera.hblank = kHblank;
-        cfg.camera.vblank = kVblank;
-        cfg.camera.exposure_us = static_cast<double>(c.exposure) / kPclkMhz;
-        cfg.camera.overlapped_exposure = c.overlapped;
-        camera =
-            std::make_unique<Camera>(("camera_" + name).c_str(), 0, cfg, frames, stats, tracer);
+        cfg.mode = "trigger";
+        cfg.pclk_mhz = kPclkMhz;
+        cfg.hblank = kHblank;
+        cfg.vblank = kVblank;
+        cfg.exposure_us = static_cast<double>(c.exposure) / kPclkMhz;
+        cfg.overlapped_exposure = c.overlapped;
+        camera = std::make_unique<Camera>(("camera_" + name).c_str(), 0, cfg, kWidth, kHeight,
+                                          frames, stats, tracer);
         sink = std::make_unique<Sink>(("sink_" + name).c_str(), g_vsync[name]);
         driver = std::make_unique<Driver>(("driver_" + name).c_str(), *camera, c);
         camera->cam2cap.bind(sink->cam2cap);

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "ddr3_device.hpp"
+#include "ddr/ddr3_device.hpp"
 #include "io/params.hpp"
 
 namespace binofeat::model {

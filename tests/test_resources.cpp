@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/resources.hpp"
 #include "io/params.hpp"
-#include "resources.hpp"
 
 namespace binofeat::model {
 namespace {
@@ -110,7 +110,7 @@ TEST(Table1, MatcherRowIsReproducedBySixCores) {
     int best = 0;
     double best_err = 1e9;
     for (int n = 1; n <= 16; ++n) {
-        c.me.cores = n;
+        c.match_executor.cores = n;
         const double e = worst(matcher(estimate_resources(c)), kMatcher);
         if (e < best_err) {
             best_err = e;
@@ -118,7 +118,7 @@ TEST(Table1, MatcherRowIsReproducedBySixCores) {
         }
     }
     EXPECT_EQ(best, kPaperMatchCores);
-    c.me.cores = kPaperMatchCores;
+    c.match_executor.cores = kPaperMatchCores;
     expect_within(matcher(estimate_resources(c)), kMatcher, 0.10, "matcher");
     // At the preset's 8 cores the logic is larger than the paper's: its design had fewer.
     const Resources at8 = matcher(estimate_resources(paper_preset()));
@@ -130,7 +130,7 @@ TEST(Table1, MatcherRowIsReproducedBySixCores) {
 TEST(Scaling, MoreMatchCoresMoreLogic) {
     SocConfig c = paper_preset();
     const Resources a = matcher(estimate_resources(c));
-    c.me.cores *= 2;
+    c.match_executor.cores *= 2;
     const Resources b = matcher(estimate_resources(c));
     EXPECT_GT(b.lut, a.lut);
     EXPECT_GT(b.ff, a.ff);
@@ -171,7 +171,7 @@ TEST(Scaling, WiderImageMoreLineBufferBram) {
 TEST(Scaling, TwoExtractorsDoubleTheDatapath) {
     SocConfig c = paper_preset();
     const auto one = estimate_resources(c);
-    c.fe.count = 2;
+    c.feature_extractor.count = 2;
     const auto two = estimate_resources(c);
     for (const char* name : {"feature_extractor.detector", "feature_extractor.descriptor"}) {
         const Resources& a = find_block(one, name).r;
@@ -190,13 +190,13 @@ TEST(Scaling, TwoExtractorsDoubleTheDatapath) {
 TEST(Rectifier, WhereTheMapLives) {
     SocConfig c = paper_preset();
     const double identity = find_block(estimate_resources(c), "rectifier").r.bram;
-    c.rect.calib = "configs/opencv_stereo_calib.yml";  // only its presence matters here
+    c.rectifier.calib = "configs/opencv_stereo_calib.yml";  // only its presence matters here
     const double ddr = find_block(estimate_resources(c), "rectifier").r.bram;
     EXPECT_DOUBLE_EQ(ddr - identity, bram36_for(4 * 640, 30));  // the LUT FIFO, 30-bit entries
-    c.fe.count = 2;
+    c.feature_extractor.count = 2;
     EXPECT_DOUBLE_EQ(find_block(estimate_resources(c), "rectifier").r.bram, 2 * ddr);
-    c.fe.count = 1;
-    c.rect.map = "lut_bram";
+    c.feature_extractor.count = 1;
+    c.rectifier.map = "lut_bram";
     const auto blocks = estimate_resources(c);
     const double bram = find_block(blocks, "rectifier").r.bram;
     EXPECT_GT(bram * 36864, 18e6);  // two 640x480 tables of 30-bit entries: 18.4 Mb

@@ -13,9 +13,9 @@
 #include <regex>
 #include <sstream>
 
-#include "config.hpp"
 #include "io/params.hpp"
 #include "program.hpp"
+#include "soc_config.hpp"
 
 using binofeat::test::slurp;
 using nlohmann::json;
@@ -136,10 +136,11 @@ TEST(Status, FramesAutoAtItsCapIsUnconverged) {
 }
 
 // Every --config applies first (in the order given), then every --set (in the order given),
-// wherever they stand.
+// wherever they stand. The short section names of earlier versions (me.*, eth.*) stand for the
+// blocks' names; what a run writes uses the blocks' names.
 TEST(Options, ConfigThenSetWhateverTheirOrder) {
     {
-        std::ofstream("status_a.cfg") << "me.cores = 3\neth.rate_mbps = 100\n";
+        std::ofstream("status_a.cfg") << "match_executor.cores = 3\neth.rate_mbps = 100\n";
         std::ofstream("status_b.cfg") << "me.cores = 5\n";
     }
     const std::string out = "status_order.txt";
@@ -148,16 +149,28 @@ TEST(Options, ConfigThenSetWhateverTheirOrder) {
                                           "--config status_b.cfg --list-params >" + out)
                                              .c_str())));
     const std::string params = slurp(out);
-    EXPECT_TRUE(std::regex_search(params, std::regex("\nme\\.cores +2 "))) << params;
-    EXPECT_TRUE(std::regex_search(params, std::regex("\neth\\.rate_mbps +300 "))) << params;
+    EXPECT_TRUE(std::regex_search(
+        params, std::regex("\nmatch_executor\\.cores +2 .*\\{also me\\.cores\\}\n")))
+        << params;
+    EXPECT_TRUE(std::regex_search(params, std::regex("\nethernet\\.rate_mbps +300 "))) << params;
+    EXPECT_TRUE(std::regex_search(
+        params, std::regex("\ntx_fifo\\.depth .*\\{also me\\.tx_fifo_depth\\}\n")));
     ASSERT_EQ(0, WEXITSTATUS(std::system(
                      (kSim + " --config status_a.cfg --config status_b.cfg --list-params >" + out)
                          .c_str())));
-    EXPECT_TRUE(std::regex_search(slurp(out), std::regex("\nme\\.cores +5 ")));
-    EXPECT_TRUE(std::regex_search(slurp(out), std::regex("\neth\\.rate_mbps +100 ")));
+    EXPECT_TRUE(std::regex_search(slurp(out), std::regex("\nmatch_executor\\.cores +5 ")));
+    EXPECT_TRUE(std::regex_search(slurp(out), std::regex("\nethernet\\.rate_mbps +100 ")));
+    // A file that names one parameter twice, once by its alias, is refused.
+    { std::ofstream("status_twice.cfg") << "me.cores = 3\nmatch_executor.cores = 4\n"; }
+    EXPECT_EQ(2, sim("status_twice", "--config status_twice.cfg --frames 1"));
     // The command: the --set before --config is kept.
     ASSERT_EQ(0, sim("status_set_first", "--set me.cores=2 " + kPaper + "--frames 3"));
-    EXPECT_EQ(2, stats("status_set_first")["config"]["me.cores"]);
+    EXPECT_EQ(2, stats("status_set_first")["config"]["match_executor.cores"]);
+    EXPECT_FALSE(stats("status_set_first")["config"].contains("me.cores"));
+    const std::string written = slurp("status_set_first/config.cfg");
+    EXPECT_TRUE(std::regex_search(written, std::regex("\nmatch_executor\\.cores +=  *2\n")))
+        << written;
+    EXPECT_EQ(std::string::npos, written.find("\nme.")) << written;
 }
 
 // A mistyped parameter names the nearest one; a name far from every parameter does not guess.

@@ -14,8 +14,8 @@
 
 #include "common/axi.hpp"
 #include "common/registers.hpp"
-#include "ddr.hpp"
-#include "multi_buffer.hpp"
+#include "ddr/ddr.hpp"
+#include "multi_buffer/multi_buffer.hpp"
 
 namespace binofeat::model {
 namespace {
@@ -226,20 +226,19 @@ TEST(Registers, EffectAtTheEndOfTheAccess) {
 
 int sc_main(int argc, char** argv) {
     testing::InitGoogleTest(&argc, argv);
-    SocConfig cfg;
-    cfg.mode = "monocular";
-    cfg.algo.max_records = 4;
     Clock pl(100);
     Stats stats;
     Tracer tracer;
     AddressMap map;
     map.frame_bytes = 64 * 1024;
-    AxiDdrConfig ideal_cfg = cfg.ddr;
+    DdrConfig ddr3_cfg;
+    DdrConfig ideal_cfg;
     ideal_cfg.model = "ideal";
-    Ddr ddr("ddr", pl, cfg.ddr, map, stats, tracer);
+    Ddr ddr("ddr", pl, ddr3_cfg, map, stats, tracer);
     Ddr ideal("ideal", pl, ideal_cfg, map, stats, tracer);
     std::vector<binofeat::ImageFeatures> written;
-    MultiBuffer mb("multi_buffer", cfg, stats, tracer,
+    // Four records a section, monocular.
+    MultiBuffer mb("multi_buffer", 4, false, stats, tracer,
                    [&written](binofeat::ImageFeatures&& f) { written.push_back(std::move(f)); });
     RegisterBlock block("block");
     Tester t("tester", mb);

@@ -54,6 +54,17 @@ struct AxiMaster {
     unsigned max_burst_bytes() const { return beat_bytes * max_beats; }
 };
 
+// The shape of the port a master sits on: what every master on it may issue.
+struct AxiPort {
+    unsigned beat_bytes = 8;
+    unsigned max_beats = 16;
+    unsigned outstanding = 8;
+    unsigned max_burst_bytes() const { return beat_bytes * max_beats; }
+    AxiMaster master(unsigned id, AxiInFlight* shared = nullptr) const {
+        return {id, beat_bytes, max_beats, outstanding, shared};
+    }
+};
+
 constexpr std::uint64_t kAxiBoundary = 4096;  // no AXI burst crosses a 4 KB boundary
 
 // Delays from the moment a call returns: end of the data phase, and the response.

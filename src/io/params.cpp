@@ -67,16 +67,22 @@ std::string ParamTable::nearest(const std::string& key) const {
     const std::size_t allowed = std::clamp<std::size_t>(key.size() / 4, 1, 3);
     std::string best;
     std::size_t best_distance = allowed + 1;
+    // The names and their aliases: a misspelt alias finds the alias ('me.core', 'me.cores').
+    std::vector<std::string> names;
     for (const auto& e : entries_) {
+        names.push_back(e.name);
+        for (std::string& a : aliases_of(e.name)) names.push_back(std::move(a));
+    }
+    for (const std::string& name : names) {
         // Lengths further apart than the edits allowed cannot be close (and a long garbage key
         // is not compared in full with every name).
         const std::size_t apart =
-            key.size() > e.name.size() ? key.size() - e.name.size() : e.name.size() - key.size();
+            key.size() > name.size() ? key.size() - name.size() : name.size() - key.size();
         if (apart > allowed) continue;
-        const std::size_t d = edit_distance(key, e.name);
+        const std::size_t d = edit_distance(key, name);
         if (d < best_distance) {
             best_distance = d;
-            best = e.name;
+            best = name;
         }
     }
     return best;
@@ -121,9 +127,43 @@ void ParamTable::add_path(const std::string& name, std::string* field, std::stri
     push(std::move(e));
 }
 
+void ParamTable::alias(const std::string& other, const std::string& name) {
+    if (other.empty() || name.empty() || (other.back() == '.') != (name.back() == '.'))
+        throw std::logic_error("alias '" + other + "' -> '" + name +
+                               "': not two names or sections");
+    aliases_.emplace_back(other, name);
+}
+
+std::string ParamTable::resolve(const std::string& key) const {
+    for (const auto& [other, name] : aliases_) {
+        if (other.back() != '.' && key == other) return name;
+    }
+    for (const auto& [other, name] : aliases_) {
+        if (other.back() == '.' && key.compare(0, other.size(), other) == 0)
+            return name + key.substr(other.size());
+    }
+    return key;
+}
+
+std::vector<std::string> ParamTable::aliases_of(const std::string& name) const {
+    std::vector<std::string> out;
+    for (const auto& [other, target] : aliases_) {
+        std::string spelled;
+        if (other.back() != '.' && target == name) {
+            spelled = other;
+        } else if (other.back() == '.' && name.compare(0, target.size(), target) == 0) {
+            spelled = other + name.substr(target.size());
+        }
+        // A section alias stands for a name only where no parameter alias took that spelling.
+        if (!spelled.empty() && resolve(spelled) == name) out.push_back(spelled);
+    }
+    return out;
+}
+
 const ParamTable::Entry* ParamTable::find(const std::string& key) const {
+    const std::string name = resolve(key);
     for (const auto& e : entries_) {
-        if (e.name == key) return &e;
+        if (e.name == name) return &e;
     }
     return nullptr;
 }
@@ -289,6 +329,9 @@ std::string ParamTable::describe() const {
         }
         if (value != e.default_text)
             os << " {default " << (e.default_text.empty() ? "\"\"" : e.default_text) << "}";
+        const std::vector<std::string> others = aliases_of(e.name);
+        for (std::size_t i = 0; i < others.size(); ++i)
+            os << (i ? ", " : " {also ") << others[i] << (i + 1 == others.size() ? "}" : "");
         os << '\n';
     }
     return os.str();

@@ -58,6 +58,16 @@ class ParamTable {
     // ParamError with file:line.
     void load_file(const std::string& path);
 
+    // Another name for a parameter, or, with both names ending in '.', for every parameter of a
+    // section: alias("me.", "match_executor.") lets 'me.cores' stand for 'match_executor.cores'.
+    // A parameter's own alias goes before its section's. --list-params shows the aliases;
+    // to_config() and to_json() write the names.
+    void alias(const std::string& other, const std::string& name);
+    // The parameter name `key` stands for: itself, or what its alias names.
+    std::string resolve(const std::string& key) const;
+    // The other names that stand for parameter `name`, in the order the aliases were made.
+    std::vector<std::string> aliases_of(const std::string& name) const;
+
     bool has(const std::string& key) const { return find(key) != nullptr; }
     // The parameter whose name is closest to `key` by edit distance, if it is close (a typo,
     // not another parameter): "" otherwise. set() names it for an unknown key.
@@ -79,6 +89,7 @@ class ParamTable {
     const Entry* find(const std::string& key) const;
     void push(Entry e);
     std::vector<Entry> entries_;
+    std::vector<std::pair<std::string, std::string>> aliases_;  // other name -> name
 };
 
 // Minimal JSON string escaping for the writers.

@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <string>
 
-#include "config.hpp"
 #include "fuzz_scratch.hpp"
 #include "io/params.hpp"
+#include "soc_config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace binofeat;

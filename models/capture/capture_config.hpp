@@ -1,0 +1,19 @@
+// The configuration of the capture block: its line FIFO and clock-domain crossing
+// (docs/parameters.md).
+#pragma once
+
+namespace binofeat {
+class ParamTable;
+}
+
+namespace binofeat::model {
+
+struct CaptureConfig {
+    int fifo_lines = 2;  // line FIFO between DVP and AXI
+    int cdc_cycles = 2;  // PL cycles to cross from the pixel clock
+};
+
+// Binds the fields to the `capture.*` parameters.
+void register_params(ParamTable& t, CaptureConfig& c);
+
+}  // namespace binofeat::model

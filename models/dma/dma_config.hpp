@@ -1,0 +1,17 @@
+// The configuration of the DMA: the DDR result ring (docs/parameters.md).
+#pragma once
+
+namespace binofeat {
+class ParamTable;
+}
+
+namespace binofeat::model {
+
+struct DmaConfig {
+    int ring_bytes = 1 << 20;  // DDR result ring the ARM reads from
+};
+
+// Binds the fields to the `dma.*` parameters.
+void register_params(ParamTable& t, DmaConfig& c);
+
+}  // namespace binofeat::model

@@ -1,0 +1,45 @@
+// Ethernet MAC stub: a transmit queue of `eth.queue_packets` UDP packets (the one on the wire
+// included: it leaves the queue when its last byte has been sent) and a line of eth.rate_mbps.
+// Each frame occupies the wire for preamble (8) + frame (at least 60) + FCS (4) bytes, then the
+// inter-frame gap (12). Every frame goes to on_sent (ethernet.pcap), stamped with its start time.
+#pragma once
+
+#include <tlm_utils/simple_target_socket.h>
+
+#include <deque>
+#include <functional>
+#include <systemc>
+#include <tlm>
+
+#include "common/stats.hpp"
+#include "common/tracer.hpp"
+#include "ethernet_config.hpp"
+#include "io/results.hpp"
+
+namespace binofeat::model {
+
+class EthernetMac : public sc_core::sc_module {
+  public:
+    tlm_utils::simple_target_socket<EthernetMac> arm2eth;
+
+    EthernetMac(sc_core::sc_module_name name, const EthernetConfig& cfg, Stats& stats,
+                Tracer& tracer);
+    // Called with each frame as it starts on the wire.
+    std::function<void(PcapRecord&&)> on_sent;
+
+  private:
+    void accept(tlm::tlm_generic_payload& p, sc_core::sc_time& delay);
+    void run();
+
+    EthernetConfig cfg_;
+    Stats& stats_;
+    sc_core::sc_time byte_time_;
+    std::deque<std::vector<std::uint8_t>> queue_;
+    sc_core::sc_event pushed_, popped_;
+    std::uint16_t ip_id_ = 0;
+    Activity& activity_;
+    Probe queue_probe_, frame_;
+    Stats::Level queue_fill_;
+};
+
+}  // namespace binofeat::model

@@ -1,0 +1,14 @@
+#include "feature_extractor_config.hpp"
+
+#include "io/params.hpp"
+
+namespace binofeat::model {
+
+void register_params(ParamTable& t, FeatureExtractorConfig& c) {
+    t.add("feature_extractor.count", &c.count, 1, 2, "extractors",
+          "1: one extractor takes the left then the right image; 2: one per camera, in parallel");
+    t.add("feature_extractor.pipeline_cycles", &c.pipeline_cycles, 0, 100000, "cycles",
+          "feature extractor pipeline depth after the window that completes a key point");
+}
+
+}  // namespace binofeat::model

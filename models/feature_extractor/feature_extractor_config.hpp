@@ -1,0 +1,19 @@
+// The configuration of the feature extractor: how many, and the pipeline depth after the window
+// (docs/parameters.md).
+#pragma once
+
+namespace binofeat {
+class ParamTable;
+}
+
+namespace binofeat::model {
+
+struct FeatureExtractorConfig {
+    int pipeline_cycles = 20;  // Hessian cores + NMS + compare pipeline depth
+    int count = 1;             // extractors: 1 (left then right) or 2 (one per camera)
+};
+
+// Binds the fields to the `feature_extractor.*` parameters.
+void register_params(ParamTable& t, FeatureExtractorConfig& c);
+
+}  // namespace binofeat::model

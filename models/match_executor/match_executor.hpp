@@ -1,0 +1,59 @@
+// The Match Executor (Figures 6-8): N match-core groups, each a trace core (current left vs
+// previous left) and a stereo core (current left vs current right), driven by the FSM
+// LOAD -> RUNNING -> TRANSPORT -> CLEAR. Cycle contract per iteration of g <= N queries:
+//   LOAD g (one record per cycle from RL); RUNNING max(|RR|, |RP|) + core_latency (candidates
+//   one per cycle to all cores at once); TRANSPORT one cycle per enabled core, a passing result
+//   enters the Tx FIFO (stalls while it is full); CLEAR clear_cycles.
+// The cores are binofeat::MatchCore, so the results are the reference's.
+#pragma once
+
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/simple_target_socket.h>
+
+#include <systemc>
+#include <tlm>
+
+#include "algorithm/match.hpp"
+#include "common/clock.hpp"
+#include "common/registers.hpp"
+#include "common/stats.hpp"
+#include "common/tracer.hpp"
+#include "match_executor_config.hpp"
+#include "multi_buffer/multi_buffer.hpp"
+#include "tx_fifo/tx_fifo.hpp"
+
+namespace binofeat::model {
+
+// The register file (AXI-Lite), and the thresholds as the processor programmed them (read at
+// the start of each frame).
+std::vector<Register> match_registers(int cores);
+MatchParams match_params(const RegisterFile& regs);
+
+class MatchExecutor : public sc_core::sc_module {
+  public:
+    enum class Fsm { Idle, Load, Running, Transport, Clear };
+    tlm_utils::simple_initiator_socket<MatchExecutor> mb2me;
+    tlm_utils::simple_target_socket<RegisterFile> regs;  // AXI-Lite: the checks' thresholds
+
+    // `binocular`: whether there is a right image to match against (the stereo pass);
+    // `register_access_cycles`: the processor's AXI-Lite access time (arm.reg_access_cycles).
+    MatchExecutor(sc_core::sc_module_name name, const MatchExecutorConfig& cfg, bool binocular,
+                  int register_access_cycles, const Clock& pl, MultiBuffer& mb, TxFifo& tx,
+                  Stats& stats, Tracer& tracer);
+
+  private:
+    void run();
+    void state(Fsm s) { fsm_.set(static_cast<std::uint64_t>(s)); }
+
+    MatchExecutorConfig cfg_;
+    bool binocular_;
+    const Clock& pl_;
+    MultiBuffer& mb_;
+    TxFifo& tx_;
+    Stats& stats_;
+    RegisterFile regfile_;
+    Activity& activity_;
+    Probe fsm_, frame_, iteration_;
+};
+
+}  // namespace binofeat::model

@@ -1,0 +1,17 @@
+// The configuration of the Tx FIFO between the match executor and the DMA (docs/parameters.md).
+#pragma once
+
+namespace binofeat {
+class ParamTable;
+}
+
+namespace binofeat::model {
+
+struct TxFifoConfig {
+    int depth = 512;  // 64-bit result words
+};
+
+// Binds the fields to the `tx_fifo.*` parameters.
+void register_params(ParamTable& t, TxFifoConfig& c);
+
+}  // namespace binofeat::model

@@ -1,0 +1,77 @@
+#include "soc_config.hpp"
+
+#include "io/algo_params.hpp"
+#include "io/params.hpp"
+#include "io/results.hpp"
+
+namespace binofeat::model {
+
+void register_params(ParamTable& t, SocConfig& c) {
+    t.add("soc.mode", &c.mode, {"binocular", "monocular"}, "two cameras or one");
+    // The windows need 2 x kBorder + 1 pixels each way; records have 10-bit coordinates.
+    const int min_side = 2 * kBorder + 1;
+    t.add("soc.width", &c.width, min_side, 1024, "px", "image width (10-bit record coordinates)");
+    t.add("soc.height", &c.height, min_side, 1024, "px", "image height");
+    t.add("soc.pl_clock_mhz", &c.pl_clock_mhz, 1, 1000, "MHz", "programmable-logic clock");
+    t.add("soc.check_mode", &c.check_mode,
+          "check mode: the processing chain (rectifier output, feature extractor, match "
+          "executor) as its cycle-level twin, clocked signals and one method per block");
+    t.add("soc.check_inject_cycles", &c.check_inject_cycles, 0, 1000, "cycles",
+          "test only: cycles the twin's match FSM adds to each frame (a fault the comparison "
+          "of the modes must catch)");
+    t.add("soc.watchdog_lost_frames", &c.watchdog_lost_frames, 1, 1000000, "frames",
+          "stop as unsustainable after this many consecutive frames lost with no progress");
+    t.add("soc.watchdog_cycles", &c.watchdog_cycles, 0, 1e15, "cycles",
+          "stop as stalled when no block has worked this long (0: 4 x the longer of a camera "
+          "frame and the extractor's frame)");
+    register_params(t, c.camera);
+    register_params(t, c.capture);
+    register_params(t, c.frame_buffers);
+    register_params(t, c.ddr);
+    register_params(t, c.rectifier);
+    register_params(t, c.feature_extractor);
+    register_params(t, c.match_executor);
+    register_params(t, c.tx_fifo);
+    register_params(t, c.dma);
+    register_params(t, c.arm);
+    register_params(t, c.ethernet);
+    binofeat::register_params(t, c.algo, c.datapath_text);
+    register_aliases(t);
+}
+
+void register_aliases(ParamTable& t) {
+    t.alias("me.tx_fifo_depth", "tx_fifo.depth");
+    t.alias("rect.", "rectifier.");
+    t.alias("fe.", "feature_extractor.");
+    t.alias("me.", "match_executor.");
+    t.alias("eth.", "ethernet.");
+}
+
+void validate(SocConfig& c) {
+    c.algo.extractor.datapath = c.datapath_text == "float" ? Datapath::Float : Datapath::Fixed;
+    binofeat::validate(c.algo, c.width, c.height);
+    // The table's range refuses 0 already; this guards a SocConfig built in code.
+    if (c.match_executor.cores < 1)
+        throw ParamError("match_executor.cores must be at least 1 (got " +
+                         std::to_string(c.match_executor.cores) + ")");
+    if (c.feature_extractor.count == 2 && !c.binocular())
+        throw ParamError(
+            "feature_extractor.count=2 needs soc.mode=binocular (one extractor per camera)");
+    if (c.ddr.ddr3()) {
+        if (c.ddr.burst_beats > 16)
+            throw ParamError("ddr.burst_beats=" + std::to_string(c.ddr.burst_beats) +
+                             " exceeds the 16 beats of an AXI3 burst on a Zynq HP port");
+        if ((c.ddr.beat_bytes & (c.ddr.beat_bytes - 1)) != 0)
+            throw ParamError("ddr.beat_bytes=" + std::to_string(c.ddr.beat_bytes) +
+                             " is not a power of two (an AXI data width)");
+    }
+    const int burst = c.ddr.beat_bytes * c.ddr.burst_beats;
+    if (c.dma.ring_bytes % burst != 0)
+        throw ParamError("dma.ring_bytes=" + std::to_string(c.dma.ring_bytes) +
+                         " is not a multiple of the burst size (" + std::to_string(burst) +
+                         " bytes)");
+    const int per_packet = (c.ethernet.max_payload - static_cast<int>(kPayloadHeader)) / 8;
+    if (per_packet < 1) throw ParamError("ethernet.max_payload is too small for one result");
+}
+
+}  // namespace binofeat::model
