@@ -99,8 +99,12 @@ target_include_directories(binofeat_io PUBLIC ${OpenCV_INCLUDE_DIRS})
 set(BINOFEAT_BLOCKS arm camera capture ddr dma ethernet feature_extractor frame_buffers
     match_executor rectifier tx_fifo)
 set(BINOFEAT_BLOCK_CONFIGS)
-foreach(block ${BINOFEAT_BLOCKS})
-  list(APPEND BINOFEAT_BLOCK_CONFIGS models/${block}/${block}_config.cpp)
+foreach(block ${BINOFEAT_BLOCKS} multi_buffer)
+  foreach(part config resources)
+    if(EXISTS ${CMAKE_SOURCE_DIR}/models/${block}/${block}_${part}.cpp)
+      list(APPEND BINOFEAT_BLOCK_CONFIGS models/${block}/${block}_${part}.cpp)
+    endif()
+  endforeach()
 endforeach()
 add_library(binofeat_hw STATIC ${BINOFEAT_BLOCK_CONFIGS} models/ddr/ddr3_device.cpp
             models/common/resources.cpp sc_main/soc_config.cpp)
@@ -204,11 +208,19 @@ target_link_libraries(test_tlm PRIVATE binofeat_models GTest::gtest Threads::Thr
 add_test(NAME test_tlm COMMAND test_tlm)
 set_tests_properties(test_tlm PROPERTIES TIMEOUT 120 LABELS fast)
 
-# The camera's trigger-mode timing against hand-computed frame starts (docs/timing.md).
-add_executable(test_camera tests/test_camera.cpp)
-target_link_libraries(test_camera PRIVATE binofeat_models GTest::gtest Threads::Threads)
-add_test(NAME test_camera COMMAND test_camera)
-set_tests_properties(test_camera PROPERTIES TIMEOUT 120 LABELS fast)
+# Each block's own tests (tests/models/<block>/test_*.cpp): a small test bench of stub masters
+# and slaves on the block's sockets, exact times against hand-computed cycle counts. One
+# SystemC program per file (its sc_main runs the GoogleTest cases).
+file(GLOB BINOFEAT_BLOCK_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/models/*/test_*.cpp)
+foreach(test_source ${BINOFEAT_BLOCK_TESTS})
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  target_link_libraries(${test_name} PRIVATE binofeat_models GTest::gtest Threads::Threads)
+  target_include_directories(${test_name} PRIVATE tests)
+  target_compile_definitions(${test_name} PRIVATE BINOFEAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_test(NAME ${test_name} COMMAND ${test_name})
+  set_tests_properties(${test_name} PROPERTIES TIMEOUT 120 LABELS fast)
+endforeach()
 
 add_executable(binofeat-sim sc_main/binofeat_sim.cpp sc_main/result_files.cpp sc_main/output_set.cpp)
 target_link_libraries(binofeat-sim PRIVATE binofeat_models binofeat_cli binofeat_eval TBB::tbb)
