@@ -100,14 +100,15 @@ set(BINOFEAT_BLOCKS arm camera capture ddr dma ethernet feature_extractor frame_
     match_executor rectifier tx_fifo)
 set(BINOFEAT_BLOCK_CONFIGS)
 foreach(block ${BINOFEAT_BLOCKS} multi_buffer)
-  foreach(part config resources)
+  foreach(part config resources figures)
     if(EXISTS ${CMAKE_SOURCE_DIR}/models/${block}/${block}_${part}.cpp)
       list(APPEND BINOFEAT_BLOCK_CONFIGS models/${block}/${block}_${part}.cpp)
     endif()
   endforeach()
 endforeach()
 add_library(binofeat_hw STATIC ${BINOFEAT_BLOCK_CONFIGS} models/ddr/ddr3_device.cpp
-            models/common/resources.cpp sc_main/soc_config.cpp)
+            models/common/resources.cpp models/common/figures.cpp sc_main/soc_config.cpp
+            sc_main/soc_figures.cpp)
 target_include_directories(binofeat_hw PUBLIC models sc_main src)
 target_link_libraries(binofeat_hw PUBLIC binofeat_params)
 
@@ -160,6 +161,11 @@ endfunction()
 add_test(NAME check_layers COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}/src -P
          ${CMAKE_SOURCE_DIR}/tests/check_layers.cmake)
 set_tests_properties(check_layers PROPERTIES LABELS fast)
+# The rules of the house: a folder, a README and tests per block, no block reading another's
+# configuration, no function over 150 lines in models/ and sc_main/ (docs/architecture.md).
+add_test(NAME check_house COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/check_house.py
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(check_house PROPERTIES LABELS fast)
 binofeat_test(test_algorithm LIBS binofeat_io LABELS fast TIMEOUT 600)
 binofeat_test(test_rectify LIBS binofeat_io LABELS fast)
 binofeat_test(test_scene LIBS binofeat_io LABELS fast)
@@ -235,6 +241,8 @@ add_dependencies(test_robustness binofeat-sim)
 add_dependencies(test_soc binofeat-sim binofeat-ref)
 binofeat_test(test_status LIBS binofeat_hw binofeat_io LABELS system TIMEOUT 900)
 add_dependencies(test_status binofeat-sim binofeat-ref)
+binofeat_test(test_figures LIBS binofeat_hw LABELS system TIMEOUT 600)
+add_dependencies(test_figures binofeat-sim)
 add_dependencies(test_ref_tool binofeat-ref)
 include(cmake/eval.cmake)
 if(BINOFEAT_BENCH)

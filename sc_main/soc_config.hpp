@@ -54,6 +54,8 @@ struct SocConfig {
 };
 
 void register_params(ParamTable& t, SocConfig& c);
+// Describes every figure of stats.json: each block's own, then the run's (soc_figures.cpp).
+void register_figures(FigureRegistry& registry, const SocConfig& c);
 // The short section names of earlier versions, kept as aliases: rect.*, fe.*, me.*, eth.* and
 // me.tx_fifo_depth (tx_fifo.depth).
 void register_aliases(ParamTable& t);

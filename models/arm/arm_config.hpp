@@ -5,6 +5,9 @@
 namespace binofeat {
 class ParamTable;
 }
+namespace binofeat::model {
+class FigureRegistry;
+}
 
 namespace binofeat::model {
 
@@ -18,5 +21,7 @@ struct ArmConfig {
 
 // Binds the fields to the `arm.*` parameters.
 void register_params(ParamTable& t, ArmConfig& c);
+// Describes the block's own figures of stats.json (arm_figures.cpp).
+void register_figures(FigureRegistry& registry, const ArmConfig& c);
 
 }  // namespace binofeat::model

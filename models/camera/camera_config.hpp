@@ -7,6 +7,9 @@
 namespace binofeat {
 class ParamTable;
 }
+namespace binofeat::model {
+class FigureRegistry;
+}
 
 namespace binofeat::model {
 
@@ -26,5 +29,7 @@ struct CameraConfig {
 
 // Binds the fields to the `camera.*` parameters.
 void register_params(ParamTable& t, CameraConfig& c);
+// Describes the block's own figures of stats.json (camera_figures.cpp).
+void register_figures(FigureRegistry& registry, const CameraConfig& c);
 
 }  // namespace binofeat::model

@@ -5,6 +5,9 @@
 namespace binofeat {
 class ParamTable;
 }
+namespace binofeat::model {
+class FigureRegistry;
+}
 
 namespace binofeat::model {
 
@@ -15,5 +18,7 @@ struct CaptureConfig {
 
 // Binds the fields to the `capture.*` parameters.
 void register_params(ParamTable& t, CaptureConfig& c);
+// Describes the block's own figures of stats.json (capture_figures.cpp).
+void register_figures(FigureRegistry& registry, const CaptureConfig& c);
 
 }  // namespace binofeat::model

@@ -7,6 +7,9 @@
 namespace binofeat {
 class ParamTable;
 }
+namespace binofeat::model {
+class FigureRegistry;
+}
 
 namespace binofeat::model {
 
@@ -23,5 +26,7 @@ struct DdrConfig {
 
 // Binds the fields to the `ddr.*` parameters.
 void register_params(ParamTable& t, DdrConfig& c);
+// Describes the memory path's own figures of stats.json (ddr_figures.cpp).
+void register_figures(FigureRegistry& registry, const DdrConfig& c);
 
 }  // namespace binofeat::model

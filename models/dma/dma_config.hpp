@@ -4,6 +4,9 @@
 namespace binofeat {
 class ParamTable;
 }
+namespace binofeat::model {
+class FigureRegistry;
+}
 
 namespace binofeat::model {
 
@@ -13,5 +16,7 @@ struct DmaConfig {
 
 // Binds the fields to the `dma.*` parameters.
 void register_params(ParamTable& t, DmaConfig& c);
+// Describes the block's own figures of stats.json (dma_figures.cpp).
+void register_figures(FigureRegistry& registry, const DmaConfig& c);
 
 }  // namespace binofeat::model

@@ -5,6 +5,9 @@
 namespace binofeat {
 class ParamTable;
 }
+namespace binofeat::model {
+class FigureRegistry;
+}
 
 namespace binofeat::model {
 
@@ -16,5 +19,7 @@ struct EthernetConfig {
 
 // Binds the fields to the `ethernet.*` parameters.
 void register_params(ParamTable& t, EthernetConfig& c);
+// Describes the block's own figures of stats.json (ethernet_figures.cpp).
+void register_figures(FigureRegistry& registry, const EthernetConfig& c);
 
 }  // namespace binofeat::model

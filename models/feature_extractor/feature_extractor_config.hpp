@@ -5,6 +5,9 @@
 namespace binofeat {
 class ParamTable;
 }
+namespace binofeat::model {
+class FigureRegistry;
+}
 
 namespace binofeat::model {
 
@@ -15,5 +18,7 @@ struct FeatureExtractorConfig {
 
 // Binds the fields to the `feature_extractor.*` parameters.
 void register_params(ParamTable& t, FeatureExtractorConfig& c);
+// Describes the block's own figures of stats.json (feature_extractor_figures.cpp).
+void register_figures(FigureRegistry& registry, const FeatureExtractorConfig& c);
 
 }  // namespace binofeat::model

@@ -7,6 +7,9 @@
 namespace binofeat {
 class ParamTable;
 }
+namespace binofeat::model {
+class FigureRegistry;
+}
 
 namespace binofeat::model {
 
@@ -17,5 +20,7 @@ struct FrameBuffersConfig {
 
 // Binds the fields to the `frame_buffers.*` parameters.
 void register_params(ParamTable& t, FrameBuffersConfig& c);
+// Describes the block's own figures of stats.json (frame_buffers_figures.cpp).
+void register_figures(FigureRegistry& registry, const FrameBuffersConfig& c);
 
 }  // namespace binofeat::model

@@ -5,6 +5,9 @@
 namespace binofeat {
 class ParamTable;
 }
+namespace binofeat::model {
+class FigureRegistry;
+}
 
 namespace binofeat::model {
 
@@ -16,5 +19,7 @@ struct MatchExecutorConfig {
 
 // Binds the fields to the `match_executor.*` parameters.
 void register_params(ParamTable& t, MatchExecutorConfig& c);
+// Describes the block's own figures of stats.json (match_executor_figures.cpp).
+void register_figures(FigureRegistry& registry, const MatchExecutorConfig& c);
 
 }  // namespace binofeat::model

@@ -7,6 +7,9 @@
 namespace binofeat {
 class ParamTable;
 }
+namespace binofeat::model {
+class FigureRegistry;
+}
 
 namespace binofeat::model {
 
@@ -20,5 +23,7 @@ struct RectifierConfig {
 
 // Binds the fields to the `rectifier.*` parameters.
 void register_params(ParamTable& t, RectifierConfig& c);
+// Describes the block's own figures of stats.json (rectifier_figures.cpp).
+void register_figures(FigureRegistry& registry, const RectifierConfig& c);
 
 }  // namespace binofeat::model

@@ -4,6 +4,9 @@
 namespace binofeat {
 class ParamTable;
 }
+namespace binofeat::model {
+class FigureRegistry;
+}
 
 namespace binofeat::model {
 
@@ -13,5 +16,7 @@ struct TxFifoConfig {
 
 // Binds the fields to the `tx_fifo.*` parameters.
 void register_params(ParamTable& t, TxFifoConfig& c);
+// Describes the block's own figures of stats.json (tx_fifo_figures.cpp).
+void register_figures(FigureRegistry& registry, const TxFifoConfig& c);
 
 }  // namespace binofeat::model
