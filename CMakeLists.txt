@@ -108,7 +108,7 @@ foreach(block ${BINOFEAT_BLOCKS} multi_buffer)
 endforeach()
 add_library(binofeat_hw STATIC ${BINOFEAT_BLOCK_CONFIGS} models/ddr/ddr3_device.cpp
             models/common/resources.cpp models/common/figures.cpp sc_main/soc_config.cpp
-            sc_main/soc_figures.cpp)
+            sc_main/soc_figures.cpp sc_main/soc_resources.cpp)
 target_include_directories(binofeat_hw PUBLIC models sc_main src)
 target_link_libraries(binofeat_hw PUBLIC binofeat_params)
 

@@ -1,4 +1,4 @@
-// The FPGA resource model (models/resources.hpp): BRAM packing on hand cases, the paper's
+// The FPGA resource model (models/common/resources.hpp): BRAM packing on hand cases, the paper's
 // Table 1 at the paper preset, and that every figure moves with the size that dimensions it.
 #include <gtest/gtest.h>
 
@@ -8,6 +8,7 @@
 
 #include "common/resources.hpp"
 #include "io/params.hpp"
+#include "soc_config.hpp"
 
 namespace binofeat::model {
 namespace {

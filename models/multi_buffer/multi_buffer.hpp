@@ -23,10 +23,11 @@
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "io/io.hpp"
+#include "multi_buffer/multi_buffer_sections.hpp"
 
 namespace binofeat::model {
 
-constexpr int kSections = 5;
+constexpr int kSections = kMultiBufferSections;
 
 class MultiBuffer : public sc_core::sc_module {
   public:
