@@ -91,11 +91,42 @@ def config_lines(path):
     return out
 
 
+def short_name(key):
+    for short, full in ALIASES.items():
+        if key == full or (full.endswith(".") and key.startswith(full)):
+            return short + key[len(full):]
+    return key
+
+
+def portable_config(path, work):
+    """A copy of config file `path` that both builds read: the short (alias) names, which
+    builds before the blocks' names took them understand and later ones still do, and file
+    names made absolute (a relative one is relative to the file that names it)."""
+    copy = os.path.join(work, "configs", os.path.basename(path))
+    os.makedirs(os.path.dirname(copy), exist_ok=True)
+    lines = []
+    for line in open(path, encoding="utf-8"):
+        body = line.split("#", 1)[0]
+        if "=" in body:
+            key, value = (s.strip() for s in body.split("=", 1))
+            if key.endswith((".calib", ".timing")) and value and not value.startswith("/"):
+                value = os.path.join(os.path.dirname(os.path.abspath(path)), value)
+            line = f"{short_name(key)} = {value}\n"
+        lines.append(line)
+    with open(copy, "w", encoding="utf-8") as f:
+        f.writelines(lines)
+    return copy
+
+
 def run(sim, name, args, work):
     out = os.path.join(work, name)
     shutil.rmtree(out, ignore_errors=True)
     os.makedirs(work, exist_ok=True)
-    cmd = [sim, "--quiet", "--threads", "2", "--out", out] + args.split()
+    words = args.split()
+    for i in range(1, len(words)):
+        if words[i - 1] == "--config":
+            words[i] = portable_config(words[i], work)
+    cmd = [sim, "--quiet", "--threads", "2", "--out", out] + words
     done = subprocess.run(cmd, capture_output=True, text=True, check=False)
     return done.returncode, out, (done.stderr.strip().splitlines() or [""])[-1]
 
