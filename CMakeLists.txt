@@ -200,7 +200,8 @@ target_link_libraries(test_camera PRIVATE binofeat_models GTest::gtest Threads::
 add_test(NAME test_camera COMMAND test_camera)
 set_tests_properties(test_camera PROPERTIES TIMEOUT 120 LABELS fast)
 
-add_executable(binofeat-sim sc_main/binofeat_sim.cpp sc_main/result_files.cpp sc_main/output_set.cpp)
+add_executable(binofeat-sim sc_main/binofeat_sim.cpp sc_main/options.cpp sc_main/run.cpp
+  sc_main/reports.cpp sc_main/accuracy.cpp sc_main/result_files.cpp sc_main/output_set.cpp)
 target_link_libraries(binofeat-sim PRIVATE binofeat_models binofeat_cli binofeat_eval TBB::tbb)
 set_target_properties(binofeat-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # The system tests run the SoC many times; under ASan + UBSan (an unoptimised build, two tests
