@@ -257,12 +257,12 @@ TEST(Options, PrintedRangesAreTheEnforcedOnes) {
 // Every option a program's parser takes is in its --help, and so are the exit codes.
 TEST(Options, HelpListsEveryOptionAndTheExitCodes) {
     const std::pair<std::string, std::string> programs[] = {
-        {kSim, BINOFEAT_SOURCE_DIR "/sc_main/binofeat_sim.cpp"},
+        {kSim, BINOFEAT_SOURCE_DIR "/sc_main/options.cpp"},
         {kRef, BINOFEAT_SOURCE_DIR "/tools/binofeat_ref.cpp"}};
     for (const auto& [program, source] : programs) {
         ASSERT_EQ(0, WEXITSTATUS(std::system((program + " --help > status_help.txt").c_str())));
         const std::string help = slurp("status_help.txt"), code = slurp(source);
-        const std::regex option("opt == \"(-[-a-z]+)\"");
+        const std::regex option("opt(?:ion)? == \"(-[-a-z]+)\"");
         int options = 0;
         for (auto it = std::sregex_iterator(code.begin(), code.end(), option);
              it != std::sregex_iterator(); ++it, ++options)
