@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "cli.hpp"
+#include "common/figures.hpp"
 #include "io/io.hpp"
 
 namespace binofeat::sim {
@@ -25,12 +26,15 @@ const char* kUsage =
     "                                                         [--tolerance PATTERN=REL]...]\n"
     "                    [--accuracy]\n"
     "       binofeat-sim [--config FILE]... [--set key=value]... --list-params\n"
+    "       binofeat-sim --list-stats\n"
     "       binofeat-sim --help\n"
     "Options:\n"
     "  --config FILE        a file of 'key = value' lines; several apply in the order given\n"
     "  --set key=value      one parameter (--list-params); every --set applies after every\n"
     "                       --config, in the order given, wherever they stand\n"
     "  --list-params        every parameter with its value, unit, meaning and range; exit 0\n"
+    "  --list-stats         every figure of stats.json with its unit, block and meaning (also\n"
+    "                       DIR/stats_schema.json; docs/reading_results.md); exit 0\n"
     "  --frames N|auto      processed frames (1..65535; default 10 for the generated sequence,\n"
     "                       the whole input otherwise); auto: until the figures converge\n"
     "  --max-frames N       the cap of --frames auto (8..65535, default 1000)\n"
@@ -193,6 +197,7 @@ bool read_report_option(const std::string& option, cli::Args& args, RunSpec& spe
 struct CommandLine {
     std::vector<std::string> configs, sets;
     bool list_params = false;
+    bool list_stats = false;
     bool help = false;
 };
 
@@ -207,6 +212,8 @@ CommandLine read_command_line(int argc, char** argv, RunSpec& spec) {
             line.sets.push_back(args.value(option));
         } else if (option == "--list-params") {
             line.list_params = true;
+        } else if (option == "--list-stats") {
+            line.list_stats = true;
         } else if (option == "--help" || option == "-h") {
             line.help = true;
             return line;
@@ -277,6 +284,12 @@ Parsed parse_options(int argc, char** argv, RunSpec& spec) {
     const CommandLine line = read_command_line(argc, argv, spec);
     if (line.help) {
         std::cout << kUsage;
+        return Parsed::kPrinted;
+    }
+    if (line.list_stats) {
+        model::FigureRegistry figures;
+        model::register_figures(figures, spec.configuration);
+        std::cout << figures.describe();
         return Parsed::kPrinted;
     }
     for (const std::string& file : line.configs) spec.parameters.load_file(file);

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "baseline.hpp"
-#include "soc_config.hpp"
 #include "io/params.hpp"
 #include "scene/scene.hpp"
+#include "soc_config.hpp"
 
 namespace binofeat::sim {
 

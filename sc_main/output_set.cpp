@@ -90,8 +90,9 @@ bool holds_only_run_files(const fs::path& target) {
 }  // namespace
 
 const std::vector<std::string>& OutputSet::run_files() {
-    static const std::vector<std::string> files = {"stats.json",  "config.cfg",    "features.csv",
-                                                   "matches.csv", "ethernet.pcap", "trace.vcd"};
+    static const std::vector<std::string> files = {
+        "stats.json",  "stats_schema.json", "config.cfg", "features.csv",
+        "matches.csv", "ethernet.pcap",     "trace.vcd"};
     return files;
 }
 

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <optional>
 
+#include "common/figures.hpp"
 #include "io/io.hpp"
 
 namespace binofeat::sim {
@@ -236,6 +237,10 @@ std::string write_output_set(const RunSpec& spec, Run& run, const RunFigures& fi
             file.close();
             if (!file) return write_error(spec.output_folder + "/stats.json", errno ? errno : EIO);
         }
+        // What each figure of stats.json is (--list-stats).
+        model::FigureRegistry described;
+        model::register_figures(described, spec.configuration);
+        output.write("stats_schema.json", described.schema().dump(2) + "\n");
         output.write("config.cfg", "# The effective parameters of: " + command +
                                        "\n# Repeat the run with --config this file (and the same "
                                        "inputs and --frames).\n" +

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "common/performance.hpp"
-#include "options.hpp"
 #include "common/resources.hpp"
+#include "options.hpp"
 #include "run.hpp"
 
 namespace binofeat::sim {

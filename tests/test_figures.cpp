@@ -62,7 +62,7 @@ TEST(Figures, EveryFigureOfEveryRegimeIsDescribed) {
         for (const std::string& path : figures.undescribed(stats, {"config"}))
             ADD_FAILURE() << dir << ": " << path << " is not described";
         const json schema = json::parse(slurp(dir + "/stats_schema.json"));
-        EXPECT_EQ(figures.schema().dump(), schema.dump()) << dir << "/stats_schema.json";
+        EXPECT_TRUE(json::parse(figures.schema().dump()) == schema) << dir << "/stats_schema.json";
     }
     for (const Figure& f : figures.figures()) {
         EXPECT_FALSE(f.description.empty()) << f.path;

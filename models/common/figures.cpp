@@ -47,6 +47,10 @@ void leaves(const nlohmann::json& value, const std::string& path, std::vector<st
         std::sort(seen.begin(), seen.end());
         seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
         out.insert(out.end(), seen.begin(), seen.end());
+    } else if (value.is_array()) {
+        out.push_back(path + "[]");  // an empty array
+    } else if (value.is_object()) {
+        out.push_back(path + "{}");  // an empty object
     } else {
         out.push_back(path);
     }

@@ -43,9 +43,10 @@ class FigureRegistry {
     // The figure that describes the concrete path `path` (e.g. "stages.rectifier.busy_cycles"),
     // the first added whose pattern matches; nullptr if none does.
     const Figure* find(const std::string& path) const;
-    // Every value of `stats` (its leaves: numbers, strings, flags, nulls, empty objects and
-    // arrays) that no figure describes, as concrete paths. `skip` names top-level keys not to
-    // look into (stats.json's "config" holds parameters, described by --list-params).
+    // Every value of `stats` (its leaves: numbers, strings, flags, nulls, and empty arrays and
+    // objects, as `path[]` and `path{}`) that no figure describes, as concrete paths. `skip` names
+    // top-level keys not to look into (stats.json's "config" holds parameters, described by
+    // --list-params).
     std::vector<std::string> undescribed(const nlohmann::json& stats,
                                          const std::vector<std::string>& skip = {}) const;
 
