@@ -28,6 +28,8 @@ class TxFifo : public sc_core::sc_fifo<TxWord> {
     void push(const TxWord& w);      // blocking
     bool try_push(const TxWord& w);  // false if full (the cycle-level twin)
     TxWord pop();                    // blocking
+    // Words in the FIFO, as traced and reported (the block's own count).
+    std::uint64_t level() const { return level_; }
 
   private:
     Stats::Level fill_;
