@@ -136,6 +136,8 @@ def differences(a, b):
     names = sorted(set(os.listdir(a)) | set(os.listdir(b)))
     for f in names:
         pa, pb = os.path.join(a, f), os.path.join(b, f)
+        if f.endswith("_schema.json"):
+            continue  # stats_schema.json describes the figures, it measures nothing
         if not (os.path.exists(pa) and os.path.exists(pb)):
             found.append(f"{f}: only in {'before' if os.path.exists(pa) else 'after'}")
         elif f == "stats.json":
@@ -149,8 +151,6 @@ def differences(a, b):
         elif f == "config.cfg":
             if config_lines(pa) != config_lines(pb):
                 found.append("config.cfg: the parameters differ")
-        elif f.endswith(".json") and f != "stats.json":
-            continue  # stats_schema.json and the like describe, they do not measure
         elif not filecmp.cmp(pa, pb, shallow=False):
             found.append(f"{f} differs")
     return found
