@@ -8,7 +8,7 @@ EthernetMac::EthernetMac(sc_core::sc_module_name name, const EthernetConfig& cfg
       arm2eth("arm2eth"),
       cfg_(cfg),
       stats_(stats),
-      byte_time_(sc_core::sc_time(8e6 / cfg.rate_mbps, sc_core::SC_PS)),
+      byte_ps_(8e6 / cfg.rate_mbps),
       activity_(stats.activity(basename(), tracer.probe(basename(), "tx", 1))) {
     arm2eth.register_b_transport(this, &EthernetMac::accept);
     queue_probe_ = tracer.probe(basename(), "queue", 8);
@@ -40,8 +40,10 @@ void EthernetMac::run() {
         const std::vector<std::uint8_t>& payload = queue_.front();
         std::vector<std::uint8_t> frame = udp_frame(payload, ip_id_++);
         const std::size_t wire = 8 + std::max<std::size_t>(frame.size(), 60) + 4;
-        const sc_core::sc_time last_byte = start + byte_time_ * static_cast<double>(wire);
-        line_free = last_byte + byte_time_ * 12.0;
+        // Rounded to the kernel's picosecond once per frame, not per byte (a byte of a line
+        // rate such as 300 Mb/s is no whole number of picoseconds).
+        const sc_core::sc_time last_byte = start + wire_time(wire);
+        line_free = start + wire_time(wire + 12);
         PayloadView view;
         parse_payload(payload.data(), payload.size(), view);
         if (on_sent) on_sent({start.value(), std::move(frame)});

@@ -33,7 +33,10 @@ class EthernetMac : public sc_core::sc_module {
 
     EthernetConfig cfg_;
     Stats& stats_;
-    sc_core::sc_time byte_time_;
+    double byte_ps_;  // one byte on the line
+    sc_core::sc_time wire_time(std::size_t bytes) const {
+        return sc_core::sc_time(static_cast<double>(bytes) * byte_ps_, sc_core::SC_PS);
+    }
     std::deque<std::vector<std::uint8_t>> queue_;
     sc_core::sc_event pushed_, popped_;
     std::uint16_t ip_id_ = 0;

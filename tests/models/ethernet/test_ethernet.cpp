@@ -172,8 +172,6 @@ TEST(EthernetQueue, OnePlaceAndTwoPacketsOfOneFrame) {
 }
 
 TEST(EthernetWire, ARateWhoseByteIsNotAWholePicosecond) {
-    GTEST_SKIP() << "the MAC rounds a byte to 26,667 ps, then multiplies: 1520 bytes take "
-                    "40,533,840 ps, not 1520 x 8 / 300 Mb/s = 40,533,333 ps";
     const Bench& bench = *g_odd_rate;
     ASSERT_EQ(2u, bench.sent.size());
     // 1520 bytes x 8 / 300 Mb/s = 40,533,333.3 ps (40,533,333 at the kernel's 1 ps); the gap, 96
