@@ -142,7 +142,7 @@ check "bad usage: non-zero exit" bash -c "! '$py' '$report' frobnicate '$tmp'"
 if [ $# -ge 1 ] && [ -f "$1/stats.json" ]; then
   run="$tmp/run"
   mkdir -p "$run"
-  cp "$1/stats.json" "$run/"
+  cp "$1/stats.json" "$1/stats_schema.json" "$run/"
   [ -f "$1/trace.vcd" ] && cp "$1/trace.vcd" "$run/"
   check "run: report.py run exits 0" "$py" "$report" run "$run"
   for f in report.html timeline.png buffers.png ddr_bandwidth.png latency.png; do
@@ -154,6 +154,10 @@ if [ $# -ge 1 ] && [ -f "$1/stats.json" ]; then
   done
   check "run: summary has fps" has "$run/report.html" "fps"
   check "run: summary has latency" has "$run/report.html" "latency mean"
+  # The units and meanings come from the run's stats_schema.json (binofeat-sim --list-stats).
+  check "run: a counter says what it counts" has "$run/report.html" \
+    "camera frames that reached the frame buffers"
+  check "run: the buffer table has units" has "$run/report.html" "<td>lines</td>"
   for w in status exit_fps bottleneck steady_state "latency p50" "latency p95" "latency p99" \
            "window utilisation" "rate fps" "capacity fps" "stalled cycles" feature_extractor \
            match_executor; do

@@ -186,3 +186,36 @@ def attempt(page, what, fn, *args):
         raise
     except Exception as e:  # noqa: BLE001 - any bad optional input is reported, not fatal
         page.note(f"{what} skipped: {type(e).__name__}: {e}")
+
+
+class Schema:
+    """What a run's figures are: its stats_schema.json (binofeat-sim --list-stats), each figure
+    a path pattern (`<name>` any key of a kind, `[]` an array's elements), a unit, the block
+    that measures it and its meaning. A run without the file (an older one) has an empty
+    schema: every lookup gives None."""
+
+    def __init__(self, folder):
+        self.figures = []
+        path = os.path.join(folder, "stats_schema.json")
+        if not os.path.isfile(path):
+            return
+        document = read_json(path, "not found")
+        for figure in document.get("figures", []) if isinstance(document, dict) else []:
+            pattern = re.sub(r"<[^>]*>", "\0", figure.get("path", ""))
+            expression = "".join("[^\\[\\]]+?" if c == "\0" else re.escape(c) for c in pattern)
+            self.figures.append((re.compile(expression), figure))
+
+    def find(self, path):
+        """The figure describing concrete path `path` (the first whose pattern matches)."""
+        for expression, figure in self.figures:
+            if expression.fullmatch(path):
+                return figure
+        return None
+
+    def explain(self, path, fallback=""):
+        """`unit: meaning` of the figure at `path`, or the fallback."""
+        figure = self.find(path)
+        if figure is None:
+            return fallback
+        unit = figure.get("unit") or ""
+        return f"{unit}: {figure.get('description', '')}" if unit else figure.get("description", "")

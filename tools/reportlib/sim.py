@@ -6,7 +6,7 @@ import re
 
 import numpy as np
 
-from .common import Page, ReportError, attempt, plt, read_json, save
+from .common import Page, ReportError, Schema, attempt, plt, read_json, save
 from .vcd import Vcd
 
 # Rows of the timeline (paper Figure 4): (stage in frames[].stages, image side or None).
@@ -23,6 +23,7 @@ PIPELINE = ["camera", "capture", "frame_buffers", "ddr", "rectifier", "feature_e
 class Run:
     def __init__(self, d, stats):
         self.dir, self.s = d, stats
+        self.schema = Schema(d)  # the figures' units and meanings (stats_schema.json)
         cfg = stats.get("config", {})
         self.mhz = float(cfg.get("soc.pl_clock_mhz", 100) or 100)
         self.mode = stats.get("mode") or cfg.get("soc.mode", "binocular")
@@ -468,7 +469,7 @@ def summary_rows(run):
               f"{_num(sim.get('simulated_cycles_per_second')) or math.nan:.3g} cycles/s",
               f"{_num(sim.get('frames_per_wall_second')) or 0.0:.3g} frames/s")]
     for k, v in sorted(s.get("counters", {}).items()):
-        rows.append((f"counter {k}", v, ""))
+        rows.append((f"counter {k}", v, run.schema.explain(f"counters.{k}")))
     return rows
 
 
@@ -538,8 +539,11 @@ def cmd_run(d):
     if p not in page.pictures:
         attempt(page, "buffers.png from stats.json", lambda: (plot_buffers_stats(run, p),
                 page.picture(p, "Max and time-weighted mean occupancy per buffer, % of capacity.")))
-    page.table(["buffer", "capacity", "max", "mean"],
-               [(k, v.get("capacity"), v.get("max"), v.get("mean"))
+    def buffer_unit(name):
+        figure = run.schema.find(f"buffers.{name}.capacity")
+        return figure.get("unit", "") if figure else ""
+    page.table(["buffer", "unit", "capacity", "max", "mean"],
+               [(k, buffer_unit(k), v.get("capacity"), v.get("max"), v.get("mean"))
                 for k, v in sorted(stats.get("buffers", {}).items())], details="buffer table")
     page.h2("DDR bandwidth")
     p = os.path.join(d, "ddr_bandwidth.png")
