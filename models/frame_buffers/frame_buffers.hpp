@@ -43,6 +43,10 @@ class FrameBuffers : public sc_core::sc_module {
     // Frames that got banks, and frames that left without being processed (lost or overwritten).
     int admitted() const { return admitted_; }
     int discarded() const { return discarded_; }
+    // A bank's state (tests).
+    State state(int camera, int bank) const {
+        return state_[camera][static_cast<std::size_t>(bank)];
+    }
 
   private:
     struct Pending {
