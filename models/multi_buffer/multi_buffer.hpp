@@ -53,6 +53,8 @@ class MultiBuffer : public sc_core::sc_module {
     const sc_core::sc_event& changed_event() const { return changed_; }
     void release(int section);
     int section_records() const { return section_records_; }
+    // A section's state (tests).
+    State state(int section) const { return sections_[section].state; }
     std::uint64_t section_bytes() const {
         return static_cast<std::uint64_t>(section_records_) * kRecordBytes;
     }
