@@ -83,7 +83,7 @@ std::string value_text(const Json& v) {
 }
 
 // What the two files' configurations say, as lines for the console: the parameters that differ
-// between two runs ("  eth.rate_mbps  1000 -> 500"), or one line per file that has none (a
+// between two runs ("  ethernet.rate_mbps  1000 -> 500"), or one line per file that has none (a
 // baseline, with the command that made it; an older stats.json).
 std::string parameters(const Json& a, const std::string& path_a, const Json& b,
                        const std::string& path_b) {

@@ -74,8 +74,8 @@ double bram36_for(std::uint64_t depth, int width);
 // The SoC's rows (sc_main/soc_resources.cpp), in data-flow order: capture_L, capture_R
 // (binocular only), rectifier, feature_extractor.detector, feature_extractor.descriptor,
 // multi_buffer, match_executor, tx_fifo, dma. Each is its block's estimate, given its own
-// configuration and the facts of the SoC it needs. With fe.count == 2 the extractor rows are
-// two datapaths.
+// configuration and the facts of the SoC it needs. With feature_extractor.count == 2 the extractor
+// rows are two datapaths.
 std::vector<BlockCost> estimate_resources(const SocConfig& cfg);
 // Table 1's "matcher": multi_buffer + match_executor (the Tx FIFO is not in it, see docs).
 Resources matcher(const std::vector<BlockCost>& blocks);

@@ -1,5 +1,5 @@
-// Ethernet MAC stub: a transmit queue of `eth.queue_packets` UDP packets (the one on the wire
-// included: it leaves the queue when its last byte has been sent) and a line of eth.rate_mbps.
+// Ethernet MAC stub: a transmit queue of `ethernet.queue_packets` UDP packets (the one on the wire
+// included: it leaves the queue when its last byte has been sent) and a line of ethernet.rate_mbps.
 // Each frame occupies the wire for preamble (8) + frame (at least 60) + FCS (4) bytes, then the
 // inter-frame gap (12). Every frame goes to on_sent (ethernet.pcap), stamped with its start time.
 #pragma once

@@ -5,9 +5,9 @@
 // The pipeline drains while the next image enters. At start of image it waits for a free
 // multi-buffer section (stall).
 //
-// `fe.count = 2` instantiates the datapath twice (two lanes, left and right), each with its own
-// window buffers, input and output; `fe.count = 1` is the paper's single extractor, which
-// takes the left and then the right image.
+// `feature_extractor.count = 2` instantiates the datapath twice (two lanes, left and right), each
+// with its own window buffers, input and output; `feature_extractor.count = 1` is the paper's
+// single extractor, which takes the left and then the right image.
 //
 // With `expected` set (binofeat-sim --threads N > 1), worker threads have already run the
 // Extractor on the frames as they should arrive (src/io/frame_work.hpp): while every row of an

@@ -3,9 +3,9 @@
 // high in a cycle) and drives TREADY. At the start of an image TREADY stays low until the
 // multi buffer grants a section; inside an image it is always high (one pixel per clock). Each
 // completed row goes through the golden Extractor::push_row; a key point is written into its
-// section `fe.pipeline_cycles` after the pixel that completes its windows (or at the end of
-// that row if later), and the section is closed `fe.pipeline_cycles` after the image's last
-// pixel, through the multi buffer's write port.
+// section `feature_extractor.pipeline_cycles` after the pixel that completes its windows (or at the
+// end of that row if later), and the section is closed `feature_extractor.pipeline_cycles` after
+// the image's last pixel, through the multi buffer's write port.
 #pragma once
 
 #include <tlm_utils/simple_initiator_socket.h>
@@ -29,7 +29,7 @@ class FeatureExtractorCycle : public sc_core::sc_module {
   public:
     tlm_utils::simple_initiator_socket<FeatureExtractorCycle> fe2mb;
 
-    // `inputs[lane]`: the rectifier's stream wires of each lane (fe.count of them).
+    // `inputs[lane]`: the rectifier's stream wires of each lane (feature_extractor.count of them).
     FeatureExtractorCycle(sc_core::sc_module_name name, const FeatureExtractorConfig& cfg,
                           int width, int height, const ExtractorParams& algorithm, const Clock& pl,
                           const ClockTick& clock, std::vector<StreamWires*> inputs, MultiBuffer& mb,
