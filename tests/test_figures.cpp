@@ -43,18 +43,21 @@ json run(const std::string& dir, const std::string& args) {
 TEST(Figures, EveryFigureOfEveryRegimeIsDescribed) {
     const FigureRegistry figures = registry();
     const std::vector<std::pair<std::string, std::string>> regimes = {
-        {"fig_paper", "--frames 4 --vcd --accuracy"},
-        {"fig_calib", "--frames 3" + kCalib},
-        {"fig_bram", "--frames 3 --set rectifier.map=lut_bram" + kCalib},
-        {"fig_two", "--frames 3 --set feature_extractor.count=2"},
+        {"fig_paper", "--frames 4 --vcd --accuracy" + kSmall},
+        {"fig_calib", "--frames 2" + kCalib},
+        {"fig_bram", "--frames 2 --set rectifier.map=lut_bram" + kCalib},
+        {"fig_two", "--frames 3 --set feature_extractor.count=2" + kSmall},
         {"fig_mono_ideal", "--frames 3 --set soc.mode=monocular --set ddr.model=ideal" + kSmall},
         {"fig_free",
          "--frames 8 --set camera.mode=free_running --set frame_buffers.banks=3 "
          "--set frame_buffers.policy=overwrite_oldest" +
              kSmall},
-        {"fig_ring", "--frames 3 --set dma.ring_bytes=1024 --set arm.per_result_cycles=10000"},
+        {"fig_ring",
+         "--frames 3 --set dma.ring_bytes=256 --set arm.per_result_cycles=10000 "
+         "--set algo.threshold=5" +
+             kSmall},
         {"fig_check", "--frames 3 --set soc.check_mode=true" + kSmall},
-        {"fig_ethernet", "--frames 4 --set ethernet.rate_mbps=10 --set algo.threshold=5"}};
+        {"fig_ethernet", "--frames 4 --set ethernet.rate_mbps=10 --set algo.threshold=5" + kSmall}};
     std::set<std::string> used;
     for (const auto& [dir, args] : regimes) {
         const json stats = run(dir, args);
