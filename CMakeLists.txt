@@ -142,10 +142,17 @@ target_link_libraries(calibrate-stereo PRIVATE binofeat_io ${OpenCV_LIBS})
 enable_testing()
 include(GoogleTest)
 set(BINOFEAT_DATA /usr/share/doc/opencv-doc/examples/data)
-# One executable per test file, so each runs in a fresh process (and a fresh SystemC kernel).
+# One executable per test file, so each runs in a fresh process (and a fresh SystemC kernel):
+# tests/${name}.cpp, or SOURCE (a path from the source folder). A SOURCE under tests/models/ is
+# left out of the block tests' SystemC programs below (BINOFEAT_PLAIN_TESTS).
 function(binofeat_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "LIBS;LABELS" ${ARGN})
-  add_executable(${name} tests/${name}.cpp)
+  cmake_parse_arguments(T "" "TIMEOUT;SOURCE" "LIBS;LABELS" ${ARGN})
+  if(T_SOURCE)
+    set_property(GLOBAL APPEND PROPERTY BINOFEAT_PLAIN_TESTS ${CMAKE_SOURCE_DIR}/${T_SOURCE})
+  else()
+    set(T_SOURCE tests/${name}.cpp)
+  endif()
+  add_executable(${name} ${T_SOURCE})
   target_link_libraries(${name} PRIVATE ${T_LIBS} ${OpenCV_LIBS} GTest::gtest_main Threads::Threads)
   target_include_directories(${name} PRIVATE tests)
   target_compile_definitions(${name} PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}"
@@ -191,13 +198,15 @@ file(WRITE ${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp.tmp
   "inline constexpr const char* kDefaultDdr3Timing = R\"cfg(${BINOFEAT_DDR3_TEXT})cfg\";\n")
 configure_file(${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp.tmp
   ${CMAKE_BINARY_DIR}/generated/ddr3_default.hpp COPYONLY)
-binofeat_test(test_ddr3 LIBS binofeat_hw LABELS fast)
+binofeat_test(test_ddr3_device SOURCE tests/models/ddr/test_ddr3_device.cpp LIBS binofeat_hw
+              LABELS fast)
 binofeat_test(test_resources LIBS binofeat_hw LABELS fast)
 
 # The SoC model: one SystemC module per block (models/), the top level (sc_main/).
 add_library(binofeat_models STATIC
   models/common/tracer.cpp models/common/stats.cpp models/common/performance.cpp
-  models/common/registers.cpp models/ddr/ddr.cpp models/frame_buffers/frame_buffers.cpp
+  models/common/registers.cpp models/ddr/ddr.cpp models/ddr/ideal_ddr.cpp
+  models/ddr/ddr3_memory.cpp models/frame_buffers/frame_buffers.cpp
   models/camera/camera.cpp models/capture/capture.cpp models/rectifier/rectifier.cpp
   models/rectifier/rectifier_cycle.cpp models/multi_buffer/multi_buffer.cpp
   models/feature_extractor/feature_extractor.cpp
@@ -217,7 +226,13 @@ set_tests_properties(test_tlm PROPERTIES TIMEOUT 120 LABELS fast)
 # Each block's own tests (tests/models/<block>/test_*.cpp): a small test bench of stub masters
 # and slaves on the block's sockets, exact times against hand-computed cycle counts. One
 # SystemC program per file (its sc_main runs the GoogleTest cases).
+# A plain GoogleTest program among them (no SystemC: the DDR3 device's) is declared with
+# binofeat_test(... SOURCE ...) instead.
 file(GLOB BINOFEAT_BLOCK_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/models/*/test_*.cpp)
+get_property(BINOFEAT_PLAIN_TESTS GLOBAL PROPERTY BINOFEAT_PLAIN_TESTS)
+if(BINOFEAT_PLAIN_TESTS)
+  list(REMOVE_ITEM BINOFEAT_BLOCK_TESTS ${BINOFEAT_PLAIN_TESTS})
+endif()
 foreach(test_source ${BINOFEAT_BLOCK_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})

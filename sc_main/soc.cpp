@@ -60,7 +60,7 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
             if (!maps_[c].is_identity()) luts[c] = pack_lut(maps_[c]);
         address_map_.lut_bytes = std::max(luts[0].size(), luts[1].size());
     }
-    ddr = std::make_unique<Ddr>("ddr", pl_, cfg.ddr, address_map_, stats, tracer);
+    ddr = make_ddr("ddr", pl_, cfg.ddr, address_map_, stats, tracer);
     for (int c = 0; c < cams; ++c) ddr->preload(address_map_.lut(c), luts[c]);
     frame_buffers = std::make_unique<FrameBuffers>("frame_buffers", cfg.frame_buffers,
                                                    cfg.cameras(), stats, tracer);

@@ -61,9 +61,6 @@ class Soc : public sc_core::sc_module {
         Tracer& tracer, ResultSink& results, int threads = 1);
 
     Stats stats;
-    std::uint64_t ddr_bytes_read() const { return ddr->bytes_read(); }
-    std::uint64_t ddr_bytes_written() const { return ddr->bytes_written(); }
-    std::uint64_t ddr_busy_cycles() const { return ddr->busy_cycles(); }
     nlohmann::ordered_json ddr_figures(const sc_core::sc_time& end) const {
         return ddr->figures(end);
     }

@@ -3,7 +3,7 @@
 // keeps, per bank and for the whole device, the earliest tick each command may issue, so a
 // command's time is one max() over a few numbers (DRAMSys' CheckerDDR3 in a few hundred lines).
 //
-// Semantics (each is asserted by tests/test_ddr3.cpp):
+// Semantics (each is asserted by tests/models/ddr/test_ddr3_device.cpp):
 // - Time counts in tCK from 0. `ready_ps` is rounded up to the next tCK edge; results are
 //   `tick * tck_ps`. A `ready_ps` smaller than the previous call's is treated as the previous.
 // - Address decode, `row_bank_column`: log2(data_bytes) byte bits, then `column_bits` column bits

@@ -1,4 +1,4 @@
-// Tests of the DDR3 device timing model (models/ddr3_device.hpp) and its timing file, every
+// Tests of the DDR3 device timing model (models/ddr/ddr3_device.hpp) and its timing file, every
 // expected time computed by hand from the ZC706 timing (DDR3-1066F: tCK 1875 ps, CL 7, CWL 6,
 // tRCD 7, tRP 7, tRAS 20, tRC 27, tWR 8, tWTR 4, tRTP 4, tRRD 4, tFAW 20, tRFC 86, tREFI 4160,
 // tCCD 4, BL8 = 4 tCK of data). Times in the comments are in tCK; "x ps" is x * 1875.
