@@ -207,7 +207,8 @@ add_library(binofeat_models STATIC
   models/common/tracer.cpp models/common/stats.cpp models/common/performance.cpp
   models/common/registers.cpp models/ddr/ddr.cpp models/ddr/ideal_ddr.cpp
   models/ddr/ddr3_memory.cpp models/frame_buffers/frame_buffers.cpp
-  models/camera/camera.cpp models/capture/capture.cpp models/rectifier/rectifier.cpp
+  models/camera/camera.cpp models/capture/capture.cpp models/rectifier/rectifier_base.cpp
+  models/rectifier/rectifier.cpp
   models/rectifier/rectifier_cycle.cpp models/multi_buffer/multi_buffer.cpp
   models/feature_extractor/feature_extractor.cpp
   models/feature_extractor/feature_extractor_cycle.cpp models/match_executor/match_executor.cpp

@@ -97,16 +97,17 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     };
     const RectifyMap* maps[2] = {&maps_[0], &maps_[1]};
     if (cfg.check_mode) pl_clock = std::make_unique<ClockTick>("pl_clock", pl_.period());
-    rectifier = std::make_unique<Rectifier>("rectifier", cfg.rectifier, cfg.width, cfg.height, cams,
-                                            cfg.feature_extractor.count, port, pl_, address_map_,
-                                            *frame_buffers, maps, stats, tracer, pl_clock.get());
+    rectifier = make_rectifier("rectifier", cfg.rectifier, cfg.width, cfg.height, cams,
+                               cfg.feature_extractor.count, port, pl_, address_map_, *frame_buffers,
+                               maps, stats, tracer, pl_clock.get());
     // A section holds algo.max_records key-point records.
     multi_buffer = std::make_unique<MultiBuffer>(
         "multi_buffer", cfg.algo.max_records, cfg.binocular(), stats, tracer,
         [&results](ImageFeatures&& f) { results.image_features(std::move(f)); });
     if (cfg.check_mode) {
         std::vector<StreamWires*> wires;
-        for (int l = 0; l < rectifier->lanes(); ++l) wires.push_back(&rectifier->stream_wires(l));
+        for (int l = 0; l < rectifier->lanes(); ++l)
+            wires.push_back(std::get<StreamWires*>(rectifier->output(l)));
         feature_extractor_cycle = std::make_unique<FeatureExtractorCycle>(
             "feature_extractor", cfg.feature_extractor, cfg.width, cfg.height, cfg.algo.extractor,
             pl_, *pl_clock, wires, *multi_buffer, stats, tracer);
@@ -144,7 +145,8 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     rectifier->rect2ddr.bind(ddr->axi);
     if (feature_extractor) {
         for (int l = 0; l < rectifier->lanes(); ++l)
-            rectifier->rect2fe(l).bind(feature_extractor->rect2fe(l));
+            std::get<StreamInitiatorSocket*>(rectifier->output(l))
+                ->bind(feature_extractor->rect2fe(l));
         feature_extractor->fe2mb.bind(multi_buffer->fe2mb);
     } else {
         feature_extractor_cycle->fe2mb.bind(multi_buffer->fe2mb);

@@ -29,7 +29,7 @@
 #include "match_executor/match_executor.hpp"
 #include "match_executor/match_executor_cycle.hpp"
 #include "multi_buffer/multi_buffer.hpp"
-#include "rectifier/rectifier.hpp"
+#include "rectifier/rectifier_base.hpp"
 #include "soc_config.hpp"
 
 namespace binofeat::model {
@@ -141,7 +141,7 @@ class Soc : public sc_core::sc_module {
     std::unique_ptr<FrameBuffers> frame_buffers;
     std::unique_ptr<Camera> camera[2];
     std::unique_ptr<Capture> capture[2];
-    std::unique_ptr<Rectifier> rectifier;
+    std::unique_ptr<RectifierBase> rectifier;
     std::unique_ptr<MultiBuffer> multi_buffer;
     std::unique_ptr<FeatureExtractor> feature_extractor;  // or, in check mode, its twin
     std::unique_ptr<FeatureExtractorCycle> feature_extractor_cycle;

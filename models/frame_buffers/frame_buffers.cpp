@@ -109,6 +109,13 @@ FrameBuffers::Pair FrameBuffers::wait_pair() {
     const Pair pair = queue_.front().pair;
     queue_.pop_front();
     for (int c = 0; c < cameras_; ++c) set_state(c, pair.bank[c], State::Reading);
+    // The pair becomes processed frame `processed_`: where it came from, and its captures.
+    stats_.frame_source(processed_, pair.camera_frame, pair.first_pixel);
+    for (int c = 0; c < cameras_; ++c) {
+        stats_.stage(c ? "capture_R" : "capture_L", processed_, pair.capture_start[c],
+                     pair.capture_end[c]);
+    }
+    ++processed_;
     return pair;
 }
 

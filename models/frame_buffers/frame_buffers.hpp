@@ -38,6 +38,8 @@ class FrameBuffers : public sc_core::sc_module {
     void complete(int camera, int camera_frame, int bank, bool ok, const sc_core::sc_time& start,
                   const sc_core::sc_time& end);
     // Blocks until the oldest captured frame is Ready in every camera; marks its banks Reading.
+    // The pairs are the processed frames 0, 1, ... in the order they are handed out: each is
+    // recorded then (its camera frame and first pixel, and the captures' stages).
     Pair wait_pair();
     void release(int camera, int bank);
     // Frames that got banks, and frames that left without being processed (lost or overwritten).
@@ -66,6 +68,7 @@ class FrameBuffers : public sc_core::sc_module {
     int decided_frame_ = -1;
     int decided_bank_[2] = {-1, -1};
     int admitted_ = 0, discarded_ = 0;
+    int processed_ = 0;  // pairs handed out by wait_pair()
     sc_core::sc_event changed_;
     std::vector<Probe> probe_[2];
 };
