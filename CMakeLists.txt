@@ -206,14 +206,15 @@ binofeat_test(test_resources LIBS binofeat_hw LABELS fast)
 add_library(binofeat_models STATIC
   models/common/tracer.cpp models/common/stats.cpp models/common/performance.cpp
   models/common/registers.cpp models/ddr/ddr.cpp models/ddr/ideal_ddr.cpp
-  models/ddr/ddr3_memory.cpp models/frame_buffers/frame_buffers.cpp
-  models/camera/camera.cpp models/capture/capture.cpp models/rectifier/rectifier_base.cpp
-  models/rectifier/rectifier.cpp
+  models/ddr/ddr3_memory.cpp models/frame_buffers/frame_buffers.cpp models/camera/camera.cpp
+  models/capture/capture.cpp models/rectifier/rectifier_base.cpp models/rectifier/rectifier.cpp
   models/rectifier/rectifier_cycle.cpp models/multi_buffer/multi_buffer.cpp
   models/feature_extractor/feature_extractor.cpp
-  models/feature_extractor/feature_extractor_cycle.cpp models/match_executor/match_executor.cpp
-  models/match_executor/match_executor_cycle.cpp models/tx_fifo/tx_fifo.cpp models/dma/dma.cpp
-  models/arm/arm.cpp models/ethernet/ethernet.cpp sc_main/soc.cpp)
+  models/feature_extractor/feature_extractor_cycle.cpp
+  models/feature_extractor/feature_extractor_factory.cpp models/match_executor/match_executor.cpp
+  models/match_executor/match_executor_cycle.cpp models/match_executor/match_executor_factory.cpp
+  models/tx_fifo/tx_fifo.cpp models/dma/dma.cpp models/arm/arm.cpp models/ethernet/ethernet.cpp
+  sc_main/soc.cpp)
 target_include_directories(binofeat_models PUBLIC models sc_main)
 target_include_directories(binofeat_models PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(binofeat_models PUBLIC binofeat_io binofeat_hw PkgConfig::SYSTEMC)

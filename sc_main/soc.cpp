@@ -48,35 +48,46 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
         work_ = std::make_unique<FrameWork>(source, maps, cfg.algo.extractor, !cfg.check_mode,
                                             threads, 4, end);
     }
-    FrameSource& frames = work_ ? work_->source() : source;
-    address_map_.frame_bytes = static_cast<std::uint64_t>(cfg.width) * cfg.height;
-    address_map_.banks = cfg.frame_buffers.banks;
-    address_map_.result_bytes = static_cast<std::uint64_t>(cfg.dma.ring_bytes);
-    const int cams = cfg.cameras();
-    // The rectification LUTs a real map needs, unless they are held on chip.
+    build_memory();
+    build_sensors(work_ ? work_->source() : source);
+    build_chain(results);
+    connect();
+    set_watchdog();
+    SC_HAS_PROCESS(Soc);
+    SC_THREAD(control);
+}
+
+// The DDR with the rectification LUTs a real map needs (unless they are held on chip), and the
+// frame buffers' bank state.
+void Soc::build_memory() {
+    address_map_.frame_bytes = static_cast<std::uint64_t>(cfg_.width) * cfg_.height;
+    address_map_.banks = cfg_.frame_buffers.banks;
+    address_map_.result_bytes = static_cast<std::uint64_t>(cfg_.dma.ring_bytes);
+    const int cams = cfg_.cameras();
     std::vector<std::uint8_t> luts[2];
-    if (cfg.rectifier.map == "lut_ddr") {
+    if (cfg_.rectifier.map == "lut_ddr") {
         for (int c = 0; c < cams; ++c)
             if (!maps_[c].is_identity()) luts[c] = pack_lut(maps_[c]);
         address_map_.lut_bytes = std::max(luts[0].size(), luts[1].size());
     }
-    ddr = make_ddr("ddr", pl_, cfg.ddr, address_map_, stats, tracer);
+    ddr = make_ddr("ddr", pl_, cfg_.ddr, address_map_, stats, tracer_);
     for (int c = 0; c < cams; ++c) ddr->preload(address_map_.lut(c), luts[c]);
-    frame_buffers = std::make_unique<FrameBuffers>("frame_buffers", cfg.frame_buffers,
-                                                   cfg.cameras(), stats, tracer);
-    // What the blocks take from the others: the HP ports' shape (the DDR's), and the time the
-    // processor takes for an AXI-Lite access to a block's registers (the ARM's).
-    const AxiPort port = axi_port(cfg.ddr);
-    const int register_access_cycles = cfg.arm.reg_access_cycles;
-    // The Zynq's ports: the PL masters on the four HP ports, the processor on its own.
+    frame_buffers =
+        std::make_unique<FrameBuffers>("frame_buffers", cfg_.frame_buffers, cams, stats, tracer_);
+}
+
+// The cameras and their captures, each capture on its HP port (S_AXI_HP0, S_AXI_HP1).
+void Soc::build_sensors(FrameSource& frames) {
+    const int cams = cfg_.cameras();
     const char* hp[] = {"S_AXI_HP0", "S_AXI_HP1"};
     for (int c = 0; c < cams; ++c) {
         const std::string side = c ? "R" : "L";
-        camera[c] = std::make_unique<Camera>(("camera_" + side).c_str(), c, cfg.camera, cfg.width,
-                                             cfg.height, frames, stats, tracer);
-        capture[c] = std::make_unique<Capture>(
-            ("capture_" + side).c_str(), c, cfg.capture, cfg.width, cfg.camera.triggered(),
-            register_access_cycles, port, pl_, address_map_, *frame_buffers, stats, tracer);
+        camera[c] = std::make_unique<Camera>(("camera_" + side).c_str(), c, cfg_.camera, cfg_.width,
+                                             cfg_.height, frames, stats, tracer_);
+        capture[c] = std::make_unique<Capture>(("capture_" + side).c_str(), c, cfg_.capture,
+                                               cfg_.width, cfg_.camera.triggered(),
+                                               cfg_.arm.reg_access_cycles, axi_port(cfg_.ddr), pl_,
+                                               address_map_, *frame_buffers, stats, tracer_);
         camera[c]->cam2cap.bind(capture[c]->cam2cap);
         ddr->add_port(hp[c], "capture_" + side);
         capture[c]->cap2ddr.bind(ddr->axi);
@@ -95,75 +106,62 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
         input_frames_ = n;
         input_end_.notify(sc_core::SC_ZERO_TIME);
     };
+}
+
+// The processing chain (rectifier, multi buffer, feature extractor, match executor with its Tx
+// FIFO) and what follows it (DMA, ARM, Ethernet). The check mode is chosen here, once: with the
+// twins' clock, each factory builds its block's cycle-level twin.
+void Soc::build_chain(ResultSink& results) {
+    // What the blocks take from the others: the HP ports' shape (the DDR's), and the time the
+    // processor takes for an AXI-Lite access to a block's registers (the ARM's).
+    const AxiPort port = axi_port(cfg_.ddr);
+    const int register_access_cycles = cfg_.arm.reg_access_cycles;
+    if (cfg_.check_mode) twin_clock_ = std::make_unique<ClockTick>("pl_clock", pl_.period());
+    const ClockTick* twin = twin_clock_.get();
     const RectifyMap* maps[2] = {&maps_[0], &maps_[1]};
-    if (cfg.check_mode) pl_clock = std::make_unique<ClockTick>("pl_clock", pl_.period());
-    rectifier = make_rectifier("rectifier", cfg.rectifier, cfg.width, cfg.height, cams,
-                               cfg.feature_extractor.count, port, pl_, address_map_, *frame_buffers,
-                               maps, stats, tracer, pl_clock.get());
+    rectifier = make_rectifier("rectifier", cfg_.rectifier, cfg_.width, cfg_.height, cfg_.cameras(),
+                               cfg_.feature_extractor.count, port, pl_, address_map_,
+                               *frame_buffers, maps, stats, tracer_, twin);
     // A section holds algo.max_records key-point records.
     multi_buffer = std::make_unique<MultiBuffer>(
-        "multi_buffer", cfg.algo.max_records, cfg.binocular(), stats, tracer,
+        "multi_buffer", cfg_.algo.max_records, cfg_.binocular(), stats, tracer_,
         [&results](ImageFeatures&& f) { results.image_features(std::move(f)); });
-    if (cfg.check_mode) {
-        std::vector<StreamWires*> wires;
-        for (int l = 0; l < rectifier->lanes(); ++l)
-            wires.push_back(std::get<StreamWires*>(rectifier->output(l)));
-        feature_extractor_cycle = std::make_unique<FeatureExtractorCycle>(
-            "feature_extractor", cfg.feature_extractor, cfg.width, cfg.height, cfg.algo.extractor,
-            pl_, *pl_clock, wires, *multi_buffer, stats, tracer);
-    } else {
-        feature_extractor = std::make_unique<FeatureExtractor>(
-            "feature_extractor", cfg.feature_extractor, cfg.width, cfg.height, cfg.algo.extractor,
-            pl_, *multi_buffer, stats, tracer);
-        if (work_) {
-            feature_extractor->expected = [this](int camera, int n) {
-                return work_->expected(camera, n);
-            };
-        }
-    }
-    tx_fifo = std::make_unique<TxFifo>("tx_fifo", cfg.tx_fifo.depth, stats, tracer);
-    if (cfg.check_mode) {
-        match_executor_cycle = std::make_unique<MatchExecutorCycle>(
-            "match_executor", cfg.match_executor, cfg.binocular(), register_access_cycles,
-            cfg.check_inject_cycles, pl_, *pl_clock, *multi_buffer, *tx_fifo, stats, tracer);
-    } else {
-        match_executor = std::make_unique<MatchExecutor>(
-            "match_executor", cfg.match_executor, cfg.binocular(), register_access_cycles, pl_,
-            *multi_buffer, *tx_fifo, stats, tracer);
-    }
-    dma = std::make_unique<Dma>("dma", cfg.dma, register_access_cycles, port, pl_, *tx_fifo, stats,
-                                tracer);
+    ExpectedImages expected;
+    if (work_) expected = [this](int camera, int n) { return work_->expected(camera, n); };
+    feature_extractor = make_feature_extractor(
+        "feature_extractor", cfg_.feature_extractor, cfg_.width, cfg_.height, cfg_.algo.extractor,
+        pl_, twin, *rectifier, *multi_buffer, stats, tracer_, expected);
+    tx_fifo = std::make_unique<TxFifo>("tx_fifo", cfg_.tx_fifo.depth, stats, tracer_);
+    match_executor = make_match_executor("match_executor", cfg_.match_executor, cfg_.binocular(),
+                                         register_access_cycles, cfg_.check_inject_cycles, pl_,
+                                         twin, *multi_buffer, *tx_fifo, stats, tracer_);
+    dma = std::make_unique<Dma>("dma", cfg_.dma, register_access_cycles, port, pl_, *tx_fifo, stats,
+                                tracer_);
     // The driver's constants: the thresholds it programs, the cameras it enables, the result
     // ring it reads and the UDP payload it fills.
-    const ArmSoftware software{cfg.algo.match, cfg.binocular(),
-                               static_cast<std::uint64_t>(cfg.dma.ring_bytes),
-                               cfg.ethernet.max_payload};
-    arm = std::make_unique<Arm>("arm", cfg.arm, software, port, pl_, stats, tracer);
-    ethernet = std::make_unique<EthernetMac>("ethernet", cfg.ethernet, stats, tracer);
+    const ArmSoftware software{cfg_.algo.match, cfg_.binocular(),
+                               static_cast<std::uint64_t>(cfg_.dma.ring_bytes),
+                               cfg_.ethernet.max_payload};
+    arm = std::make_unique<Arm>("arm", cfg_.arm, software, port, pl_, stats, tracer_);
+    ethernet = std::make_unique<EthernetMac>("ethernet", cfg_.ethernet, stats, tracer_);
     ethernet->on_sent = [&results](PcapRecord&& r) { results.packet(std::move(r)); };
+}
+
+// The memory-mapped links: the other masters on their DDR ports (S_AXI_HP2, S_AXI_HP3, the
+// processor's), the multi buffer's two ports, the registers, the MAC and the interrupt.
+void Soc::connect() {
     ddr->add_port("S_AXI_HP2", "rectifier");
     rectifier->rect2ddr.bind(ddr->axi);
-    if (feature_extractor) {
-        for (int l = 0; l < rectifier->lanes(); ++l)
-            std::get<StreamInitiatorSocket*>(rectifier->output(l))
-                ->bind(feature_extractor->rect2fe(l));
-        feature_extractor->fe2mb.bind(multi_buffer->fe2mb);
-    } else {
-        feature_extractor_cycle->fe2mb.bind(multi_buffer->fe2mb);
-    }
-    if (match_executor) {
-        match_executor->mb2me.bind(multi_buffer->mb2me);
-    } else {
-        match_executor_cycle->mb2me.bind(multi_buffer->mb2me);
-    }
+    feature_extractor->fe2mb_socket().bind(multi_buffer->fe2mb);
+    match_executor->mb2me_socket().bind(multi_buffer->mb2me);
     ddr->add_port("S_AXI_HP3", "dma");
     dma->dma2ddr.bind(ddr->axi);
     ddr->add_port("cpu", "arm");
     arm->arm2ddr.bind(ddr->axi);
     arm->arm2dma.bind(dma->regs);
-    arm->arm2me.bind(match_executor ? match_executor->regs : match_executor_cycle->regs);
+    arm->arm2me.bind(match_executor->regs_socket());
     arm->arm2cap_l.bind(capture[0]->regs);
-    if (cams > 1) {
+    if (cfg_.cameras() > 1) {
         arm->arm2cap_r.bind(capture[1]->regs);
     } else {
         no_regs_ = std::make_unique<tlm_utils::simple_target_socket<Soc>>("no_regs");
@@ -173,20 +171,20 @@ Soc::Soc(sc_core::sc_module_name name, const SocConfig& cfg, FrameSource& source
     arm->arm2eth.bind(ethernet->arm2eth);
     dma->irq.bind(irq_);
     arm->irq.bind(irq_);
+}
 
-    // The idle watchdog's span: four times the longer of a camera frame and the extractor's
-    // work on a frame, unless set. The tracer allows the same span for a change to arrive
-    // after its time (at least: it grows with the longest frame latency, advance_trace).
+// The idle watchdog's span: four times the longer of a camera frame and the extractor's work on
+// a frame, unless set. The tracer allows the same span for a change to arrive after its time
+// (at least: it grows with the longest frame latency, advance_trace).
+void Soc::set_watchdog() {
     const double camera_ps =
-        static_cast<double>(camera[0]->frame_period_pclk()) * 1e6 / cfg.camera.pclk_mhz;
-    const double extractor_ps = static_cast<double>(cams) / cfg.feature_extractor.count *
-                                cfg.width * cfg.height * static_cast<double>(stats.pl_ps());
+        static_cast<double>(camera[0]->frame_period_pclk()) * 1e6 / cfg_.camera.pclk_mhz;
+    const double extractor_ps = static_cast<double>(cfg_.cameras()) / cfg_.feature_extractor.count *
+                                cfg_.width * cfg_.height * static_cast<double>(stats.pl_ps());
     trace_lag_ps_ = static_cast<std::uint64_t>(4 * std::max(camera_ps, extractor_ps));
-    watchdog_ps_ = cfg.watchdog_cycles > 0
-                       ? static_cast<std::uint64_t>(cfg.watchdog_cycles) * stats.pl_ps()
+    watchdog_ps_ = cfg_.watchdog_cycles > 0
+                       ? static_cast<std::uint64_t>(cfg_.watchdog_cycles) * stats.pl_ps()
                        : trace_lag_ps_;
-    SC_HAS_PROCESS(Soc);
-    SC_THREAD(control);
 }
 
 std::vector<std::string> Soc::blocks() const {

@@ -21,16 +21,15 @@
 #include "ddr/ddr.hpp"
 #include "dma/dma.hpp"
 #include "ethernet/ethernet.hpp"
-#include "feature_extractor/feature_extractor.hpp"
-#include "feature_extractor/feature_extractor_cycle.hpp"
+#include "feature_extractor/feature_extractor_factory.hpp"
 #include "frame_buffers/frame_buffers.hpp"
 #include "io/frame_source.hpp"
 #include "io/frame_work.hpp"
-#include "match_executor/match_executor.hpp"
-#include "match_executor/match_executor_cycle.hpp"
+#include "match_executor/match_executor_factory.hpp"
 #include "multi_buffer/multi_buffer.hpp"
 #include "rectifier/rectifier_base.hpp"
 #include "soc_config.hpp"
+#include "tx_fifo/tx_fifo.hpp"
 
 namespace binofeat::model {
 
@@ -107,6 +106,12 @@ class Soc : public sc_core::sc_module {
     std::vector<Loss> losses() const;
 
   private:
+    // The constructor's parts, in the order the blocks are built (and their processes made).
+    void build_memory();
+    void build_sensors(FrameSource& frames);
+    void build_chain(ResultSink& results);
+    void connect();
+    void set_watchdog();
     void control();
     // Ends the run with `st` and `why`; a run that would be "ok" but lost data is "degraded",
     // and every status's reason names the losses.
@@ -125,6 +130,9 @@ class Soc : public sc_core::sc_module {
     sc_core::sc_event input_end_;
     std::uint64_t watchdog_ps_ = 0;
     Tracer& tracer_;
+    // The check mode's one choice: the PL clock of the cycle-level twins, which each block's
+    // factory then builds (null: the transaction-level blocks).
+    std::unique_ptr<ClockTick> twin_clock_;
     // How far behind the simulation time a block may still record a change (docs/tracing.md).
     std::uint64_t trace_lag_ps_ = 0;
     std::size_t lag_scanned_ = 0;  // frames whose latency trace_lag_ps_ has seen
@@ -136,18 +144,16 @@ class Soc : public sc_core::sc_module {
     }
 
   public:
-    std::unique_ptr<ClockTick> pl_clock;  // check mode: the PL clock of the twin
     std::unique_ptr<Ddr> ddr;
     std::unique_ptr<FrameBuffers> frame_buffers;
     std::unique_ptr<Camera> camera[2];
     std::unique_ptr<Capture> capture[2];
+    // The processing chain: in check mode, each block is its cycle-level twin.
     std::unique_ptr<RectifierBase> rectifier;
     std::unique_ptr<MultiBuffer> multi_buffer;
-    std::unique_ptr<FeatureExtractor> feature_extractor;  // or, in check mode, its twin
-    std::unique_ptr<FeatureExtractorCycle> feature_extractor_cycle;
+    std::unique_ptr<FeatureExtractorInterface> feature_extractor;
     std::unique_ptr<TxFifo> tx_fifo;
-    std::unique_ptr<MatchExecutor> match_executor;  // or, in check mode, its cycle-level twin
-    std::unique_ptr<MatchExecutorCycle> match_executor_cycle;
+    std::unique_ptr<MatchExecutorInterface> match_executor;
     std::unique_ptr<Dma> dma;
     std::unique_ptr<Arm> arm;
     std::unique_ptr<EthernetMac> ethernet;

@@ -30,13 +30,14 @@
 #include "common/stats.hpp"
 #include "common/stream.hpp"
 #include "common/tracer.hpp"
+#include "feature_extractor/feature_extractor_interface.hpp"
 #include "feature_extractor_config.hpp"
 #include "io/frame_work.hpp"
 #include "multi_buffer/multi_buffer.hpp"
 
 namespace binofeat::model {
 
-class FeatureExtractor : public sc_core::sc_module {
+class FeatureExtractor : public sc_core::sc_module, public FeatureExtractorInterface {
   public:
     tlm_utils::simple_initiator_socket<FeatureExtractor> fe2mb;  // the multi buffer's write port
     StreamTargetSocket<FeatureExtractor>& rect2fe(int lane) {
@@ -52,8 +53,9 @@ class FeatureExtractor : public sc_core::sc_module {
     // What the worker threads expect camera c's camera frame n to give (nullptr: not known).
     std::function<std::shared_ptr<const ExpectedImage>(int camera, int camera_frame)> expected;
     // Rows whose key points came from the expected image, and all rows (simulator figures).
-    std::uint64_t rows_expected() const;
-    std::uint64_t rows() const;
+    std::uint64_t rows_expected() const override;
+    std::uint64_t rows() const override;
+    tlm::tlm_initiator_socket<>& fe2mb_socket() override { return fe2mb; }
 
   private:
     struct Out {

@@ -20,12 +20,13 @@
 #include "common/stats.hpp"
 #include "common/stream_wires.hpp"
 #include "common/tracer.hpp"
+#include "feature_extractor/feature_extractor_interface.hpp"
 #include "feature_extractor_config.hpp"
 #include "multi_buffer/multi_buffer.hpp"
 
 namespace binofeat::model {
 
-class FeatureExtractorCycle : public sc_core::sc_module {
+class FeatureExtractorCycle : public sc_core::sc_module, public FeatureExtractorInterface {
   public:
     tlm_utils::simple_initiator_socket<FeatureExtractorCycle> fe2mb;
 
@@ -34,6 +35,10 @@ class FeatureExtractorCycle : public sc_core::sc_module {
                           int width, int height, const ExtractorParams& algorithm, const Clock& pl,
                           const ClockTick& clock, std::vector<StreamWires*> inputs, MultiBuffer& mb,
                           Stats& stats, Tracer& tracer);
+    tlm::tlm_initiator_socket<>& fe2mb_socket() override { return fe2mb; }
+    // The twin extracts every row itself (the worker threads only read ahead); it counts none.
+    std::uint64_t rows_expected() const override { return 0; }
+    std::uint64_t rows() const override { return 0; }
 
   private:
     struct Out {

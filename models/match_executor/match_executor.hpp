@@ -18,6 +18,7 @@
 #include "common/registers.hpp"
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
+#include "match_executor/match_executor_interface.hpp"
 #include "match_executor_config.hpp"
 #include "multi_buffer/multi_buffer.hpp"
 #include "tx_fifo/tx_fifo.hpp"
@@ -29,7 +30,7 @@ namespace binofeat::model {
 std::vector<Register> match_registers(int cores);
 MatchParams match_params(const RegisterFile& regs);
 
-class MatchExecutor : public sc_core::sc_module {
+class MatchExecutor : public sc_core::sc_module, public MatchExecutorInterface {
   public:
     enum class Fsm { Idle, Load, Running, Transport, Clear };
     tlm_utils::simple_initiator_socket<MatchExecutor> mb2me;
@@ -40,6 +41,8 @@ class MatchExecutor : public sc_core::sc_module {
     MatchExecutor(sc_core::sc_module_name name, const MatchExecutorConfig& cfg, bool binocular,
                   int register_access_cycles, const Clock& pl, MultiBuffer& mb, TxFifo& tx,
                   Stats& stats, Tracer& tracer);
+    tlm::tlm_initiator_socket<>& mb2me_socket() override { return mb2me; }
+    tlm::tlm_target_socket<>& regs_socket() override { return regs; }
 
   private:
     void run();

@@ -25,12 +25,13 @@
 #include "common/stats.hpp"
 #include "common/tracer.hpp"
 #include "match_executor/match_executor.hpp"
+#include "match_executor/match_executor_interface.hpp"
 #include "match_executor_config.hpp"
 #include "multi_buffer/multi_buffer.hpp"
 
 namespace binofeat::model {
 
-class MatchExecutorCycle : public sc_core::sc_module {
+class MatchExecutorCycle : public sc_core::sc_module, public MatchExecutorInterface {
   public:
     tlm_utils::simple_initiator_socket<MatchExecutorCycle> mb2me;
     tlm_utils::simple_target_socket<RegisterFile> regs;
@@ -39,6 +40,8 @@ class MatchExecutorCycle : public sc_core::sc_module {
                        int register_access_cycles, int injected_cycles, const Clock& pl,
                        const ClockTick& clock, MultiBuffer& mb, TxFifo& tx, Stats& stats,
                        Tracer& tracer);
+    tlm::tlm_initiator_socket<>& mb2me_socket() override { return mb2me; }
+    tlm::tlm_target_socket<>& regs_socket() override { return regs; }
 
   private:
     enum class State { Idle, Load, Running, Transport, Clear, Eof };
