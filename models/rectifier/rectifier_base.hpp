@@ -3,15 +3,15 @@
 // source rows its LUT entries need are in the buffer. The bank is freed once its last row has
 // been read. Only the rows the map reads are fetched.
 //
-// The map: with `rect.map = lut_ddr` (the default) each camera's LUT is a table in DDR that a
-// LUT engine streams, one output row's entries at a time, into a FIFO of `rect.lut_fifo_rows`
+// The map: with `rectifier.map = lut_ddr` (the default) each camera's LUT is a table in DDR that a
+// LUT engine streams, one output row's entries at a time, into a FIFO of `rectifier.lut_fifo_rows`
 // rows ahead of the output engine (it does not depend on the frame, so it runs ahead across
 // images); `lut_bram` holds the tables on chip (no DDR traffic, their size in BRAM). An identity
 // map (no calibration) is a plain copy and needs no table.
 //
-// Lanes: with `fe.count = 1` one lane serves the left then the right image of each frame; with
-// two extractors, lane c serves camera c, and the lanes run side by side, each with its own line
-// buffer, LUT FIFO and stream output. All engines share one AXI master (one HP port).
+// Lanes: with `feature_extractor.count = 1` one lane serves the left then the right image of each
+// frame; with two extractors, lane c serves camera c, and the lanes run side by side, each with its
+// own line buffer, LUT FIFO and stream output. All engines share one AXI master (one HP port).
 //
 // RectifierBase is what the two output engines share: the read engine and the LUT engine of
 // each lane, the tables derived from the maps, the line buffer's bookkeeping and the steps of a
@@ -145,7 +145,7 @@ class RectifierBase : public sc_core::sc_module {
     FrameBuffers& buffers_;
     const RectifyMap* maps_[2];
     bool identity_[2] = {true, true};  // an identity map is a plain copy
-    bool lut_in_ddr_ = false;          // a real map with rect.map = lut_ddr
+    bool lut_in_ddr_ = false;          // a real map with rectifier.map = lut_ddr
     std::size_t lut_row_bytes_ = 0;
     std::vector<int> need_[2];       // last source row each output row needs (-1: none)
     std::vector<int> keep_from_[2];  // smallest source row output rows >= y still need
