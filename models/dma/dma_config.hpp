@@ -1,12 +1,7 @@
 // The configuration of the DMA: the DDR result ring (docs/parameters.md).
 #pragma once
 
-namespace binofeat {
-class ParamTable;
-}
-namespace binofeat::model {
-class FigureRegistry;
-}
+#include "common/registration.hpp"
 
 namespace binofeat::model {
 

@@ -2,12 +2,7 @@
 // (docs/parameters.md).
 #pragma once
 
-namespace binofeat {
-class ParamTable;
-}
-namespace binofeat::model {
-class FigureRegistry;
-}
+#include "common/registration.hpp"
 
 namespace binofeat::model {
 

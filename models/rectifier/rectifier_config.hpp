@@ -4,12 +4,7 @@
 
 #include <string>
 
-namespace binofeat {
-class ParamTable;
-}
-namespace binofeat::model {
-class FigureRegistry;
-}
+#include "common/registration.hpp"
 
 namespace binofeat::model {
 

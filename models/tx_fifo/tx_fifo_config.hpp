@@ -1,12 +1,7 @@
 // The configuration of the Tx FIFO between the match executor and the DMA (docs/parameters.md).
 #pragma once
 
-namespace binofeat {
-class ParamTable;
-}
-namespace binofeat::model {
-class FigureRegistry;
-}
+#include "common/registration.hpp"
 
 namespace binofeat::model {
 

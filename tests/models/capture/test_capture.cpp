@@ -29,6 +29,7 @@
 #include "common/stream.hpp"
 #include "common/tracer.hpp"
 #include "frame_buffers/frame_buffers.hpp"
+#include "models/bench.hpp"
 
 namespace binofeat::model {
 namespace {
@@ -161,19 +162,7 @@ struct Memory : sc_core::sc_module {
     }
 };
 
-char letter(FrameBuffers::State s) {
-    switch (s) {
-        case FrameBuffers::State::Free:
-            return '-';
-        case FrameBuffers::State::Writing:
-            return 'W';
-        case FrameBuffers::State::Ready:
-            return 'F';
-        case FrameBuffers::State::Reading:
-            return 'R';
-    }
-    return '?';
-}
+using test::letter;
 
 struct Bench : sc_core::sc_module {
     tlm_utils::simple_initiator_socket<Bench> regs{"regs"};  // the processor's AXI-Lite master

@@ -20,6 +20,7 @@
 #include "common/tracer.hpp"
 #include "frame_buffers/frame_buffers.hpp"
 #include "frame_buffers/frame_buffers_config.hpp"
+#include "models/bench.hpp"
 
 namespace binofeat::model {
 namespace {
@@ -64,19 +65,7 @@ struct Record {
 };
 std::map<std::string, Record> g_record;  // by case
 
-char letter(FrameBuffers::State s) {
-    switch (s) {
-        case FrameBuffers::State::Free:
-            return '-';
-        case FrameBuffers::State::Writing:
-            return 'W';
-        case FrameBuffers::State::Ready:
-            return 'F';
-        case FrameBuffers::State::Reading:
-            return 'R';
-    }
-    return '?';
-}
+using test::letter;
 
 // "L:<bank 0><bank 1>.. R:..", each bank '-' free, 'W' writing, 'F' ready (full), 'R' reading.
 std::string states(const FrameBuffers& buffers, int banks) {

@@ -27,6 +27,7 @@
 #include "common/stream.hpp"
 #include "common/tracer.hpp"
 #include "frame_buffers/frame_buffers.hpp"
+#include "models/bench.hpp"
 #include "rectifier/rectifier.hpp"
 #include "rectifier/rectifier_config.hpp"
 
@@ -175,19 +176,7 @@ struct ExtractorInput : sc_core::sc_module {
     }
 };
 
-char letter(FrameBuffers::State s) {
-    switch (s) {
-        case FrameBuffers::State::Free:
-            return '-';
-        case FrameBuffers::State::Writing:
-            return 'W';
-        case FrameBuffers::State::Ready:
-            return 'F';
-        case FrameBuffers::State::Reading:
-            return 'R';
-    }
-    return '?';
-}
+using test::letter;
 
 struct Bench : sc_core::sc_module {
     Record& record;
