@@ -1,0 +1,74 @@
+# The RTL (rtl/, docs/rtl.md): each block's Verilator unit test against the golden C++
+# (tests/rtl/<block>/), and the Yosys synthesis check (scripts/synth.sh). Both tools are optional
+# at build time only if missing; scripts/setup.sh installs them.
+set(BINOFEAT_RTL_MATCH_SOURCES
+  ${CMAKE_SOURCE_DIR}/rtl/multi_buffer/multi_buffer_section.sv
+  ${CMAKE_SOURCE_DIR}/rtl/multi_buffer/multi_buffer.sv
+  ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_core.sv
+  ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_result_check.sv
+  ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_executor.sv
+  ${CMAKE_SOURCE_DIR}/tests/rtl/match_executor/match_test_top.sv)
+
+find_package(verilator HINTS /usr/share/verilator $ENV{VERILATOR_ROOT} QUIET)
+if(NOT verilator_FOUND)
+  message(STATUS "Verilator not found: the RTL unit tests (tests/rtl/) are not built; "
+                 "bash scripts/setup.sh installs it")
+  foreach(name test_rtl_match_executor test_rtl_match_executor_injected)
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: Verilator not installed")
+    set_tests_properties(${name} PROPERTIES LABELS fast SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  endforeach()
+else()
+  message(STATUS "Verilator ${verilator_VERSION}: the RTL unit tests are built")
+  # The verilated models of the unit test (match_test_top.sv: multi buffer + match executor), one
+  # per set of synthesis parameters, and the injected fault (one more distance register) used only
+  # by the second test program. Verilator's generated C++ is not ours: its warnings are off.
+  add_library(binofeat_rtl_match STATIC)
+  foreach(model "one;1;2;1;256" "three;3;2;1;256" "four;4;3;0;64")
+    list(GET model 0 name)
+    list(GET model 1 cores)
+    list(GET model 2 latency)
+    list(GET model 3 clear)
+    list(GET model 4 records)
+    verilate(binofeat_rtl_match PREFIX Vmatch_${name} TOP_MODULE match_test_top
+             SOURCES ${BINOFEAT_RTL_MATCH_SOURCES}
+             VERILATOR_ARGS -Wall -GCORES=${cores} -GCORE_LATENCY=${latency} -GCLEAR_CYCLES=${clear}
+                            -GSECTION_RECORDS=${records})
+  endforeach()
+  verilate(binofeat_rtl_match PREFIX Vmatch_three_injected TOP_MODULE match_test_top
+           SOURCES ${BINOFEAT_RTL_MATCH_SOURCES}
+           VERILATOR_ARGS -Wall -GCORES=3 -GCORE_LATENCY=2 -GCLEAR_CYCLES=1
+                          -DBINOFEAT_INJECT_EXTRA_STAGE)
+  target_compile_options(binofeat_rtl_match PRIVATE -w)
+
+  foreach(variant "" _injected)
+    set(name test_rtl_match_executor${variant})
+    add_executable(${name} tests/rtl/match_executor/test_rtl_match_executor.cpp)
+    target_link_libraries(${name} PRIVATE binofeat_rtl_match binofeat_io GTest::gtest_main
+                          Threads::Threads)
+    target_compile_definitions(${name} PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}")
+    # Verilator's own headers as system headers: their warnings are not ours.
+    target_include_directories(${name} SYSTEM PRIVATE ${VERILATOR_ROOT}/include
+                               ${VERILATOR_ROOT}/include/vltstd)
+    if(variant)
+      target_compile_definitions(${name} PRIVATE BINOFEAT_INJECT_EXTRA_STAGE)
+    endif()
+  endforeach()
+  add_test(NAME test_rtl_match_executor COMMAND test_rtl_match_executor)
+  set_tests_properties(test_rtl_match_executor PROPERTIES TIMEOUT 300 LABELS fast)
+  # The injected stage: the values agree and the cycle check reports one cycle per iteration ...
+  add_test(NAME test_rtl_match_executor_injected COMMAND test_rtl_match_executor_injected
+           --gtest_filter=-*ContractCheck)
+  set_tests_properties(test_rtl_match_executor_injected PROPERTIES TIMEOUT 300 LABELS fast)
+  # ... and the regular contract check fails on it.
+  add_test(NAME test_rtl_match_executor_injected_fails COMMAND test_rtl_match_executor_injected
+           --gtest_filter=*ContractCheck)
+  set_tests_properties(test_rtl_match_executor_injected_fails PROPERTIES TIMEOUT 300 LABELS fast
+                       WILL_FAIL TRUE)
+endif()
+
+# Yosys synth_xilinx on every RTL block into a temporary folder: the JSON figures are well-formed
+# and non-zero (skipped without yosys).
+add_test(NAME test_rtl_synth COMMAND bash ${CMAKE_SOURCE_DIR}/tests/rtl/test_synth.sh
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_rtl_synth PROPERTIES TIMEOUT 1200 LABELS system
+                     SKIP_REGULAR_EXPRESSION "SKIPPED:")
