@@ -4,7 +4,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config libsystemc-dev libopencv-dev opencv-doc libgtest-dev
       libbenchmark-dev libboost-dev nlohmann-json3-dev gtkwave tshark python3-matplotlib python3-numpy python3-opencv
       parallel slurm-wlm munge openssh-server openssh-client libjpeg62-turbo-dev libpng-dev xvfb x11-apps x11-utils
-      clang libclang-rt-14-dev libtbb-dev libhwy-dev time
+      clang libclang-rt-14-dev libtbb-dev libhwy-dev time verilator yosys
       libopenblas0-pthread debootstrap iproute2 chromium)
 missing=()
 for p in "${pkgs[@]}"; do
