@@ -23,16 +23,21 @@ else()
   # per set of synthesis parameters, and the injected fault (one more distance register) used only
   # by the second test program. Verilator's generated C++ is not ours: its warnings are off.
   add_library(binofeat_rtl_match STATIC)
-  foreach(model "one;1;2;1;256" "three;3;2;1;256" "four;4;3;0;64")
+  # name; CORES; CORE_LATENCY; CLEAR_CYCLES; SECTION_RECORDS; RATIO_TEST and LEFT_RIGHT_CHECK
+  # ("paper" is what scripts/synth.sh synthesizes for configs/paper.cfg).
+  foreach(model "one;1;2;1;256;1'b1" "three;3;2;1;256;1'b1" "four;4;3;0;64;1'b1"
+          "paper;8;2;1;1024;1'b0")
     list(GET model 0 name)
     list(GET model 1 cores)
     list(GET model 2 latency)
     list(GET model 3 clear)
     list(GET model 4 records)
+    list(GET model 5 variants)
     verilate(binofeat_rtl_match PREFIX Vmatch_${name} TOP_MODULE match_test_top
              SOURCES ${BINOFEAT_RTL_MATCH_SOURCES}
              VERILATOR_ARGS -Wall -GCORES=${cores} -GCORE_LATENCY=${latency} -GCLEAR_CYCLES=${clear}
-                            -GSECTION_RECORDS=${records})
+                            -GSECTION_RECORDS=${records} -GRATIO_TEST=${variants}
+                            -GLEFT_RIGHT_CHECK=${variants})
   endforeach()
   verilate(binofeat_rtl_match PREFIX Vmatch_three_injected TOP_MODULE match_test_top
            SOURCES ${BINOFEAT_RTL_MATCH_SOURCES}

@@ -75,10 +75,8 @@ module match_core #(
         assign compare_distance = delayed[DISTANCE_STAGES-1];
     end
 
-    logic replaces_best, replaces_second;
+    logic replaces_best;
     assign replaces_best = compare_valid && (!best_valid || compare_distance < best_distance);
-    assign replaces_second = compare_valid && !replaces_best &&
-        (!second_valid || compare_distance < second_distance);
 
     always_ff @(posedge clock) begin
         if (clear) begin
@@ -93,6 +91,9 @@ module match_core #(
     end
 
     if (RATIO_TEST) begin : g_second
+        logic replaces_second;
+        assign replaces_second = compare_valid && !replaces_best &&
+            (!second_valid || compare_distance < second_distance);
         always_ff @(posedge clock) begin
             if (clear) begin
                 second_valid <= 1'b0;

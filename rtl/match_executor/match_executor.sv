@@ -260,7 +260,9 @@ module match_executor #(
     logic [COORDINATE_BITS-1:0] query_x[CORES], query_y[CORES];
     logic trace_best_valid[CORES], stereo_best_valid[CORES];
     logic [DISTANCE_BITS-1:0] trace_best_distance[CORES], stereo_best_distance[CORES];
+    /* verilator lint_off UNUSEDSIGNAL */  // read only by the left-right table
     logic [INDEX_BITS-1:0] stereo_best_index[CORES];
+    /* verilator lint_on UNUSEDSIGNAL */
     logic [COORDINATE_BITS-1:0] trace_best_x[CORES], trace_best_y[CORES];
     logic [COORDINATE_BITS-1:0] stereo_best_x[CORES], stereo_best_y[CORES];
     logic trace_second_valid[CORES], stereo_second_valid[CORES];

@@ -5,6 +5,8 @@ module match_test_top #(
     parameter int SECTION_RECORDS = 256,
     parameter int CORE_LATENCY = 2,
     parameter int CLEAR_CYCLES = 1,
+    parameter bit RATIO_TEST = 1'b1,
+    parameter bit LEFT_RIGHT_CHECK = 1'b1,
     localparam int COORDINATE_BITS = 10,
     localparam int RECORD_BITS = 128 + 2 * COORDINATE_BITS,
     localparam int COUNT_BITS = $clog2(SECTION_RECORDS + 1)
@@ -53,6 +55,8 @@ module match_test_top #(
         .CORES(CORES),
         .SECTION_RECORDS(SECTION_RECORDS),
         .CORE_LATENCY(CORE_LATENCY),
-        .CLEAR_CYCLES(CLEAR_CYCLES)
+        .CLEAR_CYCLES(CLEAR_CYCLES),
+        .RATIO_TEST(RATIO_TEST),
+        .LEFT_RIGHT_CHECK(LEFT_RIGHT_CHECK)
     ) match_executor (.*);
 endmodule

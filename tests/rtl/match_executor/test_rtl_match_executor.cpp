@@ -30,6 +30,7 @@ using Three = Vmatch_three_injected;
 #else
 #include "Vmatch_four.h"
 #include "Vmatch_one.h"
+#include "Vmatch_paper.h"
 #include "Vmatch_three.h"
 using Three = Vmatch_three;
 #endif
@@ -42,7 +43,10 @@ constexpr int kWidth = 160, kHeight = 120;
 struct Design {
     int cores, core_latency, clear_cycles, section_records;
 };
-constexpr Design kOne{1, 2, 1, 256}, kThree{3, 2, 1, 256}, kFour{4, 3, 0, 64};
+// kPaper is the design point scripts/synth.sh synthesizes (configs/paper.cfg), without the
+// ratio-test and left-right hardware.
+constexpr Design kOne{1, 2, 1, 256}, kThree{3, 2, 1, 256}, kFour{4, 3, 0, 64},
+    kPaper{8, 2, 1, 1024};
 
 struct StereoFrame {
     std::vector<Feature> left, right;
@@ -312,6 +316,15 @@ TEST(RtlMatchExecutor, MonocularTracesOnlyAndFrameZeroHasNoWork) {
     BenchSettings s;
     s.binocular = false;
     check<Vmatch_three>(scene(), s, kThree);
+}
+
+TEST(RtlMatchExecutor, EightCoresAtTheSynthesizedDesignPoint) {
+    check<Vmatch_paper>(scene(), BenchSettings{}, kPaper);
+    check<Vmatch_paper>(opencv_frames(), BenchSettings{}, kPaper);
+    BenchSettings s;
+    s.tx_depth = 2;
+    s.drain_period = 4;
+    EXPECT_GT(check<Vmatch_paper>(dense_scene(), s, kPaper).stalls, 0u);
 }
 
 TEST(RtlMatchExecutor, FramesThatWaitForTheirImages) {
