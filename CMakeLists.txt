@@ -262,6 +262,17 @@ add_dependencies(test_status binofeat-sim binofeat-ref)
 binofeat_test(test_figures LIBS binofeat_hw LABELS system TIMEOUT 600)
 add_dependencies(test_figures binofeat-sim)
 add_dependencies(test_ref_tool binofeat-ref)
+
+# The DDR trace (binofeat-sim --ddr-trace, sc_main/ddr_trace.*) and its replay into the model's
+# own DDR (binofeat-ddr-replay, sc_main/ddr_replay.cpp), with its system test (docs/formats.md,
+# docs/ddr.md).
+target_sources(binofeat-sim PRIVATE sc_main/ddr_trace.cpp)
+add_executable(binofeat-ddr-replay sc_main/ddr_replay.cpp sc_main/options.cpp)
+target_link_libraries(binofeat-ddr-replay PRIVATE binofeat_models binofeat_cli)
+set_target_properties(binofeat-ddr-replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_test(NAME test_ddr_trace COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_ddr_trace.sh
+  $<TARGET_FILE:binofeat-sim> $<TARGET_FILE:binofeat-ddr-replay> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_ddr_trace PROPERTIES TIMEOUT 600 LABELS system)
 include(cmake/eval.cmake)
 if(BINOFEAT_BENCH)
   add_executable(bench_sim bench/bench_sim.cpp)

@@ -24,7 +24,7 @@ const char* kUsage =
     "                           [--vcd-blocks BLOCK,...]]\n"
     "                    [--baseline FILE] [--write-baseline FILE [--figures PATTERNS]...\n"
     "                                                         [--tolerance PATTERN=REL]...]\n"
-    "                    [--accuracy]\n"
+    "                    [--accuracy] [--ddr-trace FILE]\n"
     "       binofeat-sim [--config FILE]... [--set key=value]... --list-params\n"
     "       binofeat-sim --list-stats\n"
     "       binofeat-sim --help\n"
@@ -52,6 +52,10 @@ const char* kUsage =
     "                       patterns over figure names, comma-separated, repeatable) only those,\n"
     "                       with --tolerance PATTERN=REL (repeatable) their relative tolerance\n"
     "  --accuracy           score the matches against the generated sequence's ground truth\n"
+    "  --ddr-trace FILE     write every transaction the ports hand the DDR controller to FILE\n"
+    "                       (CSV: time, port, master, read/write, address, bytes, response\n"
+    "                       time) and the requests to FILE with extension .stl (DRAMSys's\n"
+    "                       trace player); binofeat-ddr-replay FILE checks it (docs/formats.md)\n"
     "  --threads N          worker threads that read and extract ahead (1..256; default: the\n"
     "                       cores; 1: none); the outputs are the same either way\n"
     "  --strict             a degraded or unconverged run exits 6 instead of 0\n"
@@ -167,8 +171,8 @@ bool read_run_option(const std::string& option, cli::Args& args, RunSpec& spec) 
     return true;
 }
 
-// The options that shape the reports: the output folder, the baselines, the accuracy, the exit
-// status (--strict) and the progress line (--quiet).
+// The options that shape the reports: the output folder, the baselines, the accuracy, the DDR
+// trace, the exit status (--strict) and the progress line (--quiet).
 bool read_report_option(const std::string& option, cli::Args& args, RunSpec& spec) {
     if (option == "--out") {
         spec.output_folder = args.value(option);
@@ -178,6 +182,8 @@ bool read_report_option(const std::string& option, cli::Args& args, RunSpec& spe
         spec.quiet = true;
     } else if (option == "--accuracy") {
         spec.accuracy = true;
+    } else if (option == "--ddr-trace") {
+        spec.ddr_trace = args.value(option);
     } else if (option == "--baseline") {
         spec.baseline.compare_path = args.value(option);
     } else if (option == "--write-baseline") {

@@ -66,6 +66,7 @@ struct RunSpec {
     std::string output_folder = "out";  // --out
     VcdOptions vcd;
     BaselineOptions baseline;
+    std::string ddr_trace;  // --ddr-trace FILE: the DDR's transactions ("" without)
     bool accuracy = false;  // --accuracy
     bool quiet = false;     // --quiet: no progress line
     bool strict = false;    // --strict: a degraded or unconverged run exits 6

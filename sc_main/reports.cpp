@@ -260,6 +260,9 @@ std::string write_output_set(const RunSpec& spec, Run& run, const RunFigures& fi
             if (!new_baseline->error().empty()) return new_baseline->error();
         }
         output.commit();
+        // The DDR trace, like the baseline, takes its names once the folder is in place.
+        if (DdrTraceFiles* trace = run.ddr_trace())
+            if (std::string error = trace->publish(); !error.empty()) return error;
         return new_baseline ? new_baseline->publish() : "";
     } catch (const std::exception& e) {
         return e.what();
@@ -278,6 +281,11 @@ void print_summary(const RunSpec& spec, const Run& run, const RunFigures& figure
             "%-28s %s/trace.vcd: %zu changes%s\n", "trace", spec.output_folder.c_str(),
             trace.changes_written,
             trace.late_changes ? " (SOME CHANGES ARRIVED TOO LATE: see stats.json trace)" : "");
+    }
+    if (const DdrTraceFiles* trace = run.ddr_trace()) {
+        std::printf("%-28s %s: %llu transactions (requests also in %s)\n", "ddr trace",
+                    trace->path().c_str(), static_cast<unsigned long long>(trace->transactions()),
+                    trace->stl().c_str());
     }
     std::fflush(stdout);
     for (const std::string& line : figures.cut_short)

@@ -34,8 +34,10 @@ RunFigures gather_figures(const RunSpec& spec, const Run& run, const RunEnd& end
 
 // Writes stats.json and config.cfg ("# The effective parameters of: `command`") into the
 // staging folder and, with --write-baseline, the new baseline beside its place; then puts the
-// set in --out's place and the baseline in its own. "" when all is in place; otherwise what
-// failed (the output folder and the earlier baseline are then as they were).
+// set in --out's place, and the DDR trace (--ddr-trace, written as the run went) and the
+// baseline in theirs. "" when all is in place; otherwise what failed (the output folder, the
+// earlier trace and baseline are then as they were, unless the failure came after the folder's
+// replacement).
 std::string write_output_set(const RunSpec& spec, Run& run, const RunFigures& figures,
                              const std::string& command);
 

@@ -61,6 +61,7 @@ void on_stop_signal(int signal_number) {
                      cli::signal_name(signal_number));
         return;
     }
+    DdrTraceFiles::abandon();
     const bool unchanged = OutputSet::abandon();
     std::fprintf(
         stderr, "binofeat-sim: interrupted by %s; %s\n", cli::signal_name(signal_number),
@@ -82,12 +83,15 @@ Run::Run(RunSpec& spec) : spec_(spec) {
     sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO,
                                             sc_core::SC_DO_NOTHING);
     const model::RunLength length = run_length();
+    if (!spec.ddr_trace.empty())
+        ddr_trace_.emplace(spec.ddr_trace, spec.configuration.pl_clock_mhz);
     output_.emplace(spec.output_folder);
     results_.emplace(output_->staging(), spec.output_folder);
     soc_ = std::make_unique<model::Soc>("soc", spec.configuration, *source_, length, tracer_,
                                         *results_, spec.threads);
     if (const std::string bad = tracer_.unknown_blocks(); !bad.empty())
         throw ParamError("--vcd-blocks: " + bad);
+    if (ddr_trace_) soc_->ddr->observe(&*ddr_trace_);
     if (spec.accuracy) {
         accuracy_.emplace(spec.scene, soc_->stats);
         results_->on_frame = [this](int frame, const std::vector<ImageFeatures>& features,
@@ -169,6 +173,10 @@ RunEnd Run::simulate() {
         soc_->advance_trace(true);
         soc_->stats.flush();
         results_->finish();
+        if (ddr_trace_) {
+            end.error = ddr_trace_->finish();
+            if (!end.error.empty()) return end;
+        }
         // A trace window the run never reached: an error when the run ended as asked (nothing
         // is written); a run the watchdog or a signal stopped still writes its set.
         end.trace_reached =

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "accuracy.hpp"
+#include "ddr_trace.hpp"
 #include "io/frame_source.hpp"
 #include "options.hpp"
 #include "output_set.hpp"
@@ -62,6 +63,9 @@ class Run {
     OutputSet& output() { return *output_; }
     // Null without --accuracy.
     const AccuracyCounter* accuracy() const { return accuracy_ ? &*accuracy_ : nullptr; }
+    // Null without --ddr-trace.
+    DdrTraceFiles* ddr_trace() { return ddr_trace_ ? &*ddr_trace_ : nullptr; }
+    const DdrTraceFiles* ddr_trace() const { return ddr_trace_ ? &*ddr_trace_ : nullptr; }
 
   private:
     // The trace's window (PL cycles or processed frames) and blocks, as --vcd and its options
@@ -78,6 +82,7 @@ class Run {
     std::optional<tbb::global_control> one_thread_;
     std::unique_ptr<FrameSource> source_;
     model::Tracer tracer_;
+    std::optional<DdrTraceFiles> ddr_trace_;  // outlives the SoC, whose memory tells it
     std::optional<OutputSet> output_;
     std::optional<ResultFiles> results_;
     std::unique_ptr<model::Soc> soc_;

@@ -8,6 +8,16 @@
 
 namespace binofeat::model {
 
+namespace {
+// A kernel time in ps (the kernel's resolution is 1 ps in every program here; clock.hpp).
+std::uint64_t picoseconds(const sc_core::sc_time& t) {
+    static const bool resolution_ps =
+        sc_core::sc_get_time_resolution() == sc_core::sc_time(1.0, sc_core::SC_PS);
+    if (resolution_ps) return t.value();
+    return static_cast<std::uint64_t>(t.to_seconds() * 1e12 + 0.5);
+}
+}  // namespace
+
 AxiPort axi_port(const DdrConfig& cfg) {
     return {static_cast<unsigned>(cfg.beat_bytes), static_cast<unsigned>(cfg.burst_beats),
             static_cast<unsigned>(cfg.outstanding)};
@@ -115,10 +125,41 @@ void Ddr::b_transport(int port, tlm::tlm_generic_payload& p, sc_core::sc_time& d
     burst.arrival = pl_.edge_at_or_after(sc_core::sc_time_stamp() + delay);
     burst.length = len;
     burst.write = p.is_write();
+    DdrTransaction observed;
+    if (observer_ != nullptr) {
+        observed = describe(burst, p, delay);
+        observer_->requested(observed);
+    }
     const std::uint64_t data_start = transact(burst, p, delay);
     move_data(p, mem);
     stats_.ddr_bytes(data_start, len);
     p.set_response_status(tlm::TLM_OK_RESPONSE);
+    if (observer_ != nullptr) {
+        const sc_core::sc_time response = sc_core::sc_time_stamp() + delay;
+        observed.response_ps = picoseconds(response);
+        observed.response_cycle = pl_.edge_at_or_after(response);
+        observer_->responded(observed);
+    }
+}
+
+DdrTransaction Ddr::describe(const Burst& burst, const tlm::tlm_generic_payload& p,
+                             const sc_core::sc_time& delay) {
+    DdrTransaction t;
+    t.sequence = observed_++;
+    t.time_ps = picoseconds(sc_core::sc_time_stamp() + delay);
+    t.cycle = burst.arrival;
+    t.delta = sc_core::sc_delta_count_at_current_time();
+    const Port& port = ports_.at(static_cast<std::size_t>(burst.port));
+    t.port = port.name;
+    t.master = port.master;
+    if (const auto* a = p.get_extension<AxiAttributes>()) {
+        t.has_id = true;
+        t.id = a->id;
+    }
+    t.write = burst.write;
+    t.address = burst.address;
+    t.bytes = burst.length;
+    return t;
 }
 
 void Ddr::trace_data(const Burst& burst, const sc_core::sc_time& from, const sc_core::sc_time& to) {

@@ -11,6 +11,11 @@
 // - Ddr3Memory (`ddr3`, the default, ddr3_memory.hpp): the Zynq-7000 path of a ZC706, HP ports
 //   with their own channels, an in-order controller and a DDR3 device;
 // - IdealDdr (`ideal`, ideal_ddr.hpp): one server of `ddr.bytes_per_cycle` and a fixed latency.
+//
+// Every transaction passes through Ddr::b_transport, which tells an attached DdrObserver about
+// each one the controller takes (observe()): once when it is handed over, once when the model
+// has given its response time. binofeat-sim's --ddr-trace writes them (sc_main/ddr_trace.hpp);
+// without an observer the hook costs a test of a null pointer.
 #pragma once
 
 #include <tlm_utils/multi_passthrough_target_socket.h>
@@ -19,6 +24,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <systemc>
 #include <tlm>
 #include <vector>
@@ -36,6 +42,37 @@ namespace binofeat::model {
 // ddr.burst_beats, ddr.outstanding.
 AxiPort axi_port(const DdrConfig& cfg);
 
+// One transaction the controller took, as its port handed it over and as the model answered it.
+// Times are in ps from zero and in PL cycles.
+struct DdrTransaction {
+    std::uint64_t sequence = 0;  // the order in which the ports handed them over, from 0
+    std::uint64_t time_ps = 0;   // the call's time plus its annotated delay: the request's start
+    std::uint64_t cycle = 0;     // the PL edge at or after time_ps: when the model has it
+    // The delta cycle of the call within its time step (sc_delta_count_at_current_time()):
+    // same-cycle requests form one arbitration round or several by it (arbitration.hpp).
+    std::uint64_t delta = 0;
+    std::string_view port, master;  // the port (S_AXI_HP0..3, cpu) and the master on it
+    bool has_id = false;            // the master attached AxiAttributes
+    unsigned id = 0;                // its AXI ID
+    bool write = false;
+    std::uint64_t address = 0;
+    unsigned bytes = 0;
+    // The response (set for responded()): the time the model gave it, when the master may take it.
+    std::uint64_t response_ps = 0;
+    std::uint64_t response_cycle = 0;
+};
+
+// What watches the memory path's transactions (Ddr::observe). requested() comes in `sequence`
+// order; responded() when the timing model returns the transaction with its response time, which
+// may be in a different order (a write waits for its port's write channel, a read does not). A
+// transaction still waiting for the model when the simulation ends gets no responded().
+class DdrObserver {
+  public:
+    virtual ~DdrObserver() = default;
+    virtual void requested(const DdrTransaction& t) = 0;
+    virtual void responded(const DdrTransaction& t) = 0;
+};
+
 class Ddr : public sc_core::sc_module {
   public:
     tlm_utils::multi_passthrough_target_socket<Ddr> axi;
@@ -50,6 +87,9 @@ class Ddr : public sc_core::sc_module {
     // The memory path's figures for stats.json over [0, end): the bytes moved and the busy time,
     // then the timing model's own (add_figures).
     nlohmann::ordered_json figures(const sc_core::sc_time& end) const;
+    // Tells `observer` (null: nobody) about every transaction from now on; it outlives the
+    // simulation.
+    void observe(DdrObserver* observer) { observer_ = observer; }
 
   protected:
     Ddr(sc_core::sc_module_name name, const Clock& pl, const DdrConfig& cfg, const AddressMap& map,
@@ -100,11 +140,16 @@ class Ddr : public sc_core::sc_module {
     bool check(tlm::tlm_generic_payload& p) const;
     std::uint8_t* locate(std::uint64_t address, unsigned length);
     void move_data(tlm::tlm_generic_payload& p, std::uint8_t* mem);
+    // The observer's record of a burst as it is handed over (`delay`: the annotated one).
+    DdrTransaction describe(const Burst& burst, const tlm::tlm_generic_payload& p,
+                            const sc_core::sc_time& delay);
 
     std::vector<std::uint8_t> frames_, results_, luts_;
     std::vector<Port> ports_;
     std::uint64_t bytes_read_ = 0, bytes_written_ = 0;
     Probe reading_, writing_;
+    DdrObserver* observer_ = nullptr;
+    std::uint64_t observed_ = 0;  // transactions described to the observer
 };
 
 // The timing model `cfg.model` chooses (ddr3 or ideal), under the instance name `name`.
