@@ -149,9 +149,11 @@ DdrTransaction Ddr::describe(const Burst& burst, const tlm::tlm_generic_payload&
     t.time_ps = picoseconds(sc_core::sc_time_stamp() + delay);
     t.cycle = burst.arrival;
     t.delta = sc_core::sc_delta_count_at_current_time();
-    const Port& port = ports_.at(static_cast<std::size_t>(burst.port));
-    t.port = port.name;
-    t.master = port.master;
+    if (static_cast<std::size_t>(burst.port) < ports_.size()) {  // declared with add_port
+        const Port& port = ports_[static_cast<std::size_t>(burst.port)];
+        t.port = port.name;
+        t.master = port.master;
+    }
     if (const auto* a = p.get_extension<AxiAttributes>()) {
         t.has_id = true;
         t.id = a->id;
