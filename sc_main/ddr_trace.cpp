@@ -6,7 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cinttypes>
+#include <charconv>
 #include <cstdio>
 #include <mutex>
 #include <vector>
@@ -31,6 +31,23 @@ void register_live(const std::string& path, bool live) {
     } else if (const auto it = std::find(g_live.begin(), g_live.end(), path); it != g_live.end()) {
         g_live.erase(it);
     }
+}
+
+// Numbers as text without printf's parsing of its format (a run writes millions of them).
+void append_decimal(std::string& line, std::uint64_t value) {
+    char digits[20];
+    const auto end = std::to_chars(digits, digits + sizeof digits, value).ptr;
+    line.append(digits, end);
+}
+
+// At least `width` lower-case hex digits, after "0x".
+void append_hex(std::string& line, std::uint64_t value, std::size_t width) {
+    char digits[16];
+    const auto end = std::to_chars(digits, digits + sizeof digits, value, 16).ptr;
+    const auto length = static_cast<std::size_t>(end - digits);
+    line += "0x";
+    if (length < width) line.append(width - length, '0');
+    line.append(digits, end);
 }
 
 bool is_folder(const std::string& path) {
@@ -158,10 +175,12 @@ DdrTraceFiles::~DdrTraceFiles() = default;
 void DdrTraceFiles::requested(const model::DdrTransaction& t) {
     pending_.push_back({t, false});
     ++transactions_;
-    char line[80];
-    const int n = std::snprintf(line, sizeof line, "%" PRIu64 ":\t%s\t0x%" PRIx64 "\n", t.cycle,
-                                t.write ? "write" : "read", t.address);
-    stl_file_.append(line, static_cast<std::size_t>(n));
+    line_.clear();
+    append_decimal(line_, t.cycle);
+    line_ += t.write ? ":\twrite\t" : ":\tread\t";
+    append_hex(line_, t.address, 1);
+    line_ += '\n';
+    stl_file_.append(line_.data(), line_.size());
 }
 
 void DdrTraceFiles::responded(const model::DdrTransaction& t) {
@@ -180,20 +199,27 @@ void DdrTraceFiles::responded(const model::DdrTransaction& t) {
 
 void DdrTraceFiles::write_row(const Pending& row) {
     const model::DdrTransaction& t = row.t;
-    char line[400];
-    int n = std::snprintf(line, sizeof line, "%" PRIu64 ",%" PRIu64 ",%" PRIu64 ",%.*s,%.*s,",
-                          t.cycle, t.time_ps, t.delta, static_cast<int>(t.port.size()),
-                          t.port.data(), static_cast<int>(t.master.size()), t.master.data());
-    if (t.has_id) n += std::snprintf(line + n, sizeof line - n, "%u", t.id);
-    n += std::snprintf(line + n, sizeof line - n, ",%s,0x%08" PRIx64 ",%u,",
-                       t.write ? "write" : "read", t.address, t.bytes);
-    if (row.answered)
-        n += std::snprintf(line + n, sizeof line - n, "%" PRIu64 ",%" PRIu64, t.response_cycle,
-                           t.response_ps);
-    else
-        n += std::snprintf(line + n, sizeof line - n, ",");
-    line[n++] = '\n';
-    csv_.append(line, static_cast<std::size_t>(n));
+    line_.clear();
+    for (const std::uint64_t number : {t.cycle, t.time_ps, t.delta}) {
+        append_decimal(line_, number);
+        line_ += ',';
+    }
+    line_.append(t.port).append(",").append(t.master).append(",");
+    if (t.has_id) append_decimal(line_, t.id);
+    line_ += t.write ? ",write," : ",read,";
+    append_hex(line_, t.address, 8);
+    line_ += ',';
+    append_decimal(line_, t.bytes);
+    line_ += ',';
+    if (row.answered) {
+        append_decimal(line_, t.response_cycle);
+        line_ += ',';
+        append_decimal(line_, t.response_ps);
+    } else {
+        line_ += ',';
+    }
+    line_ += '\n';
+    csv_.append(line_.data(), line_.size());
 }
 
 std::string DdrTraceFiles::finish() {

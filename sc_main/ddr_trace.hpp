@@ -86,6 +86,7 @@ class DdrTraceFiles final : public model::DdrObserver {
     std::deque<Pending> pending_;  // from the oldest transaction without its row on
     std::uint64_t first_pending_ = 0;
     std::uint64_t transactions_ = 0;
+    std::string line_;  // the line being written (its buffer reused)
 };
 
 }  // namespace binofeat::sim
