@@ -102,6 +102,18 @@ TEST(CheckMode, LeftRightCheckAndTwoExtractorsOnANarrowPort) {
                           "/configs/paper.cfg --set fe.count=2 --set ddr.beat_bytes=1");
 }
 
+// The LUT in DDR with two extractors: both lanes' row readers and LUT engines compete on the
+// rectifier's port in the same cycles. Same-round reads of one port take its read channel in
+// the round's order, not in the order the kernel resumes them (docs/ddr.md, "Controller
+// order"): the two modes agree to the cycle. (With a LUT FIFO of one row a residue remains:
+// docs/timing.md.)
+TEST(CheckMode, LutInDdrWithTwoExtractors) {
+    expect_same(
+        "cm_lut_fe2",
+        "--frames 3 --set feature_extractor.count=2 --set rectifier.calib=" BINOFEAT_SOURCE_DIR
+        "/configs/opencv_stereo_calib.yml");
+}
+
 TEST(CheckMode, MonocularCameraBound) {
     expect_same("cm_mono", kSmall + "--set soc.mode=monocular --set camera.fps=500");
 }

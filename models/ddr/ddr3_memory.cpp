@@ -43,6 +43,11 @@ Ddr3Memory::Ddr3Memory(sc_core::sc_module_name name, const Clock& pl, const DdrC
                        const AddressMap& map, Stats& stats, Tracer& tracer)
     : Ddr(name, pl, cfg, map, stats, tracer), device_(ddr3_timing(cfg)), round_([this](Request& r) {
           r.access = device_.access(r.address, r.length, r.write, pl_.at(r.start).value());
+          if (!r.write) {
+              const auto w = static_cast<std::uint64_t>(cfg_.beat_bytes);
+              r.read_end = read_channel(*channels_.at(static_cast<std::size_t>(r.port)), r,
+                                        (r.address % w + r.length + w - 1) / w);
+          }
       }) {}
 
 Ddr3Memory::~Ddr3Memory() = default;
@@ -105,7 +110,7 @@ std::uint64_t Ddr3Memory::transact(const Burst& burst, tlm::tlm_generic_payload&
         response = edge_at_or_after(pl_, data_end);
         port.bytes_written += r.length;
     } else {
-        response = read_channel(port, r, beats);
+        response = r.read_end;
         port.bytes_read += r.length;
     }
     response += static_cast<std::uint64_t>(cfg_.latency_cycles);

@@ -34,6 +34,7 @@ class Ddr3Memory final : public Ddr {
         explicit Request(const Burst& b) : Burst(b) {}
         std::uint64_t start = 0;  // the PL cycle the controller takes it
         Ddr3Access access;        // the device's answer, at the grant
+        std::uint64_t read_end = 0;
     };
     struct Channels;  // a port's read and write channels, and its figures
     std::uint64_t transact(const Burst& burst, tlm::tlm_generic_payload& p,
