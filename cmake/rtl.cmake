@@ -43,7 +43,9 @@ else()
            SOURCES ${BINOFEAT_RTL_MATCH_SOURCES}
            VERILATOR_ARGS -Wall -GCORES=3 -GCORE_LATENCY=2 -GCLEAR_CYCLES=1
                           -DBINOFEAT_INJECT_EXTRA_STAGE)
-  target_compile_options(binofeat_rtl_match PRIVATE -w)
+  # -O1: the generated models are large and the tests run them for about a second; -O3 (the
+  # Release default, which comes first on the command line) would only lengthen the build.
+  target_compile_options(binofeat_rtl_match PRIVATE -w -O1)
 
   foreach(variant "" _injected)
     set(name test_rtl_match_executor${variant})
