@@ -43,15 +43,15 @@ void register_run_figures(FigureRegistry& r) {
     r.add("frames_processed", "frames", "processed frames that left the SoC", kSoc);
     r.add("frames_in_flight", "frames", "processed frames still in the SoC at the end", kSoc);
     r.add("matches", "matches", "matches the SoC sent over Ethernet", kSoc);
-    const char* drops[][2] = {
-        {"camera_frames_no_bank", "camera frames without a free bank"},
-        {"camera_frames_overwritten", "camera frames overwritten"},
-        {"camera_frames_overflow", "camera frames lost to a capture overflow"},
-        {"capture_lost_lines", "capture lines lost"},
-        {"records", "key-point records a full section could not hold"},
-        {"results", "results the full result ring could not take"}};
-    for (const auto& [kind, what] : drops)
-        r.add(std::string("drops.") + kind, "",
+    const char* drops[][3] = {
+        {"camera_frames_no_bank", "frames", "camera frames without a free bank"},
+        {"camera_frames_overwritten", "frames", "camera frames overwritten"},
+        {"camera_frames_overflow", "frames", "camera frames lost to a capture overflow"},
+        {"capture_lost_lines", "lines", "capture lines lost"},
+        {"records", "records", "key-point records a full section could not hold"},
+        {"results", "words", "results the full result ring could not take"}};
+    for (const auto& [kind, unit, what] : drops)
+        r.add(std::string("drops.") + kind, unit,
               std::string(what) + " (a loss: the run is degraded)", kSoc);
 }
 
