@@ -79,7 +79,7 @@ target_include_directories(binofeat_scene PUBLIC ${OpenCV_INCLUDE_DIRS})
 # Files, calibration, generated scenes and the reference chain (OpenCV for I/O only).
 add_library(binofeat_io STATIC
   src/io/io.cpp src/io/image_io.cpp src/io/media.cpp src/io/reference.cpp src/io/calibration.cpp
-  src/io/frame_source.cpp src/io/frame_work.cpp src/io/results.cpp)
+  src/io/file_storage.cpp src/io/frame_source.cpp src/io/frame_work.cpp src/io/results.cpp)
 # OpenCV's image decoders and video reader, loaded when first needed (src/io/media.hpp), beside
 # the programs.
 add_library(binofeat_media MODULE src/io/media_plugin.cpp)
@@ -287,6 +287,10 @@ foreach(preset paper paper_mono dvp60 small)
   set_tests_properties(baseline_${preset} PROPERTIES LABELS system TIMEOUT 600)
 endforeach()
 add_dependencies(test_soc binofeat-compare)
+# CI's AddressSanitizer + UBSan build runs the fast tests and these SoC runs (label sanitized):
+# every preset, the figures in nine regimes, the check mode and the DDR trace (.ci/run).
+set_property(TEST baseline_paper baseline_paper_mono baseline_dvp60 baseline_small test_figures
+             test_check_mode test_ddr_trace APPEND PROPERTY LABELS sanitized)
 
 # Sweeps through the local engine, GNU parallel on an ssh login to this machine and a single-node
 # Slurm (services started and stopped by the script; skipped only where they cannot start).

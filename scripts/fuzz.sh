@@ -5,6 +5,8 @@
 # non-zero if a target crashed, leaked, timed out or ran out of memory (the input that did it is
 # kept in build-fuzz/run/<target>/crashes/). docs/fuzzing.md.
 #   bash scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]   (targets: config calibration image pcap)
+# BINOFEAT_FUZZ_SEED=N fixes libFuzzer's random seed (CI does, so that a run is reproducible; the
+# default is a new seed each run, to explore).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -35,6 +37,7 @@ for t in "${targets[@]}"; do
   rc=0
   ./build-fuzz/fuzz_"$t" "$work/corpus" -max_total_time="$seconds" -max_len="${max_len[$t]}" \
     -timeout=25 -rss_limit_mb=2048 -artifact_prefix="$work/crashes/" -print_final_stats=1 \
+    ${BINOFEAT_FUZZ_SEED:+-seed="$BINOFEAT_FUZZ_SEED"} \
     >"$work/log.txt" 2>&1 || rc=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log.txt" | tail -1)
   speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$work/log.txt" | tail -1)

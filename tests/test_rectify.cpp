@@ -20,6 +20,7 @@
 
 #include "algorithm/rectify.hpp"
 #include "io/calibration.hpp"
+#include "io/file_storage.hpp"
 #include "io/io.hpp"
 
 namespace binofeat {
@@ -429,6 +430,17 @@ TEST(Calibration, BadFileFieldsAreErrors) {
     EXPECT_NE(message(std::string((std::istreambuf_iterator<char>(crash)), {}))
                   .find("cannot parse file (basic_string::_M_create)"),
               std::string::npos);
+    // Found by fuzz_calibration: 17 bytes on which OpenCV's YAML parser never returns (an
+    // indented top level); a "..." before a '-' does the same. Both refused before OpenCV
+    // parses (io/file_storage.hpp).
+    std::ifstream hang(source_dir() +
+                       "/tests/fuzz/regressions/calibration/"
+                       "timeout_yaml_parser_never_returns.yml");
+    EXPECT_NE(message(std::string((std::istreambuf_iterator<char>(hang)), {}))
+                  .find("cannot parse file (line 2: the top level must start in column 0)"),
+              std::string::npos);
+    EXPECT_NE(message("%YAML:1.0\na: 1\n...\n-x\n").find("line 3: '...' ends a YAML document"),
+              std::string::npos);
     // Found by fuzz_calibration: a file holding a bare value, not a map.
     EXPECT_NE(message("%YAML:1.0\n-%").find("holds no named matrices"), std::string::npos);
     EXPECT_NE(message("%YAML:1.0\nM1: [").find("cannot parse file"), std::string::npos);
@@ -457,6 +469,23 @@ TEST(Calibration, ShippedCalibrationAlignsRows) {
     ASSERT_GE(after, 0.0) << "chessboard not found in the rectified pair";
     EXPECT_GT(before, 1.0);
     EXPECT_LT(after, 1.0);
+}
+
+// What is refused before OpenCV's YAML parser sees it, and what is not.
+TEST(Calibration, YamlThatOpenCvWouldLoopOnIsRefused) {
+    EXPECT_EQ(yaml_structure_problem("<?xml version=\"1.0\"?>\n  <a>1</a>\n"), "");
+    EXPECT_EQ(yaml_structure_problem("{\n  \"a\": 1\n}\n"), "");
+    EXPECT_EQ(yaml_structure_problem("%YAML:1.0\n---\n# note\n\na: 1\nb:\n   - 1\n"), "");
+    EXPECT_EQ(yaml_structure_problem("\xEF\xBB\xBF%YAML:1.0\r\na: 1\r\n  ...\r\n"),
+              "line 3: '...' ends a YAML document early; one document is read, to its end");
+    EXPECT_EQ(yaml_structure_problem("%YAML:1.0\n  a: 1\n"),
+              "line 2: the top level must start in column 0");
+    EXPECT_EQ(yaml_structure_problem("%YAML:1.0\n---\n  a: 1\nb\n"),
+              "line 3: the top level must start in column 0");
+    EXPECT_EQ(yaml_structure_problem("%YAML:1.0\n--- a: 1\n"),
+              "line 2: '---' must stand alone in column 0");
+    EXPECT_EQ(yaml_structure_problem("%YAML:1.0\na: 1\n---\nb: 2\n"),
+              "line 3: a second YAML document; one document is read");
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 #include <utility>
 
+#include "io/file_storage.hpp"
 #include "io/io.hpp"
 #include "scene/scene.hpp"
 
@@ -100,8 +101,12 @@ Homography load_homography(const std::string& path) {
                          ends_with(path, ".yaml") || ends_with(path, ".json");
     if (storage) {
         cv::Mat m;
+        cv::FileStorage fs;
+        const StorageOpen open = open_file_storage(fs, path, cv::FileStorage::READ);
+        if (!open.problem.empty()) {
+            throw InputError("homography file '" + path + "': " + open.problem);
+        }
         try {
-            cv::FileStorage fs(path, cv::FileStorage::READ);
             const cv::FileNode root = fs.root();
             if (root.begin() != root.end()) (*root.begin()) >> m;
         } catch (const cv::Exception&) {

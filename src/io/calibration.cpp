@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "io/file_storage.hpp"
 #include "io/io.hpp"
 
 namespace binofeat {
@@ -231,20 +232,13 @@ StereoMaps maps_from_storage(const cv::FileStorage& fs, const std::string& path,
 }
 
 // Opens `source` (a path, or the text itself with MEMORY). Whatever OpenCV's parser lets out is
-// a parse error: a cv::Exception, or another exception (fuzzing found a std::length_error).
+// a parse error (fuzzing found a std::length_error), and so is a parser that hangs or crashes
+// (io/file_storage.hpp).
 void open_storage(cv::FileStorage& fs, const std::string& source, int flags,
                   const std::string& path, const char* not_opened) {
-    bool opened = false;
-    std::string why;
-    try {
-        opened = fs.open(source, flags);
-    } catch (const cv::Exception& e) {
-        why = e.err;
-    } catch (const std::exception& e) {
-        why = e.what();
-    }
-    if (!why.empty()) fail(path, "cannot parse file (" + one_line(why) + ")");
-    if (!opened) fail(path, not_opened);
+    const StorageOpen open = open_file_storage(fs, source, flags);
+    if (!open.problem.empty()) fail(path, open.problem);
+    if (!open.opened) fail(path, not_opened);
 }
 
 // maps_from_storage, with anything OpenCV lets out while reading the nodes made an InputError.
