@@ -11,6 +11,7 @@ set(BINOFEAT_RTL_MATCH_SOURCES
 
 find_package(verilator HINTS /usr/share/verilator $ENV{VERILATOR_ROOT} QUIET)
 if(NOT verilator_FOUND)
+  target_sources(binofeat_models PRIVATE models/match_executor/match_executor_verilated_none.cpp)
   message(STATUS "Verilator not found: the RTL unit tests (tests/rtl/) are not built; "
                  "bash scripts/setup.sh installs it")
   foreach(name test_rtl_match_executor test_rtl_match_executor_injected)
@@ -46,6 +47,35 @@ else()
   # -O1: the generated models are large and the tests run them for about a second; -O3 (the
   # Release default, which comes first on the command line) would only lengthen the build.
   target_compile_options(binofeat_rtl_match PRIVATE -w -O1)
+
+  # The co-simulation's models (cmake/rtl_models.cmake lists them): match_executor.sv alone, with
+  # --trace for the RTL's own VCD, behind VerilatedMatchExecutor.
+  add_library(binofeat_rtl_cosim STATIC models/match_executor/match_executor_verilated.cpp)
+  foreach(entry ${BINOFEAT_COSIM_MODELS})
+    string(REPLACE ":" ";" model "${entry}")
+    list(GET model 0 name)
+    list(GET model 1 cores)
+    list(GET model 2 latency)
+    list(GET model 3 clear)
+    list(GET model 4 records)
+    list(GET model 5 injected)
+    set(defines)
+    if(injected)
+      set(defines -DBINOFEAT_INJECT_EXTRA_STAGE)
+    endif()
+    verilate(binofeat_rtl_cosim PREFIX Vmatch_executor_${name} TOP_MODULE match_executor TRACE
+             SOURCES ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_core.sv
+                     ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_result_check.sv
+                     ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_executor.sv
+             VERILATOR_ARGS -Wall -GCORES=${cores} -GCORE_LATENCY=${latency}
+                            -GCLEAR_CYCLES=${clear} -GSECTION_RECORDS=${records} ${defines})
+  endforeach()
+  target_include_directories(binofeat_rtl_cosim PRIVATE ${CMAKE_SOURCE_DIR}/models
+                             ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated/rtl)
+  set_source_files_properties(models/match_executor/match_executor_verilated.cpp PROPERTIES
+                              COMPILE_OPTIONS "-Wall;-Wextra")
+  target_compile_options(binofeat_rtl_cosim PRIVATE -w -O1)
+  target_link_libraries(binofeat_models PUBLIC binofeat_rtl_cosim)
 
   foreach(variant "" _injected)
     set(name test_rtl_match_executor${variant})

@@ -211,6 +211,8 @@ RunFigures gather_figures(const RunSpec& spec, const Run& run, const RunEnd& end
     stats["matches"] = run.results().matches();
     if (run.accuracy()) stats["accuracy"] = run.accuracy()->json();
     if (spec.vcd.enabled) stats["trace"] = trace_document(run, end);
+    if (const model::CosimComparison* cosim = soc.match_executor->cosim())
+        stats["cosim"]["match_executor"] = cosim->json();
     stats["input"] = run.source().describe();
     // An input cut short (a truncated video) plays up to the cut and says so.
     figures.cut_short = run.source().cut_short();

@@ -99,8 +99,11 @@ Run::Run(RunSpec& spec) : spec_(spec) {
             accuracy_->add(frame, features, matches);
         };
     }
-    if (spec.vcd.enabled)
+    if (spec.vcd.enabled) {
         tracer_.open(output_->file("trace.vcd"), spec.output_folder + "/trace.vcd");
+        // The RTL's own signals, with match_executor.implementation=rtl (docs/tracing.md).
+        soc_->match_executor->trace_rtl(output_->file("match_executor_rtl.vcd"));
+    }
 }
 
 void Run::enable_trace() {

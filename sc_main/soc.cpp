@@ -116,8 +116,9 @@ void Soc::build_chain(ResultSink& results) {
     // processor takes for an AXI-Lite access to a block's registers (the ARM's).
     const AxiPort port = axi_port(cfg_.ddr);
     const int register_access_cycles = cfg_.arm.reg_access_cycles;
-    if (cfg_.check_mode) twin_clock_ = std::make_unique<ClockTick>("pl_clock", pl_.period());
-    const ClockTick* twin = twin_clock_.get();
+    const bool rtl = cfg_.match_executor.implementation == "rtl";
+    if (cfg_.check_mode || rtl) twin_clock_ = std::make_unique<ClockTick>("pl_clock", pl_.period());
+    const ClockTick* twin = cfg_.check_mode ? twin_clock_.get() : nullptr;
     const RectifyMap* maps[2] = {&maps_[0], &maps_[1]};
     rectifier = make_rectifier("rectifier", cfg_.rectifier, cfg_.width, cfg_.height, cfg_.cameras(),
                                cfg_.feature_extractor.count, port, pl_, address_map_,
@@ -132,9 +133,16 @@ void Soc::build_chain(ResultSink& results) {
         "feature_extractor", cfg_.feature_extractor, cfg_.width, cfg_.height, cfg_.algo.extractor,
         pl_, twin, *rectifier, *multi_buffer, stats, tracer_, expected);
     tx_fifo = std::make_unique<TxFifo>("tx_fifo", cfg_.tx_fifo.depth, stats, tracer_);
-    match_executor = make_match_executor("match_executor", cfg_.match_executor, cfg_.binocular(),
-                                         register_access_cycles, cfg_.check_inject_cycles, pl_,
-                                         twin, *multi_buffer, *tx_fifo, stats, tracer_);
+    MatchExecutorSurroundings surroundings;
+    surroundings.binocular = cfg_.binocular();
+    surroundings.register_access_cycles = register_access_cycles;
+    surroundings.injected_cycles = cfg_.check_inject_cycles;
+    surroundings.section_records = cfg_.algo.max_records;
+    surroundings.tx_depth = cfg_.tx_fifo.depth;
+    surroundings.twin_clock = twin;
+    surroundings.rtl_clock = rtl ? twin_clock_.get() : nullptr;
+    match_executor = make_match_executor("match_executor", cfg_.match_executor, surroundings, pl_,
+                                         *multi_buffer, *tx_fifo, stats, tracer_);
     dma = std::make_unique<Dma>("dma", cfg_.dma, register_access_cycles, port, pl_, *tx_fifo, stats,
                                 tracer_);
     // The driver's constants: the thresholds it programs, the cameras it enables, the result

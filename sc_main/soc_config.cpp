@@ -3,6 +3,7 @@
 #include "io/algo_params.hpp"
 #include "io/params.hpp"
 #include "io/results.hpp"
+#include "match_executor/match_executor_verilated.hpp"
 
 namespace binofeat::model {
 
@@ -70,6 +71,18 @@ void validate(SocConfig& c) {
         throw ParamError("dma.ring_bytes=" + std::to_string(c.dma.ring_bytes) +
                          " is not a multiple of the burst size (" + std::to_string(burst) +
                          " bytes)");
+    if (c.match_executor.implementation == "rtl") {
+        if (c.check_mode)
+            throw ParamError(
+                "match_executor.implementation=rtl and soc.check_mode=true are two different "
+                "checks of the model: run them apart");
+        const std::string problem = verilated_match_problem(
+            {c.match_executor.cores, c.match_executor.core_latency, c.match_executor.clear_cycles,
+             c.algo.max_records, c.match_executor.rtl_injected_stage});
+        if (!problem.empty()) throw ParamError(problem);
+    } else if (c.match_executor.rtl_injected_stage) {
+        throw ParamError("match_executor.rtl_injected_stage needs match_executor.implementation=rtl");
+    }
     const int per_packet = (c.ethernet.max_payload - static_cast<int>(kPayloadHeader)) / 8;
     if (per_packet < 1) throw ParamError("ethernet.max_payload is too small for one result");
 }

@@ -8,7 +8,8 @@ namespace binofeat::model {
 
 MatchExecutor::MatchExecutor(sc_core::sc_module_name name, const MatchExecutorConfig& cfg,
                              bool binocular, int register_access_cycles, const Clock& pl,
-                             MultiBuffer& mb, TxFifo& tx, Stats& stats, Tracer& tracer)
+                             MultiBuffer& mb, TxFifo& tx, Stats& stats, Tracer& tracer,
+                             MatchExecutorShadowSides* shadow)
     : sc_module(name),
       mb2me("mb2me"),
       regs("regs"),
@@ -19,7 +20,8 @@ MatchExecutor::MatchExecutor(sc_core::sc_module_name name, const MatchExecutorCo
       tx_(tx),
       stats_(stats),
       regfile_(match_registers(cfg.cores)),
-      activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
+      activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))),
+      shadow_(shadow) {
     regs.register_b_transport(&regfile_, &RegisterFile::b_transport);
     regfile_.set_access_time(pl_.at(static_cast<std::uint64_t>(register_access_cycles)));
     fsm_ = tracer.probe(basename(), "fsm_state", 3);
@@ -58,12 +60,10 @@ void MatchExecutor::run() {
         stereo(static_cast<std::size_t>(groups));
     for (int k = 0;; ++k) {
         state(Fsm::Idle);
-        const MultiBuffer::FrameSections secs = mb_.wait_frame(k);
+        const MultiBuffer::FrameSections secs = shadow_ ? shadow_->wait_frame(k) : mb_.wait_frame(k);
         frame_.set(static_cast<std::uint64_t>(k));
-        const MatchParams mp = match_params(regfile_);
-        const std::vector<Feature> rl = read_section(mb2me, mb_, secs.rl),
-                                   rr = read_section(mb2me, mb_, secs.rr),
-                                   rp = read_section(mb2me, mb_, secs.rp);
+        const MatchParams mp = shadow_ ? shadow_->params() : match_params(regfile_);
+        const std::vector<Feature> rl = read(secs.rl), rr = read(secs.rr), rp = read(secs.rp);
         const bool do_stereo = binocular_;
         const bool do_trace = secs.rp >= 0;
         // The candidate streams laid out for MatchCore::offer_all (the same registers as offering
@@ -71,6 +71,7 @@ void MatchExecutor::run() {
         const CandidateTable left(rl), right(rr), previous(rp);
         std::uint64_t cycle = pl_.now_edge();
         pl_.wait_until(cycle);
+        if (shadow_) shadow_->frame_started(k, cycle);
         const sc_core::sc_time start = sc_core::sc_time_stamp();
         sc_core::sc_time working_since = start;  // busy, apart from Tx FIFO stalls
         const std::size_t candidates =
@@ -139,7 +140,7 @@ void MatchExecutor::run() {
                             : core_result(stereo[j], MatchKind::Stereo, k, query, mp, m, &reverse);
                     if (pass) {
                         const sc_core::sc_time before = sc_core::sc_time_stamp();
-                        tx_.push({pack_result(m), k, false});  // may stall on a full FIFO
+                        push({pack_result(m), k, false});  // may stall on a full FIFO
                         if (sc_core::sc_time_stamp() > before) {
                             activity_.add(working_since, before);
                             stats_.stall(name, "tx_fifo", sc_core::sc_time_stamp() - before);
@@ -156,12 +157,12 @@ void MatchExecutor::run() {
             activity_.add(working_since, sc_core::sc_time_stamp());
             working_since = sc_core::sc_time_stamp();
         }
-        tx_.push({0, k, true});
+        push({0, k, true});
         state(Fsm::Idle);
         stats_.stage(name, k, start, sc_core::sc_time_stamp());
         stats_.frame_value(k, "match_iterations", static_cast<std::uint64_t>(iteration));
-        if (secs.rp >= 0) mb_.release(secs.rp);
-        if (secs.rr >= 0) mb_.release(secs.rr);
+        if (secs.rp >= 0 && !shadow_) mb_.release(secs.rp);
+        if (secs.rr >= 0 && !shadow_) mb_.release(secs.rr);
         // The current left stays: it is the next frame's RP.
     }
 }

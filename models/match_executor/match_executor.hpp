@@ -30,6 +30,20 @@ namespace binofeat::model {
 std::vector<Register> match_registers(int cores);
 MatchParams match_params(const RegisterFile& regs);
 
+// What a MatchExecutor run as a shadow sees instead of the blocks beside it: the RTL
+// co-simulation's TLM reference (match_executor_rtl.hpp) observes the multi buffer without taking
+// or releasing sections, reads the registers the processor programmed into the RTL's register
+// file, and pushes into its own copy of the Tx FIFO, which drains with the SoC's.
+class MatchExecutorShadowSides {
+  public:
+    virtual ~MatchExecutorShadowSides() = default;
+    virtual MultiBuffer::FrameSections wait_frame(int k) = 0;  // blocks until frame k is complete
+    virtual std::vector<Feature> records(int section) = 0;
+    virtual MatchParams params() = 0;
+    virtual void frame_started(int k, std::uint64_t cycle) = 0;
+    virtual void push(const TxWord& w) = 0;  // blocks while the copy is full
+};
+
 class MatchExecutor : public sc_core::sc_module, public MatchExecutorInterface {
   public:
     enum class Fsm { Idle, Load, Running, Transport, Clear };
@@ -38,15 +52,21 @@ class MatchExecutor : public sc_core::sc_module, public MatchExecutorInterface {
 
     // `binocular`: whether there is a right image to match against (the stereo pass);
     // `register_access_cycles`: the processor's AXI-Lite access time (arm.reg_access_cycles).
+    // `shadow`: run as a shadow (above); its mb2me must still be bound, and `mb` and `tx` are not
+    // acted on.
     MatchExecutor(sc_core::sc_module_name name, const MatchExecutorConfig& cfg, bool binocular,
                   int register_access_cycles, const Clock& pl, MultiBuffer& mb, TxFifo& tx,
-                  Stats& stats, Tracer& tracer);
+                  Stats& stats, Tracer& tracer, MatchExecutorShadowSides* shadow = nullptr);
     tlm::tlm_initiator_socket<>& mb2me_socket() override { return mb2me; }
     tlm::tlm_target_socket<>& regs_socket() override { return regs; }
 
   private:
     void run();
     void state(Fsm s) { fsm_.set(static_cast<std::uint64_t>(s)); }
+    std::vector<Feature> read(int section) {
+        return shadow_ ? shadow_->records(section) : read_section(mb2me, mb_, section);
+    }
+    void push(const TxWord& w) { shadow_ ? shadow_->push(w) : tx_.push(w); }
 
     MatchExecutorConfig cfg_;
     bool binocular_;
@@ -57,6 +77,7 @@ class MatchExecutor : public sc_core::sc_module, public MatchExecutorInterface {
     RegisterFile regfile_;
     Activity& activity_;
     Probe fsm_, frame_, iteration_;
+    MatchExecutorShadowSides* shadow_;
 };
 
 }  // namespace binofeat::model

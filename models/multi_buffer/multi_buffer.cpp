@@ -162,6 +162,21 @@ bool MultiBuffer::try_frame(int k, FrameSections& f) {
     return true;
 }
 
+bool MultiBuffer::frame_complete(int k, FrameSections& f) const {
+    auto complete = [&](int camera) {
+        const int s = find(k, camera, State::Full);
+        return s >= 0 ? s : find(k, camera, State::Reading);
+    };
+    f.rl = complete(0);
+    f.rr = binocular_ ? complete(1) : -1;
+    f.rp = -1;
+    if (k > 0) {  // frame k-1's left, Reading once its frame was taken
+        f.rp = find(k - 1, 0, State::Reading);
+        if (f.rp < 0) f.rp = find(k - 1, 0, State::Full);
+    }
+    return f.rl >= 0 && (f.rr >= 0 || !binocular_);
+}
+
 MultiBuffer::FrameSections MultiBuffer::wait_frame(int k) {
     FrameSections f;
     while (!try_frame(k, f)) sc_core::wait(changed_);

@@ -48,6 +48,12 @@ class MultiBuffer : public sc_core::sc_module {
     FrameSections wait_frame(int k);
     // The same without blocking: false if frame k's images are not complete yet.
     bool try_frame(int k, FrameSections& out);
+    // Whether frame k's images are complete (their sections Full, or already Reading), without
+    // taking them: an observer's view (the RTL co-simulation's TLM reference, which must not act
+    // on the sections).
+    bool frame_complete(int k, FrameSections& out) const;
+    // A section's records (an observer's view; the match executor reads them over mb2me).
+    const std::vector<Feature>& records(int section) const { return sections_[section].records; }
     // Without blocking: a free section for the image, or -1.
     int try_acquire(int frame, int camera);
     // Notified whenever a section changes state.

@@ -27,6 +27,7 @@ TxWord TxFifo::pop() {
     --level_;
     probe_.set(level_);
     fill_.set(static_cast<std::uint64_t>(depth_), level_, sc_core::sc_time_stamp());
+    if (on_pop_) on_pop_();
     return w;
 }
 

@@ -4,6 +4,7 @@
 // and reported as a buffer (docs/timing.md).
 #pragma once
 
+#include <functional>
 #include <ostream>
 #include <systemc>
 
@@ -28,6 +29,9 @@ class TxFifo : public sc_core::sc_fifo<TxWord> {
     void push(const TxWord& w);      // blocking
     bool try_push(const TxWord& w);  // false if full (the cycle-level twin)
     TxWord pop();                    // blocking
+    // Called after every pop, in its delta (the RTL co-simulation keeps its TLM reference's
+    // copy of the FIFO draining with this one).
+    void on_pop(std::function<void()> f) { on_pop_ = std::move(f); }
     // Words in the FIFO, as traced and reported (the block's own count).
     std::uint64_t level() const { return level_; }
 
@@ -36,6 +40,7 @@ class TxFifo : public sc_core::sc_fifo<TxWord> {
     int depth_;
     std::uint64_t level_ = 0;
     Probe probe_;
+    std::function<void()> on_pop_;
 };
 
 }  // namespace binofeat::model
