@@ -14,7 +14,7 @@ if(NOT verilator_FOUND)
   target_sources(binofeat_models PRIVATE models/match_executor/match_executor_verilated_none.cpp)
   message(STATUS "Verilator not found: the RTL unit tests (tests/rtl/) are not built; "
                  "bash scripts/setup.sh installs it")
-  foreach(name test_rtl_match_executor test_rtl_match_executor_injected)
+  foreach(name test_rtl_match_executor test_rtl_match_executor_injected test_cosim)
     add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: Verilator not installed")
     set_tests_properties(${name} PROPERTIES LABELS fast SKIP_REGULAR_EXPRESSION "SKIPPED:")
   endforeach()
@@ -76,6 +76,9 @@ else()
                               COMPILE_OPTIONS "-Wall;-Wextra")
   target_compile_options(binofeat_rtl_cosim PRIVATE -w -O1)
   target_link_libraries(binofeat_models PUBLIC binofeat_rtl_cosim)
+  # The co-simulation in the SoC against the TLM model (tests/test_cosim.cpp).
+  binofeat_test(test_cosim LIBS binofeat_io LABELS system TIMEOUT 900)
+  add_dependencies(test_cosim binofeat-sim)
 
   foreach(variant "" _injected)
     set(name test_rtl_match_executor${variant})
@@ -86,6 +89,7 @@ else()
     # Verilator's own headers as system headers: their warnings are not ours.
     target_include_directories(${name} SYSTEM PRIVATE ${VERILATOR_ROOT}/include
                                ${VERILATOR_ROOT}/include/vltstd)
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/models)
     if(variant)
       target_compile_definitions(${name} PRIVATE BINOFEAT_INJECT_EXTRA_STAGE)
     endif()

@@ -92,7 +92,7 @@ bool holds_only_run_files(const fs::path& target) {
 const std::vector<std::string>& OutputSet::run_files() {
     static const std::vector<std::string> files = {
         "stats.json",  "stats_schema.json", "config.cfg", "features.csv",
-        "matches.csv", "ethernet.pcap",     "trace.vcd", "match_executor_rtl.vcd"};
+        "matches.csv", "ethernet.pcap",     "trace.vcd",  "match_executor_rtl.vcd"};
     return files;
 }
 

@@ -81,7 +81,8 @@ void validate(SocConfig& c) {
              c.algo.max_records, c.match_executor.rtl_injected_stage});
         if (!problem.empty()) throw ParamError(problem);
     } else if (c.match_executor.rtl_injected_stage) {
-        throw ParamError("match_executor.rtl_injected_stage needs match_executor.implementation=rtl");
+        throw ParamError(
+            "match_executor.rtl_injected_stage needs match_executor.implementation=rtl");
     }
     const int per_packet = (c.ethernet.max_payload - static_cast<int>(kPayloadHeader)) / 8;
     if (per_packet < 1) throw ParamError("ethernet.max_payload is too small for one result");

@@ -71,8 +71,8 @@ nlohmann::ordered_json CosimComparison::json() const {
     j["frames_compared"] = frames_;
     j["events_compared"] = events_;
     j["max_cycle_difference"] = max_difference_;
-    j["first_difference"] =
-        first_difference_.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(first_difference_);
+    j["first_difference"] = first_difference_.empty() ? nlohmann::ordered_json()
+                                                      : nlohmann::ordered_json(first_difference_);
     j["unmatched_events"] = rtl_.size() + tlm_.size();
     return j;
 }

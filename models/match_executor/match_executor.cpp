@@ -60,7 +60,8 @@ void MatchExecutor::run() {
         stereo(static_cast<std::size_t>(groups));
     for (int k = 0;; ++k) {
         state(Fsm::Idle);
-        const MultiBuffer::FrameSections secs = shadow_ ? shadow_->wait_frame(k) : mb_.wait_frame(k);
+        const MultiBuffer::FrameSections secs =
+            shadow_ ? shadow_->wait_frame(k) : mb_.wait_frame(k);
         frame_.set(static_cast<std::uint64_t>(k));
         const MatchParams mp = shadow_ ? shadow_->params() : match_params(regfile_);
         const std::vector<Feature> rl = read(secs.rl), rr = read(secs.rr), rp = read(secs.rp);

@@ -30,8 +30,8 @@ std::unique_ptr<MatchExecutorInterface> make_match_executor(sc_core::sc_module_n
                                                mb, tx, stats, tracer);
     }
     return std::make_unique<MatchExecutorCycle>(name, cfg, s.binocular, s.register_access_cycles,
-                                                s.injected_cycles, pl, *s.twin_clock, mb, tx,
-                                                stats, tracer);
+                                                s.injected_cycles, pl, *s.twin_clock, mb, tx, stats,
+                                                tracer);
 }
 
 }  // namespace binofeat::model

@@ -39,9 +39,9 @@ MatchExecutorRtl::MatchExecutorRtl(sc_core::sc_module_name name, const MatchExec
     frame_ = tracer.probe(basename(), "frame", 16);
     iteration_ = tracer.probe(basename(), "iteration", 16);
     MatchExecutorShadowSides* sides = this;
-    reference_ = std::make_unique<MatchExecutor>("tlm_reference", cfg, binocular,
-                                                 register_access_cycles, pl, mb, tx,
-                                                 reference_stats_, reference_tracer_, sides);
+    reference_ =
+        std::make_unique<MatchExecutor>("tlm_reference", cfg, binocular, register_access_cycles, pl,
+                                        mb, tx, reference_stats_, reference_tracer_, sides);
     reference_->mb2me.bind(reference_mb2me_);
     reference_regs_.bind(reference_->regs);
     reference_mb2me_.register_b_transport(this, &MatchExecutorRtl::unused_b_transport);
@@ -219,8 +219,8 @@ void MatchExecutorRtl::push(const TxWord& w) {
         while (mirror_level_ >= tx_depth_) sc_core::wait(mirror_room_);
         ++mirror_level_;
     }
-    comparison_.tlm({w.frame, w.eof ? CosimEvent::Kind::End : CosimEvent::Kind::Word, w.word,
-                     pl_.now_edge()});
+    comparison_.tlm(
+        {w.frame, w.eof ? CosimEvent::Kind::End : CosimEvent::Kind::Word, w.word, pl_.now_edge()});
 }
 
 void MatchExecutorRtl::popped() {

@@ -121,7 +121,7 @@ class MatchExecutorRtl : public sc_core::sc_module,
     Tracer reference_tracer_;
     int mirror_level_ = 0, mirror_debt_ = 0;
     sc_core::sc_event mirror_room_;
-    tlm_utils::simple_target_socket<MatchExecutorRtl> reference_mb2me_;  // never used
+    tlm_utils::simple_target_socket<MatchExecutorRtl> reference_mb2me_;    // never used
     tlm_utils::simple_initiator_socket<MatchExecutorRtl> reference_regs_;  // never used
     std::unique_ptr<MatchExecutor> reference_;
     CosimComparison comparison_;

@@ -100,7 +100,7 @@ class Verilated : public VerilatedMatchExecutor {
 
 std::unique_ptr<VerilatedMatchExecutor> make_verilated_match_executor(
     const VerilatedMatchParameters& p) {
-#define X(name, cores, latency, clear, records, injected)                           \
+#define X(name, cores, latency, clear, records, injected)                        \
     if (VerilatedMatchParameters{cores, latency, clear, records, injected} == p) \
         return std::make_unique<Verilated<Vmatch_executor_##name>>();
     BINOFEAT_VERILATED_MODELS

@@ -1,7 +1,8 @@
 // Which verilated match executors this build has (cmake/rtl.cmake generates the list; it is
 // empty without Verilator). No Verilator code: the configuration is checked against it.
-#include "match_executor/match_executor_verilated.hpp"
 #include "match_executor_verilated_list.hpp"  // generated: BINOFEAT_VERILATED_MODELS
+
+#include "match_executor/match_executor_verilated.hpp"
 
 namespace binofeat::model {
 

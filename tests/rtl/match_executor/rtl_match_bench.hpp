@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "algorithm/feature.hpp"
+#include "match_executor/match_executor_verilated.hpp"
 
 namespace binofeat::rtl_test {
 
@@ -52,20 +53,9 @@ struct BenchSettings {
     std::uint64_t max_cycles = 20'000'000;
 };
 
-// The 148-bit record: descriptor (pair 0 the most significant bit) at [147:20], x at [19:10],
-// y at [9:0], as 32-bit words, least significant first.
-inline std::array<std::uint32_t, 5> record_words(const Feature& f) {
-    std::array<std::uint32_t, 5> w{};
-    auto put = [&w](int bit, std::uint64_t value, int bits) {
-        for (int i = 0; i < bits; ++i)
-            if ((value >> i) & 1u) w[(bit + i) / 32] |= 1u << ((bit + i) % 32);
-    };
-    put(0, static_cast<std::uint64_t>(f.y), 10);
-    put(10, static_cast<std::uint64_t>(f.x), 10);
-    put(20, f.descriptor.lo, 64);
-    put(84, f.descriptor.hi, 64);
-    return w;
-}
+// The 148-bit record as 32-bit words: rtl_record_words (the co-simulation's transactor uses it
+// too).
+using model::rtl_record_words;
 
 template <typename Top>
 class Bench {
@@ -124,7 +114,7 @@ class Bench {
         } else if (phase_ == Phase::Write && gap_ == 0) {
             top_->write_valid = 1;
             top_->write_section = section_;
-            const auto w = record_words(im.records[record_]);
+            const auto w = rtl_record_words(im.records[record_]);
             for (int i = 0; i < 5; ++i) top_->write_record[i] = w[static_cast<std::size_t>(i)];
         } else if (phase_ == Phase::Close) {
             top_->close_valid = 1;
