@@ -7,6 +7,7 @@
 
 #include "common/figures.hpp"
 #include "io/io.hpp"
+#include "synthesized.hpp"
 
 namespace binofeat::sim {
 
@@ -22,15 +23,18 @@ Json resources_json(const model::Resources& resources) {
                 {"dsp", resources.dsp}};
 }
 
-// stats.json's "resources": each block's cost and its basis, the matcher's, the total against
-// the device.
-Json resources_document(const std::vector<model::BlockCost>& cost, const RunFigures& figures) {
+// stats.json's "resources": each block's cost and its basis (and Yosys's figures of its RTL), the
+// matcher's, the total against the device.
+Json resources_document(const std::vector<model::BlockCost>& cost, const RunFigures& figures,
+                        const model::SocConfig& configuration) {
     const model::Resources& used = figures.used;
     const model::Device& device = figures.device;
     Json blocks = Json::object();
     for (const model::BlockCost& block : cost) {
         blocks[block.block] = resources_json(block.r);
         blocks[block.block]["basis"] = block.basis;
+        const Json synthesized = model::synthesized_figures(block.block, configuration);
+        if (!synthesized.is_null()) blocks[block.block]["synthesized"] = synthesized;
     }
     return {{"blocks", blocks},
             {"matcher", resources_json(model::matcher(cost))},
@@ -203,7 +207,7 @@ RunFigures gather_figures(const RunSpec& spec, const Run& run, const RunEnd& end
     figures.used = model::total(cost);
     figures.device = model::xc7z045();
     figures.exceeded = model::exceeded(figures.used, figures.device);
-    stats["resources"] = resources_document(cost, figures);
+    stats["resources"] = resources_document(cost, figures, spec.configuration);
     stats["frames_processed"] = soc.stats.frames_done();
     stats["frames_in_flight"] =
         static_cast<int>(soc.stats.frames().size()) - soc.stats.frames_done();

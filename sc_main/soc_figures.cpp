@@ -100,6 +100,18 @@ void register_resource_figures(FigureRegistry& r) {
         r.add("resources.utilisation." + k, "", "total / capacity: " + w, kSoc);
     }
     r.add("resources.blocks.<block>.basis", "", "one line: what the block's figures count", kSoc);
+    for (const auto& [key, unit, what] : columns) {
+        r.add("resources.blocks.<block>.synthesized." + std::string(key), unit,
+              std::string("Yosys's ") + what + " of the block's RTL (synth/<block>.json)", kSoc);
+    }
+    r.add("resources.blocks.<block>.synthesized.parameters.<name>", "",
+          "a synthesis parameter of the RTL Yosys synthesized", kSoc);
+    r.add("resources.blocks.<block>.synthesized.config", "",
+          "the configuration scripts/synth.sh took the parameters from", kSoc);
+    r.add("resources.blocks.<block>.synthesized.yosys_version", "", "the Yosys that synthesized it",
+          kSoc);
+    r.add("resources.blocks.<block>.synthesized.same_design_point", "",
+          "whether this run's configuration gives the block the synthesized parameters", kSoc);
     r.add("resources.device.part", "", "the device", kSoc);
     r.add("resources.fits", "", "whether the design fits the device", kSoc);
     r.add("resources.exceeds[]", "", "the columns over the device's capacity", kSoc);

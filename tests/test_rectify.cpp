@@ -441,6 +441,12 @@ TEST(Calibration, BadFileFieldsAreErrors) {
               std::string::npos);
     EXPECT_NE(message("%YAML:1.0\na: 1\n...\n-x\n").find("line 3: '...' ends a YAML document"),
               std::string::npos);
+    // Found by fuzz_calibration: NUL bytes in an XML header crashed OpenCV's XML parser.
+    std::ifstream nul(source_dir() +
+                      "/tests/fuzz/regressions/calibration/crash_nul_bytes_in_xml_header.xml");
+    EXPECT_NE(message(std::string((std::istreambuf_iterator<char>(nul)), {}))
+                  .find("cannot parse file (byte 14 is NUL: not a text file (YAML, XML, JSON))"),
+              std::string::npos);
     // Found by fuzz_calibration: a file holding a bare value, not a map.
     EXPECT_NE(message("%YAML:1.0\n-%").find("holds no named matrices"), std::string::npos);
     EXPECT_NE(message("%YAML:1.0\nM1: [").find("cannot parse file"), std::string::npos);

@@ -66,6 +66,12 @@ void CosimComparison::pair() {
     }
 }
 
+void CosimComparison::finish(std::uint64_t cycle) {
+    for (std::deque<CosimEvent>* side : {&rtl_, &tlm_}) {
+        while (!side->empty() && side->back().cycle >= cycle) side->pop_back();
+    }
+}
+
 nlohmann::ordered_json CosimComparison::json() const {
     nlohmann::ordered_json j;
     j["frames_compared"] = frames_;

@@ -24,8 +24,11 @@ class CosimComparison {
   public:
     void rtl(const CosimEvent& e);
     void tlm(const CosimEvent& e);
+    // The run stopped in `cycle`: what one side reported in that cycle and the other not is
+    // what the stop cut (the kernel stops within the cycle's deltas), not a difference.
+    void finish(std::uint64_t cycle);
     // {frames_compared, events_compared, max_cycle_difference, first_difference (a line, or
-    // null), unmatched_events (reported by one side only so far)}.
+    // null), unmatched_events (reported by one side only, before the last cycle)}.
     nlohmann::ordered_json json() const;
     std::uint64_t max_cycle_difference() const { return max_difference_; }
 

@@ -26,6 +26,7 @@ FeatureExtractorCycle::FeatureExtractorCycle(sc_core::sc_module_name name,
         const std::string suffix = lanes == 1 ? "" : (l ? "_R" : "_L");
         lane->in = inputs[static_cast<std::size_t>(l)];
         lane->row.resize(static_cast<std::size_t>(width));
+        lane->beat_cycle.resize(static_cast<std::size_t>(width));
         lane->line = tracer.probe(basename(), "line" + suffix, 11);
         lane->frame = tracer.probe(basename(), "frame" + suffix, 16);
         lane->keypoints = tracer.probe(basename(), "keypoints" + suffix, 16);
@@ -61,15 +62,18 @@ void FeatureExtractorCycle::step(int l) {
             }
             if (in.sof.read()) lane.image_start = at;
             lane.row[static_cast<std::size_t>(x)] = static_cast<std::uint8_t>(in.data.read());
+            lane.beat_cycle[static_cast<std::size_t>(x)] = at;
             if (in.eol.read()) {
                 lane.found.clear();
                 lane.extractor.push_row(lane.row.data(), lane.found);
+                // A key point at (x, y) leaves `pipeline_cycles` after the beat of pixel
+                // (x + reach, y + reach), the last its windows need (this row is row y + reach).
                 const auto pipe = static_cast<std::uint64_t>(cfg_.pipeline_cycles);
-                const auto reach = static_cast<std::uint64_t>(Extractor::emit_delay_rows());
+                const int reach = Extractor::emit_delay_rows();
                 for (const Feature& f : lane.found) {
-                    lane.out.push_back(
-                        {lane.row_start + static_cast<std::uint64_t>(f.x) + reach + pipe,
-                         lane.section, false, f});
+                    const std::uint64_t completing =
+                        lane.beat_cycle[static_cast<std::size_t>(f.x + reach)];
+                    lane.out.push_back({completing + pipe, lane.section, false, f});
                 }
                 if (in.eof.read()) {
                     const std::uint64_t end = c + pipe;

@@ -52,6 +52,9 @@ class FeatureExtractorCycle : public sc_core::sc_module, public FeatureExtractor
         StreamWires* in = nullptr;
         Extractor extractor;
         std::vector<std::uint8_t> row;
+        // The cycle in which each column's beat of the current row moved: a key point is timed
+        // from the beat that completes its windows, as it moved (not from the row's start).
+        std::vector<std::uint64_t> beat_cycle;
         std::vector<Feature> found;
         std::deque<Out> out;
         bool in_image = false, waiting = false, ready_value = false;

@@ -23,7 +23,7 @@ void register_figures(FigureRegistry& registry, const MatchExecutorConfig&) {
                  "the first paired event that differs in cycle, kind or value (null: none)",
                  "match_executor");
     registry.add("cosim.match_executor.unmatched_events", "events",
-                 "events one side reported that the other has not (yet) when the run stopped",
+                 "events one side reported and the other did not, before the run's last cycle",
                  "match_executor");
 }
 

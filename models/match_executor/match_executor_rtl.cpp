@@ -195,6 +195,12 @@ void MatchExecutorRtl::account(std::uint64_t c) {
     busy_ = busy;
 }
 
+// The last cycle's events, then what the stop cut in it.
+void MatchExecutorRtl::end_of_simulation() {
+    flush_events();
+    comparison_.finish(pl_.now_edge());
+}
+
 MultiBuffer::FrameSections MatchExecutorRtl::wait_frame(int k) {
     MultiBuffer::FrameSections f;
     while (!mb_.frame_complete(k, f)) sc_core::wait(mb_.changed_event());

@@ -65,6 +65,7 @@ class MatchExecutorRtl : public sc_core::sc_module,
     }
 
   private:
+    void end_of_simulation() override;
     void step();
     void evaluate(std::uint64_t c);
     void take(std::uint64_t c);

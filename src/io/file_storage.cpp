@@ -71,7 +71,15 @@ StorageOpen open_file_storage(cv::FileStorage& fs, const std::string& source, in
     StorageOpen result;
     const bool reading = (flags & (cv::FileStorage::WRITE | cv::FileStorage::APPEND)) == 0;
     if (reading) {
-        const std::string problem = yaml_structure_problem(text_of(source, flags));
+        const std::string text = text_of(source, flags);
+        std::string problem;
+        // OpenCV's parsers read C strings: a NUL byte inside the text crashed its XML parser
+        // (found by fuzz_calibration). The formats are text.
+        if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
+            problem = "byte " + std::to_string(nul) + " is NUL: not a text file (YAML, XML, JSON)";
+        } else {
+            problem = yaml_structure_problem(text);
+        }
         if (!problem.empty()) {
             result.problem = "cannot parse file (" + problem + ")";
             return result;

@@ -1,8 +1,9 @@
 // Opening an OpenCV FileStorage (YAML, XML, JSON) on text from outside. OpenCV's parser is not
 // hardened against malformed text: fuzzing found 17 bytes of YAML on which
-// FileStorage::open never returns (docs/fuzzing.md). open_file_storage refuses, before OpenCV
-// sees it, the YAML that leads its parser there, and makes whatever the parser throws a
-// one-line problem.
+// FileStorage::open never returns, and an XML header with NUL bytes that crashes it
+// (docs/fuzzing.md). open_file_storage refuses, before OpenCV sees it, text with a NUL byte and
+// the YAML that leads its parser into the loop, and makes whatever the parser throws a one-line
+// problem.
 #pragma once
 
 #include <opencv2/core/persistence.hpp>
@@ -17,8 +18,8 @@ struct StorageOpen {
 };
 
 // fs.open(source, flags): `source` is a path, or the text itself with cv::FileStorage::MEMORY.
-// A problem reads "cannot parse file (...)" with OpenCV's words, or ours for YAML that OpenCV
-// 4.6's parser would loop on (yaml_structure_problem).
+// A problem reads "cannot parse file (...)" with OpenCV's words, or ours for a NUL byte ("byte 14
+// is NUL: ...") and for YAML that OpenCV 4.6's parser would loop on (yaml_structure_problem).
 StorageOpen open_file_storage(cv::FileStorage& fs, const std::string& source, int flags);
 
 // "" if `text` is not YAML ("%YAML" first, after an optional byte-order mark) or is YAML whose
