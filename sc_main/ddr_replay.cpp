@@ -13,7 +13,6 @@
 //
 // Exit status: 0 every response at its recorded time; 1 a response differs (the first one, in
 // the trace's order, is named); 2 bad input or configuration.
-#define SC_INCLUDE_DYNAMIC_PROCESSES  // sc_spawn: before SystemC's headers
 #include <tlm_utils/simple_initiator_socket.h>
 
 #include <algorithm>
