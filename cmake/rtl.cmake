@@ -8,13 +8,22 @@ set(BINOFEAT_RTL_MATCH_SOURCES
   ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_result_check.sv
   ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_executor.sv
   ${CMAKE_SOURCE_DIR}/tests/rtl/match_executor/match_test_top.sv)
+set(BINOFEAT_RTL_FEATURE_EXTRACTOR_SOURCES
+  ${CMAKE_SOURCE_DIR}/rtl/feature_extractor/feature_extractor_line_buffer.sv
+  ${CMAKE_SOURCE_DIR}/rtl/feature_extractor/feature_extractor_integrator.sv
+  ${CMAKE_SOURCE_DIR}/rtl/feature_extractor/feature_extractor_hessian_core.sv
+  ${CMAKE_SOURCE_DIR}/rtl/feature_extractor/feature_extractor_nms.sv
+  ${CMAKE_SOURCE_DIR}/rtl/feature_extractor/feature_extractor_averaging_filter.sv
+  ${CMAKE_SOURCE_DIR}/rtl/feature_extractor/feature_extractor_brief.sv
+  ${CMAKE_SOURCE_DIR}/rtl/feature_extractor/feature_extractor.sv)
 
 find_package(verilator HINTS /usr/share/verilator $ENV{VERILATOR_ROOT} QUIET)
 if(NOT verilator_FOUND)
   target_sources(binofeat_models PRIVATE models/match_executor/match_executor_verilated_none.cpp)
   message(STATUS "Verilator not found: the RTL unit tests (tests/rtl/) are not built; "
                  "bash scripts/setup.sh installs it")
-  foreach(name test_rtl_match_executor test_rtl_match_executor_injected test_cosim)
+  foreach(name test_rtl_match_executor test_rtl_match_executor_injected test_cosim
+          test_rtl_feature_extractor)
     add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: Verilator not installed")
     set_tests_properties(${name} PROPERTIES LABELS fast SKIP_REGULAR_EXPRESSION "SKIPPED:")
   endforeach()
@@ -105,6 +114,26 @@ else()
            --gtest_filter=*ContractCheck)
   set_tests_properties(test_rtl_match_executor_injected_fails PROPERTIES TIMEOUT 300 LABELS fast
                        WILL_FAIL TRUE)
+endif()
+
+if(verilator_FOUND)
+  # The feature extractor's unit test (tests/rtl/feature_extractor/): the RTL verilated at 160x120
+  # with the C++ defaults of the fixed-point format, against binofeat::extract().
+  add_library(binofeat_rtl_feature_extractor STATIC)
+  verilate(binofeat_rtl_feature_extractor PREFIX Vfeature_extractor_160x120
+           TOP_MODULE feature_extractor SOURCES ${BINOFEAT_RTL_FEATURE_EXTRACTOR_SOURCES}
+           INCLUDE_DIRS ${CMAKE_SOURCE_DIR}/rtl/feature_extractor
+           VERILATOR_ARGS -Wall -GWIDTH=160 -GHEIGHT=120)
+  target_compile_options(binofeat_rtl_feature_extractor PRIVATE -w -O1)
+  add_executable(test_rtl_feature_extractor
+                 tests/rtl/feature_extractor/test_rtl_feature_extractor.cpp)
+  target_link_libraries(test_rtl_feature_extractor PRIVATE binofeat_rtl_feature_extractor
+                        binofeat_io GTest::gtest_main Threads::Threads)
+  target_compile_definitions(test_rtl_feature_extractor PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}")
+  target_include_directories(test_rtl_feature_extractor SYSTEM PRIVATE ${VERILATOR_ROOT}/include
+                             ${VERILATOR_ROOT}/include/vltstd)
+  add_test(NAME test_rtl_feature_extractor COMMAND test_rtl_feature_extractor)
+  set_tests_properties(test_rtl_feature_extractor PROPERTIES TIMEOUT 600 LABELS system)
 endif()
 
 # Yosys synth_xilinx on every RTL block into a temporary folder: the JSON figures are well-formed

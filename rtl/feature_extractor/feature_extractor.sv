@@ -1,0 +1,222 @@
+// The feature extractor, one lane (the paper's Figures 2-3, docs/algorithm.md): SURF detection
+// over 8 scales and BRIEF-128 description of the rectified pixel stream, one pixel per clock.
+// Windows (a shift register of block-RAM lines + registers) and function modules:
+//   integrator -> integral window 52x52 (51 lines) -> 8 Hessian cores -> det(H) window 3x3
+//   (2 lines per scale) -> NMS + threshold -> key-point flag FIFO (2 lines of 1 bit + 2 bits)
+//   integral window -> averaging filter 9x9 -> smoothed window 49x49 (48 lines) -> 128 compares
+//   -> the record (descriptor, coordinate generator's x and y).
+// Input: AXI-Stream-like, one 8-bit pixel per beat (s_tvalid; s_tready is always high), s_tuser
+// on the first pixel of an image, raster order; idle cycles may come between any two beats.
+// The coordinate generator counts the beats (s_tuser restarts it at (0, 0)); every part of the
+// datapath moves its windows only on beats and is otherwise a fixed pipeline, so a key point at
+// (x, y) is emitted exactly PIPELINE_CYCLES after the beat of pixel (x + 28, y + 28): the beat
+// completes its 49x49 BRIEF window (stage c0 is the beat's cycle, the record is valid in c9).
+//   c0 integral, line buffer, strips | c1 raw responses, box sums | c2 normalised responses
+//   c3 omega x Dxy | c4 det(H) | c5 det(H) window | c6 NMS | c7 flag FIFO, smoothed window
+//   c8 compares | c9 record_valid
+// Output: record_valid for one cycle with the 148-bit record of docs/rtl.md (descriptor at
+// [147:20], pair 0 at bit 147; x at [19:10]; y at [9:0]), in raster order; at most one record
+// per beat.
+`include "feature_extractor_brief_pattern.svh"
+module feature_extractor #(
+    parameter int WIDTH = 640,
+    parameter int HEIGHT = 480,
+    parameter int INTEGRAL_BITS = 28,
+    parameter int INV_AREA_SHIFT = 24,
+    parameter int RESPONSE_FRAC_BITS = 8,
+    parameter int OMEGA_FRAC_BITS = 10,
+    parameter int OMEGA_Q = 922,  // round(0.9 x 2^OMEGA_FRAC_BITS)
+    parameter logic [128*24-1:0] BRIEF_PATTERN = `FEATURE_EXTRACTOR_BRIEF_PATTERN,
+    localparam int PIPELINE_CYCLES = 9,
+    localparam int RECORD_BITS = 148
+) (
+    input logic clock,
+    input logic reset,
+
+    input  logic       s_tvalid,
+    output logic       s_tready,
+    input  logic [7:0] s_tdata,
+    input  logic       s_tuser,
+    /* verilator lint_off UNUSEDSIGNAL */
+    input  logic       s_tlast,  // the coordinate generator counts WIDTH pixels per line
+    /* verilator lint_on UNUSEDSIGNAL */
+
+    // round(threshold x 2^(2 RESPONSE_FRAC_BITS)), det(H) units; constant during an image.
+    input logic signed [63:0] threshold,
+
+    output logic                   record_valid,
+    output logic [RECORD_BITS-1:0] record
+);
+    localparam int SCALES = 8;
+    localparam int WINDOW_ROWS = 52;
+    localparam int DET_BITS = 2 * RESPONSE_FRAC_BITS + 20;
+    localparam int SMOOTH_BITS = INTEGRAL_BITS < 15 ? INTEGRAL_BITS : 15;
+    localparam int COLUMN_BITS = $clog2(WIDTH);
+    localparam int ROW_BITS = $clog2(HEIGHT);
+    localparam int STAGES = PIPELINE_CYCLES;  // c0..c8
+    localparam int REACH = 28;  // the record's pixel is 28 columns and rows before the beat's
+
+    assign s_tready = 1'b1;
+
+    function automatic logic [COLUMN_BITS-1:0] next_column(input logic [COLUMN_BITS-1:0] x);
+        next_column = x == COLUMN_BITS'(WIDTH - 1) ? '0 : x + 1'b1;
+    endfunction
+
+    // The coordinate generator and the beats down the pipeline (stage i: cycle ci of a beat).
+    logic [COLUMN_BITS-1:0] column;  // of the next beat
+    logic [ROW_BITS-1:0] row;
+    logic beat[STAGES];
+    logic [COLUMN_BITS-1:0] beat_x[STAGES];
+    logic [ROW_BITS-1:0] beat_y[STAGES];
+    assign beat[0] = s_tvalid;
+    assign beat_x[0] = s_tuser ? '0 : column;
+    assign beat_y[0] = s_tuser ? '0 : row;
+    always_ff @(posedge clock) begin
+        if (s_tvalid) begin
+            column <= next_column(beat_x[0]);
+            if (beat_x[0] != COLUMN_BITS'(WIDTH - 1)) row <= beat_y[0];
+            else if (beat_y[0] != ROW_BITS'(HEIGHT - 1)) row <= beat_y[0] + 1'b1;
+            else row <= '0;
+        end
+        for (int i = 1; i < STAGES; i++) begin
+            beat[i] <= beat[i-1];
+            beat_x[i] <= beat_x[i-1];
+            beat_y[i] <= beat_y[i-1];
+        end
+        if (reset) begin
+            column <= '0;
+            row <= '0;
+            for (int i = 1; i < STAGES; i++) beat[i] <= 1'b0;
+        end
+    end
+
+    // c0: the integrator and the integral window's column (word k: integral row Y + 1 - k).
+    logic [WINDOW_ROWS*INTEGRAL_BITS-1:0] integral_column;
+    logic [INTEGRAL_BITS-1:0] integral;
+    feature_extractor_line_buffer #(
+        .DEPTH(WIDTH),
+        .DATA_BITS(INTEGRAL_BITS),
+        .ROWS(WINDOW_ROWS - 1)
+    ) u_integral_lines (
+        .clock(clock),
+        .beat(beat[0]),
+        .address(beat_x[0]),
+        .next_address(next_column(beat_x[0])),
+        .word(integral),
+        .row_words(integral_column[WINDOW_ROWS*INTEGRAL_BITS-1:INTEGRAL_BITS])
+    );
+    assign integral_column[INTEGRAL_BITS-1:0] = integral;
+    feature_extractor_integrator #(
+        .INTEGRAL_BITS(INTEGRAL_BITS)
+    ) u_integrator (
+        .clock(clock),
+        .beat(beat[0]),
+        .first_column(beat_x[0] == '0),
+        .first_row(beat_y[0] == '0),
+        .pixel(s_tdata),
+        .above(integral_column[INTEGRAL_BITS+:INTEGRAL_BITS]),
+        .integral(integral)
+    );
+
+    // c0..c5: the Hessian cores.
+    logic [SCALES*DET_BITS-1:0] det;
+    for (genvar s = 0; s < SCALES; s++) begin : g_hessian
+        feature_extractor_hessian_core #(
+            .SCALE(s),
+            .INTEGRAL_BITS(INTEGRAL_BITS),
+            .INV_AREA_SHIFT(INV_AREA_SHIFT),
+            .RESPONSE_FRAC_BITS(RESPONSE_FRAC_BITS),
+            .OMEGA_FRAC_BITS(OMEGA_FRAC_BITS),
+            .OMEGA_Q(OMEGA_Q),
+            .DET_BITS(DET_BITS)
+        ) u_core (
+            .clock(clock),
+            .beat(beat[0]),
+            .column(integral_column),
+            .align_beat(beat[5]),
+            .det(det[s*DET_BITS+:DET_BITS])
+        );
+    end
+
+    // c5..c7: the det(H) window, the NMS and the threshold.
+    logic flag;  // c7: pixel (X - 26, Y - 26)
+    feature_extractor_nms #(
+        .WIDTH(WIDTH),
+        .HEIGHT(HEIGHT),
+        .DET_BITS(DET_BITS)
+    ) u_nms (
+        .clock(clock),
+        .beat(beat[5]),
+        .address(beat_x[5]),
+        .next_address(next_column(beat_x[5])),
+        .det(det),
+        .threshold(threshold),
+        .column(beat_x[6]),
+        .row(beat_y[6]),
+        .flag(flag)
+    );
+
+    // c7: the key-point flag FIFO, 2 W + 2 beats of 1 bit: two lines and two registers.
+    /* verilator lint_off UNUSEDSIGNAL */
+    logic [1:0] flag_lines;  // line 0 is read only by line 1, inside the line buffer
+    /* verilator lint_on UNUSEDSIGNAL */
+    logic [1:0] flag_columns;
+    feature_extractor_line_buffer #(
+        .DEPTH(WIDTH),
+        .DATA_BITS(1),
+        .ROWS(2)
+    ) u_flag_lines (
+        .clock(clock),
+        .beat(beat[7]),
+        .address(beat_x[7]),
+        .next_address(next_column(beat_x[7])),
+        .word(flag),
+        .row_words(flag_lines)
+    );
+    always_ff @(posedge clock) begin
+        if (beat[7]) flag_columns <= {flag_columns[0], flag_lines[1]};
+    end
+    logic key_point;  // c8: pixel (X - 28, Y - 28)
+    always_ff @(posedge clock) key_point <= flag_columns[1];
+
+    // c0..c2: the averaging filter; c2..c7 its pipeline to the smoothed window.
+    logic [SMOOTH_BITS-1:0] smoothed[2:7];
+    feature_extractor_averaging_filter #(
+        .INTEGRAL_BITS(INTEGRAL_BITS),
+        .COLUMN_BITS(COLUMN_BITS),
+        .ROW_BITS(ROW_BITS)
+    ) u_averaging_filter (
+        .clock(clock),
+        .beat(beat[0]),
+        .row(beat_y[0]),
+        .bottom(integral[SMOOTH_BITS-1:0]),
+        .top(integral_column[9*INTEGRAL_BITS+:SMOOTH_BITS]),
+        .column(beat_x[1]),
+        .smoothed(smoothed[2])
+    );
+    always_ff @(posedge clock) begin
+        for (int i = 3; i <= 7; i++) smoothed[i] <= smoothed[i-1];
+    end
+
+    // c7..c8: the smoothed window and the compares.
+    logic [127:0] descriptor;
+    feature_extractor_brief #(
+        .WIDTH(WIDTH),
+        .SMOOTH_BITS(SMOOTH_BITS),
+        .BRIEF_PATTERN(BRIEF_PATTERN)
+    ) u_brief (
+        .clock(clock),
+        .beat(beat[7]),
+        .address(beat_x[7]),
+        .next_address(next_column(beat_x[7])),
+        .smoothed(smoothed[7]),
+        .descriptor(descriptor)
+    );
+
+    // c9: the record.
+    always_ff @(posedge clock) begin
+        record_valid <= beat[8] && key_point;
+        record <= {descriptor, 10'(beat_x[8]) - 10'(REACH), 10'(beat_y[8]) - 10'(REACH)};
+        if (reset) record_valid <= 1'b0;
+    end
+endmodule

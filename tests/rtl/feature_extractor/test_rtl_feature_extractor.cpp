@@ -1,0 +1,252 @@
+// The RTL feature extractor (rtl/feature_extractor/) against the golden C++, verilated at
+// 160x120 and driven one clock at a time: images stream in as AXI-Stream beats (one pixel per
+// beat, tuser on an image's first pixel, tlast on a row's last), and
+//   (a) values: every emitted record (x, y, descriptor), bit for bit and in order, equals
+//       binofeat::extract() of the same image with the same ExtractorParams (fixed-point
+//       datapath), and no other record is emitted;
+//   (b) cycles: every record is emitted exactly kPipelineCycles after the beat of the pixel
+//       that completes its windows, pixel (x + 28, y + 28) of its image (docs/timing.md, the
+//       Feature extractor row: initiation interval 1, no per-line overhead, a key point leaves a
+//       fixed pipeline depth after that pixel enters), with or without idle cycles between
+//       beats, rows and images.
+// The expectations come from extract() and the contract, never from the RTL.
+#include <gtest/gtest.h>
+#include <verilated.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "Vfeature_extractor_160x120.h"
+#include "algorithm/extractor.hpp"
+#include "algorithm/kernels.hpp"
+#include "io/image_io.hpp"
+#include "scene/scene.hpp"
+
+namespace binofeat::rtl_test {
+namespace {
+
+constexpr int kWidth = 160, kHeight = 120;  // the verilated model's WIDTH, HEIGHT
+constexpr int kReach = kDescribeReach;      // 28: the pixel that completes a key point's windows
+// The contract's pipeline depth: the record is valid in the 9th cycle after the completing
+// beat's (rtl/feature_extractor/feature_extractor.sv, stages c0..c9).
+constexpr std::uint64_t kPipelineCycles = 9;
+
+// Idle cycles in the stream: before a beat (0..beat_gap_max, pseudo-random), after each row
+// and after each image.
+struct Gaps {
+    int beat_gap_max = 0;
+    int row_gap = 0;
+    int image_gap = 0;
+    std::uint32_t seed = 1;
+};
+
+struct Emitted {
+    std::uint64_t cycle;
+    int x, y;
+    Descriptor descriptor;
+};
+
+struct Run {
+    std::vector<Emitted> records;
+    std::vector<std::vector<std::uint64_t>> beat_cycle;  // per image, per pixel y * W + x
+    std::uint64_t cycles = 0;
+};
+
+Run stream(const std::vector<ImageU8>& images, const ExtractorParams& params, const Gaps& gaps) {
+    auto context = std::make_unique<VerilatedContext>();
+    auto top = std::make_unique<Vfeature_extractor_160x120>(context.get(), "top");
+    Run run;
+    std::uint64_t cycle = 0;
+    std::uint32_t random = gaps.seed;
+    const auto edge = [&] {
+        top->clock = 0;
+        top->eval();
+        top->clock = 1;
+        top->eval();
+    };
+    // One cycle: this cycle's inputs, the outputs of this cycle's registers, the rising edge.
+    const auto step = [&] {
+        top->eval();
+        if (top->s_tready == 0) ADD_FAILURE() << "s_tready low in cycle " << cycle;
+        if (top->record_valid) {
+            const auto bit = [&](int b) { return (top->record[b / 32] >> (b % 32)) & 1u; };
+            Emitted e{cycle, 0, 0, {}};
+            for (int b = 0; b < 10; ++b) {
+                e.y |= static_cast<int>(bit(b)) << b;
+                e.x |= static_cast<int>(bit(10 + b)) << b;
+            }
+            for (int i = 0; i < kBriefPairs; ++i) {
+                if (bit(147 - i)) e.descriptor.set_bit(i);
+            }
+            run.records.push_back(e);
+        }
+        edge();
+        ++cycle;
+    };
+    const auto idle = [&](int n) {
+        top->s_tvalid = 0;
+        top->s_tuser = 0;
+        top->s_tlast = 0;
+        top->s_tdata = 0;
+        for (int i = 0; i < n; ++i) step();
+    };
+    top->threshold = fixed_constants(params).threshold_q;
+    top->reset = 1;
+    idle(3);
+    top->reset = 0;
+    for (const ImageU8& img : images) {
+        std::vector<std::uint64_t> beats(static_cast<std::size_t>(kWidth) * kHeight);
+        for (int y = 0; y < kHeight; ++y) {
+            for (int x = 0; x < kWidth; ++x) {
+                if (gaps.beat_gap_max > 0) {
+                    random = random * 1664525u + 1013904223u;
+                    idle(static_cast<int>((random >> 16) % (gaps.beat_gap_max + 1u)));
+                }
+                top->s_tvalid = 1;
+                top->s_tdata = img.at(x, y);
+                top->s_tuser = x == 0 && y == 0;
+                top->s_tlast = x == kWidth - 1;
+                beats[static_cast<std::size_t>(y) * kWidth + x] = cycle;
+                step();
+            }
+            idle(gaps.row_gap);
+        }
+        idle(gaps.image_gap);
+        run.beat_cycle.push_back(std::move(beats));
+    }
+    idle(64);  // drain
+    run.cycles = cycle;
+    top->final();
+    return run;
+}
+
+struct Counts {
+    std::size_t key_points = 0;
+};
+
+// Streams the images and checks (a) and (b); returns the number of key points compared.
+std::size_t check(const std::vector<ImageU8>& images, const ExtractorParams& params,
+                  const Gaps& gaps, const char* what) {
+    struct Expected {
+        std::size_t image;
+        Feature f;
+    };
+    std::vector<Expected> expected;
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        for (const Feature& f : extract(images[i], params)) expected.push_back({i, f});
+    }
+    const Run run = stream(images, params, gaps);
+    EXPECT_EQ(run.records.size(), expected.size()) << what << ": records emitted";
+    int value_failures = 0, cycle_failures = 0;
+    const std::size_t n = std::min(run.records.size(), expected.size());
+    for (std::size_t k = 0; k < n; ++k) {
+        const Emitted& e = run.records[k];
+        const Feature& f = expected[k].f;
+        if (e.x != f.x || e.y != f.y || !(e.descriptor == f.descriptor)) {
+            if (++value_failures <= 5) {
+                ADD_FAILURE() << what << ": record " << k << " of image " << expected[k].image
+                              << " is (" << e.x << "," << e.y << ") " << e.descriptor.hex()
+                              << ", extract() has (" << f.x << "," << f.y << ") "
+                              << f.descriptor.hex();
+            }
+            continue;
+        }
+        const std::uint64_t beat =
+            run.beat_cycle[expected[k].image][static_cast<std::size_t>(f.y + kReach) * kWidth +
+                                              static_cast<std::size_t>(f.x + kReach)];
+        if (e.cycle != beat + kPipelineCycles && ++cycle_failures <= 5) {
+            ADD_FAILURE() << what << ": key point (" << f.x << "," << f.y << ") of image "
+                          << expected[k].image << " emitted in cycle " << e.cycle
+                          << ", the contract says " << beat + kPipelineCycles << " (beat " << beat
+                          << " + " << kPipelineCycles << ")";
+        }
+    }
+    EXPECT_EQ(value_failures, 0) << what;
+    EXPECT_EQ(cycle_failures, 0) << what;
+    std::printf("  %s: %zu images, %zu key points compared (values and cycles), %llu cycles\n",
+                what, images.size(), n, static_cast<unsigned long long>(run.cycles));
+    return n;
+}
+
+std::vector<ImageU8> scene_images(int frames) {
+    SceneParams p;
+    p.width = kWidth;
+    p.height = kHeight;
+    p.frames = frames;
+    const SceneGenerator scene(p);
+    std::vector<ImageU8> out;
+    for (int k = 0; k < frames; ++k) {
+        SceneFrame f = scene.render(k, false);
+        out.push_back(std::move(f.left));
+        out.push_back(std::move(f.right));
+    }
+    return out;
+}
+
+// A 640x480 opencv-doc image averaged over 4x4 blocks to 160x120 (as the match executor's test).
+ImageU8 shrink(const ImageU8& img) {
+    ImageU8 out(kWidth, kHeight);
+    const int fx = img.width / kWidth, fy = img.height / kHeight;
+    for (int y = 0; y < kHeight; ++y)
+        for (int x = 0; x < kWidth; ++x) {
+            int sum = 0;
+            for (int j = 0; j < fy; ++j)
+                for (int i = 0; i < fx; ++i) sum += img.at(x * fx + i, y * fy + j);
+            out.at(x, y) = static_cast<std::uint8_t>((sum + fx * fy / 2) / (fx * fy));
+        }
+    return out;
+}
+
+std::vector<ImageU8> opencv_images() {
+    std::vector<ImageU8> out;
+    const std::string dir = BINOFEAT_DATA;
+    for (const char* n : {"01", "02", "03", "04", "05"}) {
+        out.push_back(shrink(load_grey(dir + "/left" + n + ".jpg")));
+        out.push_back(shrink(load_grey(dir + "/right" + n + ".jpg")));
+    }
+    return out;
+}
+
+TEST(RtlFeatureExtractor, SceneBitExactBackToBack) {
+    EXPECT_GT(check(scene_images(4), ExtractorParams{}, Gaps{}, "scene, 4 frames"), 0u);
+}
+
+TEST(RtlFeatureExtractor, OpencvDocBitExact) {
+    EXPECT_GT(check(opencv_images(), ExtractorParams{}, Gaps{}, "opencv-doc left/right 01..05"),
+              0u);
+}
+
+TEST(RtlFeatureExtractor, LowThresholdBitExact) {
+    ExtractorParams p;
+    p.threshold = 2.0;
+    EXPECT_GT(check(scene_images(2), p, Gaps{}, "scene, threshold 2"), 100u);
+    p.threshold = 20.0;
+    std::vector<ImageU8> images = opencv_images();
+    images.resize(4);
+    EXPECT_GT(check(images, p, Gaps{}, "opencv-doc 01..02, threshold 20"), 0u);
+}
+
+TEST(RtlFeatureExtractor, IdleGapsKeepValuesAndContract) {
+    std::vector<ImageU8> images = scene_images(1);
+    const std::vector<ImageU8> opencv = opencv_images();
+    images.push_back(opencv[0]);
+    images.push_back(opencv[1]);
+    Gaps g;
+    g.beat_gap_max = 3;
+    g.row_gap = 7;
+    g.image_gap = 13;
+    g.seed = 20161209;
+    EXPECT_GT(check(images, ExtractorParams{}, g, "idle gaps (beats 0..3, rows 7, images 13)"), 0u);
+    ExtractorParams p;
+    p.threshold = 2.0;
+    g.beat_gap_max = 1;
+    g.row_gap = 0;
+    g.image_gap = 0;
+    EXPECT_GT(check(scene_images(1), p, g, "idle gaps (beats 0..1), threshold 2"), 100u);
+}
+
+}  // namespace
+}  // namespace binofeat::rtl_test
