@@ -133,7 +133,7 @@ if(verilator_FOUND)
   target_include_directories(test_rtl_feature_extractor SYSTEM PRIVATE ${VERILATOR_ROOT}/include
                              ${VERILATOR_ROOT}/include/vltstd)
   add_test(NAME test_rtl_feature_extractor COMMAND test_rtl_feature_extractor)
-  set_tests_properties(test_rtl_feature_extractor PROPERTIES TIMEOUT 600 LABELS system)
+  set_tests_properties(test_rtl_feature_extractor PROPERTIES TIMEOUT 300 LABELS fast)
 endif()
 
 # Yosys synth_xilinx on every RTL block into a temporary folder: the JSON figures are well-formed

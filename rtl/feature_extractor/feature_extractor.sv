@@ -41,7 +41,8 @@ module feature_extractor #(
     input  logic       s_tlast,  // the coordinate generator counts WIDTH pixels per line
     /* verilator lint_on UNUSEDSIGNAL */
 
-    // round(threshold x 2^(2 RESPONSE_FRAC_BITS)), det(H) units; constant during an image.
+    // round(threshold x 2^(2 RESPONSE_FRAC_BITS)), det(H) units; sampled at an image's first
+    // pixel (the beat with s_tuser), the image's last key point is decided 2 W beats before it.
     input logic signed [63:0] threshold,
 
     output logic                   record_valid,
@@ -88,6 +89,11 @@ module feature_extractor #(
             row <= '0;
             for (int i = 1; i < STAGES; i++) beat[i] <= 1'b0;
         end
+    end
+
+    logic signed [63:0] image_threshold;
+    always_ff @(posedge clock) begin
+        if (s_tvalid && s_tuser) image_threshold <= threshold;
     end
 
     // c0: the integrator and the integral window's column (word k: integral row Y + 1 - k).
@@ -150,7 +156,7 @@ module feature_extractor #(
         .address(beat_x[5]),
         .next_address(next_column(beat_x[5])),
         .det(det),
-        .threshold(threshold),
+        .threshold(image_threshold),
         .column(beat_x[6]),
         .row(beat_y[6]),
         .flag(flag)
@@ -180,7 +186,8 @@ module feature_extractor #(
     always_ff @(posedge clock) key_point <= flag_columns[1];
 
     // c0..c2: the averaging filter; c2..c7 its pipeline to the smoothed window.
-    logic [SMOOTH_BITS-1:0] smoothed[2:7];
+    logic [SMOOTH_BITS-1:0] smoothed;  // c2
+    logic [SMOOTH_BITS-1:0] smoothed_delayed[3:7];
     feature_extractor_averaging_filter #(
         .INTEGRAL_BITS(INTEGRAL_BITS),
         .COLUMN_BITS(COLUMN_BITS),
@@ -192,10 +199,11 @@ module feature_extractor #(
         .bottom(integral[SMOOTH_BITS-1:0]),
         .top(integral_column[9*INTEGRAL_BITS+:SMOOTH_BITS]),
         .column(beat_x[1]),
-        .smoothed(smoothed[2])
+        .smoothed(smoothed)
     );
     always_ff @(posedge clock) begin
-        for (int i = 3; i <= 7; i++) smoothed[i] <= smoothed[i-1];
+        smoothed_delayed[3] <= smoothed;
+        for (int i = 4; i <= 7; i++) smoothed_delayed[i] <= smoothed_delayed[i-1];
     end
 
     // c7..c8: the smoothed window and the compares.
@@ -209,7 +217,7 @@ module feature_extractor #(
         .beat(beat[7]),
         .address(beat_x[7]),
         .next_address(next_column(beat_x[7])),
-        .smoothed(smoothed[7]),
+        .smoothed(smoothed_delayed[7]),
         .descriptor(descriptor)
     );
 

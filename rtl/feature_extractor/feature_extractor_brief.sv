@@ -34,9 +34,8 @@ module feature_extractor_brief #(
         .row_words(above)
     );
 
-    // Row k of the window, tap d at [d*SMOOTH_BITS +: SMOOTH_BITS]: sample (X - 4 - d, Y - 4 - k)
-    // of the last beat; window[k] is the whole row.
-    logic [SIDE*SMOOTH_BITS-1:0] window[SIDE];
+    // window[k * SIDE + d]: sample (X - 4 - d, Y - 4 - k) of the last beat.
+    logic [SMOOTH_BITS-1:0] window[SIDE*SIDE];
     for (genvar k = 0; k < SIDE; k++) begin : g_row
         logic [SMOOTH_BITS-1:0] incoming;
         if (k == 0) begin : g_entering
@@ -45,18 +44,23 @@ module feature_extractor_brief #(
             assign incoming = above[(k-1)*SMOOTH_BITS+:SMOOTH_BITS];
         end
         always_ff @(posedge clock) begin
-            if (beat) window[k] <= {window[k][(SIDE-1)*SMOOTH_BITS-1:0], incoming};
+            if (beat) window[k*SIDE] <= incoming;
+        end
+        for (genvar d = 1; d < SIDE; d++) begin : g_column
+            always_ff @(posedge clock) begin
+                if (beat) window[k*SIDE+d] <= window[k*SIDE+d-1];
+            end
         end
     end
 
-    // Offset (x, y) from the centre is row RADIUS - y, tap RADIUS - x.
+    // Offset (x, y) from the centre is window[(RADIUS - y) * SIDE + RADIUS - x].
     for (genvar i = 0; i < 128; i++) begin : g_compare
         localparam logic [23:0] PAIR = BRIEF_PATTERN[(127-i)*24+:24];
         localparam int X1 = 32'($signed(PAIR[23:18]));
         localparam int Y1 = 32'($signed(PAIR[17:12]));
         localparam int X2 = 32'($signed(PAIR[11:6]));
         localparam int Y2 = 32'($signed(PAIR[5:0]));
-        assign descriptor[127-i] = window[RADIUS-Y1][(RADIUS-X1)*SMOOTH_BITS+:SMOOTH_BITS]
-                                 > window[RADIUS-Y2][(RADIUS-X2)*SMOOTH_BITS+:SMOOTH_BITS];
+        assign descriptor[127-i] = window[(RADIUS-Y1)*SIDE+RADIUS-X1]
+                                 > window[(RADIUS-Y2)*SIDE+RADIUS-X2];
     end
 endmodule

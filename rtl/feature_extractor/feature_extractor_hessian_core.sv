@@ -31,7 +31,10 @@ module feature_extractor_hessian_core #(
 ) (
     input logic clock,
     input logic beat,  // c0: a pixel entered
-    input logic [WINDOW_ROWS*INTEGRAL_BITS-1:0] column,  // word k: integral row Y + 1 - k
+    /* verilator lint_off UNUSEDSIGNAL */
+    // word k: integral row Y + 1 - k (a core reads its filters' rows, BOX_BITS of each word)
+    input logic [WINDOW_ROWS*INTEGRAL_BITS-1:0] column,
+    /* verilator lint_on UNUSEDSIGNAL */
     /* verilator lint_off UNUSEDSIGNAL */
     input logic align_beat,  // c5: that beat at the NMS (scale 7 needs no alignment)
     /* verilator lint_on UNUSEDSIGNAL */
@@ -52,16 +55,6 @@ module feature_extractor_hessian_core #(
     localparam logic [63:0] INV_AREA = ((64'd1 << INV_AREA_SHIFT) + (AREA >> 1)) / AREA;
     localparam int ALIGN = 25 - HALF;  // beats to pixel X - 25
 
-    // Integral word k of the column, cut to the box width.
-    function automatic logic [BOX_BITS-1:0] word(input logic [WINDOW_ROWS*INTEGRAL_BITS-1:0] c,
-                                                 input int k);
-        word = c[k*INTEGRAL_BITS+:BOX_BITS];
-    endfunction
-    // Rows [y0, y1) of the centre row (integral row Y - 25 + y is column word 26 - y).
-    function automatic logic [BOX_BITS-1:0] strip(input logic [WINDOW_ROWS*INTEGRAL_BITS-1:0] c,
-                                                  input int y0, input int y1);
-        strip = word(c, 26 - y1) - word(c, 26 - y0);
-    endfunction
     // Round half up, then arithmetic shift right (kernels.hpp's round_shift).
     function automatic logic signed [63:0] round_shift(input logic signed [63:0] v,
                                                        input int shift);
@@ -69,27 +62,28 @@ module feature_extractor_hessian_core #(
         else round_shift = v;
     endfunction
 
-    // c0: the five strips of the beat's column into their shift registers.
+    // c0: the five strips of the beat's column into their shift registers: strips[k * TAPS + d]
+    // is strip k of column X + 1 - d; strip k spans rows [y0, y1) of the centre row, integral
+    // rows Y - 25 + y0 and Y - 25 + y1, words 26 - y0 and 26 - y1 of the column.
     localparam int XX = 0, YY_ALL = 1, YY_MID = 2, XY_A = 3, XY_B = 4;
-    logic [TAPS*BOX_BITS-1:0] strips[5];  // tap d (column X + 1 - d) at [d*BOX_BITS +: BOX_BITS]
-    logic [BOX_BITS-1:0] entering[5];
-    assign entering[XX] = strip(column, -(LOBE - 1), LOBE);
-    assign entering[YY_ALL] = strip(column, -HALF, HALF + 1);
-    assign entering[YY_MID] = strip(column, -HALF + LOBE, -HALF + 2 * LOBE);
-    assign entering[XY_A] = strip(column, XY_A0, XY_A1);
-    assign entering[XY_B] = strip(column, XY_B0, XY_B1);
-    always_ff @(posedge clock) begin
-        if (beat) begin
-            strips[XX] <= {strips[XX][(TAPS-1)*BOX_BITS-1:0], entering[XX]};
-            strips[YY_ALL] <= {strips[YY_ALL][(TAPS-1)*BOX_BITS-1:0], entering[YY_ALL]};
-            strips[YY_MID] <= {strips[YY_MID][(TAPS-1)*BOX_BITS-1:0], entering[YY_MID]};
-            strips[XY_A] <= {strips[XY_A][(TAPS-1)*BOX_BITS-1:0], entering[XY_A]};
-            strips[XY_B] <= {strips[XY_B][(TAPS-1)*BOX_BITS-1:0], entering[XY_B]};
+    logic [BOX_BITS-1:0] strips[5*TAPS];
+    for (genvar k = 0; k < 5; k++) begin : g_strip
+        localparam int Y0 = k == XX ? -(LOBE - 1) : k == YY_ALL ? -HALF
+                          : k == YY_MID ? -HALF + LOBE : k == XY_A ? XY_A0 : XY_B0;
+        localparam int Y1 = k == XX ? LOBE : k == YY_ALL ? HALF + 1
+                          : k == YY_MID ? -HALF + 2 * LOBE : k == XY_A ? XY_A1 : XY_B1;
+        always_ff @(posedge clock) begin
+            if (beat) begin
+                strips[k*TAPS] <= column[(26-Y1)*INTEGRAL_BITS+:BOX_BITS]
+                                - column[(26-Y0)*INTEGRAL_BITS+:BOX_BITS];
+            end
+        end
+        for (genvar d = 1; d < TAPS; d++) begin : g_tap
+            always_ff @(posedge clock) begin
+                if (beat) strips[k*TAPS+d] <= strips[k*TAPS+d-1];
+            end
         end
     end
-    function automatic logic [BOX_BITS-1:0] tap(input logic [TAPS*BOX_BITS-1:0] taps, input int d);
-        tap = taps[d*BOX_BITS+:BOX_BITS];
-    endfunction
 
     // c1: boxes [x0, x1) of the centre column X - c (column x of it is tap c + 1 - x).
     function automatic logic signed [31:0] box(input logic [BOX_BITS-1:0] right,
@@ -100,14 +94,14 @@ module feature_extractor_hessian_core #(
     endfunction
     logic signed [31:0] dxx, dyy, dxy;
     always_ff @(posedge clock) begin
-        dxx <= box(tap(strips[XX], 0), tap(strips[XX], 2*HALF+1))
-            - 32'sd3 * box(tap(strips[XX], 2*HALF+1-2*LOBE), tap(strips[XX], 2*HALF+1-LOBE));
-        dyy <= box(tap(strips[YY_ALL], HALF+1-LOBE), tap(strips[YY_ALL], HALF+LOBE))
-            - 32'sd3 * box(tap(strips[YY_MID], HALF+1-LOBE), tap(strips[YY_MID], HALF+LOBE));
-        dxy <= box(tap(strips[XY_A], HALF+1-XY_A1), tap(strips[XY_A], HALF+1-XY_A0))  // (a, a): +1
-            + box(tap(strips[XY_B], HALF+1-XY_B1), tap(strips[XY_B], HALF+1-XY_B0))  // (b, b): +1
-            - box(tap(strips[XY_A], HALF+1-XY_B1), tap(strips[XY_A], HALF+1-XY_B0))  // x b, y a: -1
-            - box(tap(strips[XY_B], HALF+1-XY_A1), tap(strips[XY_B], HALF+1-XY_A0));  // x a, y b: -1
+        dxx <= box(strips[XX*TAPS+0], strips[XX*TAPS+2*HALF+1])
+            - 32'sd3 * box(strips[XX*TAPS+2*HALF+1-2*LOBE], strips[XX*TAPS+2*HALF+1-LOBE]);
+        dyy <= box(strips[YY_ALL*TAPS+HALF+1-LOBE], strips[YY_ALL*TAPS+HALF+LOBE])
+            - 32'sd3 * box(strips[YY_MID*TAPS+HALF+1-LOBE], strips[YY_MID*TAPS+HALF+LOBE]);
+        dxy <= box(strips[XY_A*TAPS+HALF+1-XY_A1], strips[XY_A*TAPS+HALF+1-XY_A0])  // (a, a): +1
+            + box(strips[XY_B*TAPS+HALF+1-XY_B1], strips[XY_B*TAPS+HALF+1-XY_B0])  // (b, b): +1
+            - box(strips[XY_A*TAPS+HALF+1-XY_B1], strips[XY_A*TAPS+HALF+1-XY_B0])  // x b, y a: -1
+            - box(strips[XY_B*TAPS+HALF+1-XY_A1], strips[XY_B*TAPS+HALF+1-XY_A0]);  // x a, y b: -1
     end
 
     // c2: the responses normalised by the area, F fraction bits.
@@ -139,13 +133,15 @@ module feature_extractor_hessian_core #(
     if (ALIGN == 0) begin : g_aligned
         assign det = det_4;
     end else begin : g_align
-        logic [ALIGN*DET_BITS-1:0] delayed;  // beat i ago at [i*DET_BITS +: DET_BITS]
-        if (ALIGN == 1) begin : g_one
-            always_ff @(posedge clock) if (align_beat) delayed <= det_4;
-        end else begin : g_more
-            always_ff @(posedge clock)
-                if (align_beat) delayed <= {delayed[(ALIGN-1)*DET_BITS-1:0], det_4};
+        logic signed [DET_BITS-1:0] delayed[ALIGN];  // the beat i + 1 ago
+        always_ff @(posedge clock) begin
+            if (align_beat) delayed[0] <= det_4;
         end
-        assign det = delayed[(ALIGN-1)*DET_BITS+:DET_BITS];
+        for (genvar i = 1; i < ALIGN; i++) begin : g_delay
+            always_ff @(posedge clock) begin
+                if (align_beat) delayed[i] <= delayed[i-1];
+            end
+        end
+        assign det = delayed[ALIGN-1];
     end
 endmodule

@@ -21,7 +21,7 @@ module feature_extractor_nms #(
     input logic [COLUMN_BITS-1:0] address,  // c5: the beat's column X
     input logic [COLUMN_BITS-1:0] next_address,
     input logic [SCALES*DET_BITS-1:0] det,  // c5: pixel (X - 25, Y - 25), scale s at s*DET_BITS
-    input logic signed [63:0] threshold,  // round(threshold x 2^(2F))
+    input logic signed [63:0] threshold,  // round(threshold x 2^(2F)), a register
     input logic [COLUMN_BITS-1:0] column,  // c6: the beat's X
     input logic [ROW_BITS-1:0] row,  // c6: the beat's Y
     output logic flag  // c7: pixel (X - 26, Y - 26) of the beat is a key point
@@ -43,36 +43,37 @@ module feature_extractor_nms #(
         .row_words(above)
     );
 
-    // window[s]: scale s, word r * 3 + d at [(r*3+d)*DET_BITS +: DET_BITS]: row Y - 25 - r,
-    // column X - 25 - d of the last beat.
-    logic [9*DET_BITS-1:0] window[SCALES];
+    // window[(s * 3 + r) * 3 + d]: scale s, row Y - 25 - r, column X - 25 - d of the last beat.
+    logic signed [DET_BITS-1:0] window[SCALES*9];
     for (genvar s = 0; s < SCALES; s++) begin : g_scale
-        logic [3*DET_BITS-1:0] entering;  // rows r = 0, 1, 2 of column X - 25
-        assign entering = {above[(SCALES+s)*DET_BITS+:DET_BITS], above[s*DET_BITS+:DET_BITS],
-                           det[s*DET_BITS+:DET_BITS]};
-        always_ff @(posedge clock) begin
-            if (beat) begin
-                for (int r = 0; r < 3; r++) begin
-                    window[s][r*3*DET_BITS+:3*DET_BITS] <=
-                        {window[s][r*3*DET_BITS+:2*DET_BITS], entering[r*DET_BITS+:DET_BITS]};
+        for (genvar r = 0; r < 3; r++) begin : g_row
+            logic [DET_BITS-1:0] entering;  // row r of column X - 25
+            if (r == 0) begin : g_entering
+                assign entering = det[s*DET_BITS+:DET_BITS];
+            end else begin : g_stored
+                assign entering = above[((r-1)*SCALES+s)*DET_BITS+:DET_BITS];
+            end
+            always_ff @(posedge clock) begin
+                if (beat) begin
+                    window[(s*3+r)*3] <= entering;
+                    window[(s*3+r)*3+1] <= window[(s*3+r)*3];
+                    window[(s*3+r)*3+2] <= window[(s*3+r)*3+1];
                 end
             end
         end
     end
-    function automatic logic signed [DET_BITS-1:0] at(input logic [9*DET_BITS-1:0] words,
-                                                      input int i);
-        at = words[i*DET_BITS+:DET_BITS];
-    endfunction
 
     // c6: the suppression at scales 1..6.
     logic [SCALES-1:0] maximum;
     always_comb begin
         maximum = '0;
         for (int s = 1; s < SCALES - 1; s++) begin
-            maximum[s] = 64'(at(window[s], 4)) > threshold;
+            maximum[s] = 64'(window[s*9+4]) > threshold;
             for (int n = s - 1; n <= s + 1; n++) begin
                 for (int i = 0; i < 9; i++) begin
-                    if (n != s || i != 4) maximum[s] = maximum[s] & (at(window[s], 4) > at(window[n], i));
+                    if (n != s || i != 4) begin
+                        maximum[s] = maximum[s] & (window[s*9+4] > window[n*9+i]);
+                    end
                 end
             end
         end

@@ -61,14 +61,10 @@ Run stream(const std::vector<ImageU8>& images, const ExtractorParams& params, co
     Run run;
     std::uint64_t cycle = 0;
     std::uint32_t random = gaps.seed;
-    const auto edge = [&] {
-        top->clock = 0;
-        top->eval();
-        top->clock = 1;
-        top->eval();
-    };
-    // One cycle: this cycle's inputs, the outputs of this cycle's registers, the rising edge.
+    // One cycle: the clock falls with this cycle's inputs, the outputs of this cycle's registers
+    // are sampled, the clock rises.
     const auto step = [&] {
+        top->clock = 0;
         top->eval();
         if (top->s_tready == 0) ADD_FAILURE() << "s_tready low in cycle " << cycle;
         if (top->record_valid) {
@@ -83,7 +79,8 @@ Run stream(const std::vector<ImageU8>& images, const ExtractorParams& params, co
             }
             run.records.push_back(e);
         }
-        edge();
+        top->clock = 1;
+        top->eval();
         ++cycle;
     };
     const auto idle = [&](int n) {
@@ -122,10 +119,6 @@ Run stream(const std::vector<ImageU8>& images, const ExtractorParams& params, co
     top->final();
     return run;
 }
-
-struct Counts {
-    std::size_t key_points = 0;
-};
 
 // Streams the images and checks (a) and (b); returns the number of key points compared.
 std::size_t check(const std::vector<ImageU8>& images, const ExtractorParams& params,
