@@ -23,7 +23,7 @@ if(NOT verilator_FOUND)
   message(STATUS "Verilator not found: the RTL unit tests (tests/rtl/) are not built; "
                  "bash scripts/setup.sh installs it")
   foreach(name test_rtl_match_executor test_rtl_match_executor_injected test_cosim
-          test_rtl_feature_extractor)
+          test_rtl_feature_extractor test_rtl_feature_extractor_injected)
     add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: Verilator not installed")
     set_tests_properties(${name} PROPERTIES LABELS fast SKIP_REGULAR_EXPRESSION "SKIPPED:")
   endforeach()
@@ -119,21 +119,43 @@ endif()
 if(verilator_FOUND)
   # The feature extractor's unit test (tests/rtl/feature_extractor/): the RTL verilated at 160x120
   # with the C++ defaults of the fixed-point format, against binofeat::extract().
+  # Three models: the C++ defaults; a 21-bit integral word (it wraps at 160x120); the injected
+  # fault (one more output register), used only by the second test program.
   add_library(binofeat_rtl_feature_extractor STATIC)
-  verilate(binofeat_rtl_feature_extractor PREFIX Vfeature_extractor_160x120
-           TOP_MODULE feature_extractor SOURCES ${BINOFEAT_RTL_FEATURE_EXTRACTOR_SOURCES}
-           INCLUDE_DIRS ${CMAKE_SOURCE_DIR}/rtl/feature_extractor
-           VERILATOR_ARGS -Wall -GWIDTH=160 -GHEIGHT=120)
+  foreach(model "160x120;" "160x120_integral21;-GINTEGRAL_BITS=21"
+          "160x120_injected;-DBINOFEAT_INJECT_EXTRA_STAGE")
+    list(GET model 0 name)
+    list(GET model 1 extra)
+    verilate(binofeat_rtl_feature_extractor PREFIX Vfeature_extractor_${name}
+             TOP_MODULE feature_extractor SOURCES ${BINOFEAT_RTL_FEATURE_EXTRACTOR_SOURCES}
+             INCLUDE_DIRS ${CMAKE_SOURCE_DIR}/rtl/feature_extractor
+             VERILATOR_ARGS -Wall -GWIDTH=160 -GHEIGHT=120 ${extra})
+  endforeach()
+  # -O1 as the match executor's models.
   target_compile_options(binofeat_rtl_feature_extractor PRIVATE -w -O1)
-  add_executable(test_rtl_feature_extractor
-                 tests/rtl/feature_extractor/test_rtl_feature_extractor.cpp)
-  target_link_libraries(test_rtl_feature_extractor PRIVATE binofeat_rtl_feature_extractor
-                        binofeat_io GTest::gtest_main Threads::Threads)
-  target_compile_definitions(test_rtl_feature_extractor PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}")
-  target_include_directories(test_rtl_feature_extractor SYSTEM PRIVATE ${VERILATOR_ROOT}/include
-                             ${VERILATOR_ROOT}/include/vltstd)
+  foreach(variant "" _injected)
+    set(name test_rtl_feature_extractor${variant})
+    add_executable(${name} tests/rtl/feature_extractor/test_rtl_feature_extractor.cpp)
+    target_link_libraries(${name} PRIVATE binofeat_rtl_feature_extractor binofeat_io
+                          GTest::gtest_main Threads::Threads)
+    target_compile_definitions(${name} PRIVATE BINOFEAT_DATA="${BINOFEAT_DATA}")
+    target_include_directories(${name} SYSTEM PRIVATE ${VERILATOR_ROOT}/include
+                               ${VERILATOR_ROOT}/include/vltstd)
+    if(variant)
+      target_compile_definitions(${name} PRIVATE BINOFEAT_INJECT_EXTRA_STAGE)
+    endif()
+  endforeach()
   add_test(NAME test_rtl_feature_extractor COMMAND test_rtl_feature_extractor)
   set_tests_properties(test_rtl_feature_extractor PROPERTIES TIMEOUT 300 LABELS fast)
+  # The injected stage: the values agree and every key point is one cycle late ...
+  add_test(NAME test_rtl_feature_extractor_injected COMMAND test_rtl_feature_extractor_injected
+           --gtest_filter=-*ContractCheck)
+  set_tests_properties(test_rtl_feature_extractor_injected PROPERTIES TIMEOUT 300 LABELS fast)
+  # ... and the regular contract check fails on it.
+  add_test(NAME test_rtl_feature_extractor_injected_fails
+           COMMAND test_rtl_feature_extractor_injected --gtest_filter=*ContractCheck)
+  set_tests_properties(test_rtl_feature_extractor_injected_fails PROPERTIES TIMEOUT 300
+                       LABELS fast WILL_FAIL TRUE)
 endif()
 
 # Yosys synth_xilinx on every RTL block into a temporary folder: the JSON figures are well-formed

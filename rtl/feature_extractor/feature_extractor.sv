@@ -222,9 +222,21 @@ module feature_extractor #(
     );
 
     // c9: the record.
+    logic record_valid_9;
+    logic [RECORD_BITS-1:0] record_9;
     always_ff @(posedge clock) begin
-        record_valid <= beat[8] && key_point;
-        record <= {descriptor, 10'(beat_x[8]) - 10'(REACH), 10'(beat_y[8]) - 10'(REACH)};
-        if (reset) record_valid <= 1'b0;
+        record_valid_9 <= beat[8] && key_point;
+        record_9 <= {descriptor, 10'(beat_x[8]) - 10'(REACH), 10'(beat_y[8]) - 10'(REACH)};
+        if (reset) record_valid_9 <= 1'b0;
     end
+`ifdef BINOFEAT_INJECT_EXTRA_STAGE
+    // The unit test's injected fault: one more register before the output (never synthesized).
+    always_ff @(posedge clock) begin
+        record_valid <= record_valid_9 && !reset;
+        record <= record_9;
+    end
+`else
+    assign record_valid = record_valid_9;
+    assign record = record_9;
+`endif
 endmodule

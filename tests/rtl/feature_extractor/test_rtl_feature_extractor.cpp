@@ -9,7 +9,11 @@
 //       Feature extractor row: initiation interval 1, no per-line overhead, a key point leaves a
 //       fixed pipeline depth after that pixel enters), with or without idle cycles between
 //       beats, rows and images.
-// The expectations come from extract() and the contract, never from the RTL.
+// The expectations come from extract() and the contract, never from the RTL. A second model has
+// a 21-bit integral word, which wraps at 160x120 (255 x 160 x 120 > 2^21), against extract() with
+// integral_bits = 21. With BINOFEAT_INJECT_EXTRA_STAGE (test_rtl_feature_extractor_injected) the
+// RTL has one more output register (a fault): the values still agree, and the cycle check must
+// report every key point exactly one cycle late.
 #include <gtest/gtest.h>
 #include <verilated.h>
 
@@ -19,7 +23,14 @@
 #include <string>
 #include <vector>
 
+#ifdef BINOFEAT_INJECT_EXTRA_STAGE
+#include "Vfeature_extractor_160x120_injected.h"
+using Model = Vfeature_extractor_160x120_injected;
+#else
 #include "Vfeature_extractor_160x120.h"
+#include "Vfeature_extractor_160x120_integral21.h"
+using Model = Vfeature_extractor_160x120;
+#endif
 #include "algorithm/extractor.hpp"
 #include "algorithm/kernels.hpp"
 #include "io/image_io.hpp"
@@ -55,9 +66,10 @@ struct Run {
     std::uint64_t cycles = 0;
 };
 
+template <typename Top>
 Run stream(const std::vector<ImageU8>& images, const ExtractorParams& params, const Gaps& gaps) {
     auto context = std::make_unique<VerilatedContext>();
-    auto top = std::make_unique<Vfeature_extractor_160x120>(context.get(), "top");
+    auto top = std::make_unique<Top>(context.get(), "top");
     Run run;
     std::uint64_t cycle = 0;
     std::uint32_t random = gaps.seed;
@@ -120,9 +132,16 @@ Run stream(const std::vector<ImageU8>& images, const ExtractorParams& params, co
     return run;
 }
 
-// Streams the images and checks (a) and (b); returns the number of key points compared.
-std::size_t check(const std::vector<ImageU8>& images, const ExtractorParams& params,
-                  const Gaps& gaps, const char* what) {
+struct Outcome {
+    std::size_t compared = 0;  // key points whose values agree (their cycles are checked)
+    int value_failures = 0, cycle_failures = 0;
+    std::vector<long long> delays;  // per compared key point: emission - completing beat
+};
+
+// Streams the images and checks (a) and (b); the caller asserts on the outcome.
+template <typename Top = Model>
+Outcome check(const std::vector<ImageU8>& images, const ExtractorParams& params, const Gaps& gaps,
+              const char* what) {
     struct Expected {
         std::size_t image;
         Feature f;
@@ -131,15 +150,15 @@ std::size_t check(const std::vector<ImageU8>& images, const ExtractorParams& par
     for (std::size_t i = 0; i < images.size(); ++i) {
         for (const Feature& f : extract(images[i], params)) expected.push_back({i, f});
     }
-    const Run run = stream(images, params, gaps);
+    const Run run = stream<Top>(images, params, gaps);
     EXPECT_EQ(run.records.size(), expected.size()) << what << ": records emitted";
-    int value_failures = 0, cycle_failures = 0;
+    Outcome o;
     const std::size_t n = std::min(run.records.size(), expected.size());
     for (std::size_t k = 0; k < n; ++k) {
         const Emitted& e = run.records[k];
         const Feature& f = expected[k].f;
         if (e.x != f.x || e.y != f.y || !(e.descriptor == f.descriptor)) {
-            if (++value_failures <= 5) {
+            if (++o.value_failures <= 5) {
                 ADD_FAILURE() << what << ": record " << k << " of image " << expected[k].image
                               << " is (" << e.x << "," << e.y << ") " << e.descriptor.hex()
                               << ", extract() has (" << f.x << "," << f.y << ") "
@@ -147,21 +166,30 @@ std::size_t check(const std::vector<ImageU8>& images, const ExtractorParams& par
             }
             continue;
         }
+        ++o.compared;
         const std::uint64_t beat =
             run.beat_cycle[expected[k].image][static_cast<std::size_t>(f.y + kReach) * kWidth +
                                               static_cast<std::size_t>(f.x + kReach)];
-        if (e.cycle != beat + kPipelineCycles && ++cycle_failures <= 5) {
-            ADD_FAILURE() << what << ": key point (" << f.x << "," << f.y << ") of image "
-                          << expected[k].image << " emitted in cycle " << e.cycle
-                          << ", the contract says " << beat + kPipelineCycles << " (beat " << beat
-                          << " + " << kPipelineCycles << ")";
-        }
+        o.delays.push_back(static_cast<long long>(e.cycle) - static_cast<long long>(beat));
+        if (e.cycle != beat + kPipelineCycles) ++o.cycle_failures;
     }
-    EXPECT_EQ(value_failures, 0) << what;
-    EXPECT_EQ(cycle_failures, 0) << what;
-    std::printf("  %s: %zu images, %zu key points compared (values and cycles), %llu cycles\n",
-                what, images.size(), n, static_cast<unsigned long long>(run.cycles));
-    return n;
+    EXPECT_EQ(o.value_failures, 0) << what;
+    std::printf(
+        "  %s: %zu images, %zu of %zu key points agree in value, %d off the cycle "
+        "contract, %llu cycles\n",
+        what, images.size(), o.compared, expected.size(), o.cycle_failures,
+        static_cast<unsigned long long>(run.cycles));
+    return o;
+}
+
+// The contract check: values (in check()) and every emission cycle.
+template <typename Top = Model>
+std::size_t contract_check(const std::vector<ImageU8>& images, const ExtractorParams& params,
+                           const Gaps& gaps, const char* what) {
+    const Outcome o = check<Top>(images, params, gaps, what);
+    EXPECT_EQ(o.cycle_failures, 0) << what << ": key points not emitted " << kPipelineCycles
+                                   << " cycles after the beat of pixel (x + 28, y + 28)";
+    return o.compared;
 }
 
 std::vector<ImageU8> scene_images(int frames) {
@@ -203,26 +231,28 @@ std::vector<ImageU8> opencv_images() {
     return out;
 }
 
-TEST(RtlFeatureExtractor, SceneBitExactBackToBack) {
-    EXPECT_GT(check(scene_images(4), ExtractorParams{}, Gaps{}, "scene, 4 frames"), 0u);
+#ifndef BINOFEAT_INJECT_EXTRA_STAGE
+TEST(RtlFeatureExtractor, SceneContractCheck) {
+    EXPECT_GT(contract_check(scene_images(4), ExtractorParams{}, Gaps{}, "scene, 4 frames"), 0u);
 }
 
-TEST(RtlFeatureExtractor, OpencvDocBitExact) {
-    EXPECT_GT(check(opencv_images(), ExtractorParams{}, Gaps{}, "opencv-doc left/right 01..05"),
-              0u);
+TEST(RtlFeatureExtractor, OpencvDocContractCheck) {
+    EXPECT_GT(
+        contract_check(opencv_images(), ExtractorParams{}, Gaps{}, "opencv-doc left/right 01..05"),
+        0u);
 }
 
-TEST(RtlFeatureExtractor, LowThresholdBitExact) {
+TEST(RtlFeatureExtractor, LowThresholdContractCheck) {
     ExtractorParams p;
     p.threshold = 2.0;
-    EXPECT_GT(check(scene_images(2), p, Gaps{}, "scene, threshold 2"), 100u);
+    EXPECT_GT(contract_check(scene_images(2), p, Gaps{}, "scene, threshold 2"), 100u);
     p.threshold = 20.0;
     std::vector<ImageU8> images = opencv_images();
     images.resize(4);
-    EXPECT_GT(check(images, p, Gaps{}, "opencv-doc 01..02, threshold 20"), 0u);
+    EXPECT_GT(contract_check(images, p, Gaps{}, "opencv-doc 01..02, threshold 20"), 0u);
 }
 
-TEST(RtlFeatureExtractor, IdleGapsKeepValuesAndContract) {
+TEST(RtlFeatureExtractor, IdleGapsContractCheck) {
     std::vector<ImageU8> images = scene_images(1);
     const std::vector<ImageU8> opencv = opencv_images();
     images.push_back(opencv[0]);
@@ -232,14 +262,43 @@ TEST(RtlFeatureExtractor, IdleGapsKeepValuesAndContract) {
     g.row_gap = 7;
     g.image_gap = 13;
     g.seed = 20161209;
-    EXPECT_GT(check(images, ExtractorParams{}, g, "idle gaps (beats 0..3, rows 7, images 13)"), 0u);
+    EXPECT_GT(
+        contract_check(images, ExtractorParams{}, g, "idle gaps (beats 0..3, rows 7, images 13)"),
+        0u);
     ExtractorParams p;
     p.threshold = 2.0;
     g.beat_gap_max = 1;
     g.row_gap = 0;
     g.image_gap = 0;
-    EXPECT_GT(check(scene_images(1), p, g, "idle gaps (beats 0..1), threshold 2"), 100u);
+    EXPECT_GT(contract_check(scene_images(1), p, g, "idle gaps (beats 0..1), threshold 2"), 100u);
 }
+
+// A 21-bit integral word wraps at 160x120; box sums stay exact (algorithm.md), and the RTL's
+// wrapping word gives extract()'s key points with integral_bits = 21.
+TEST(RtlFeatureExtractor, NarrowIntegralWordContractCheck) {
+    ExtractorParams p;
+    p.fx.integral_bits = 21;
+    std::vector<ImageU8> images = scene_images(1);
+    const std::vector<ImageU8> opencv = opencv_images();
+    images.insert(images.end(), opencv.begin(), opencv.begin() + 4);
+    EXPECT_GT(contract_check<Vfeature_extractor_160x120_integral21>(images, p, Gaps{},
+                                                                    "integral word of 21 bits"),
+              0u);
+}
+#else
+// The injected register: the same records, each exactly one cycle after the contract's cycle.
+TEST(RtlFeatureExtractor, TheCycleCheckCatchesOneExtraStage) {
+    const Outcome o = check(scene_images(2), ExtractorParams{}, Gaps{}, "scene, injected stage");
+    EXPECT_GT(o.compared, 0u);
+    EXPECT_EQ(o.cycle_failures, static_cast<int>(o.compared));
+    for (const long long d : o.delays) EXPECT_EQ(d, static_cast<long long>(kPipelineCycles) + 1);
+}
+
+// The regular contract check, which must fail on the injected model (CTest WILL_FAIL).
+TEST(RtlFeatureExtractor, SceneContractCheck) {
+    contract_check(scene_images(2), ExtractorParams{}, Gaps{}, "scene, injected stage");
+}
+#endif
 
 }  // namespace
 }  // namespace binofeat::rtl_test
