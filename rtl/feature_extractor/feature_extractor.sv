@@ -225,7 +225,10 @@ module feature_extractor #(
     logic record_valid_9;
     logic [RECORD_BITS-1:0] record_9;
     always_ff @(posedge clock) begin
-        record_valid_9 <= beat[8] && key_point;
+        // A flag the FIFO still held from an image cut short (a reset, an early s_tuser) names a
+        // pixel outside this image's border: it is not emitted.
+        record_valid_9 <= beat[8] && key_point && beat_x[8] >= COLUMN_BITS'(2 * REACH)
+                       && beat_y[8] >= ROW_BITS'(2 * REACH);
         record_9 <= {descriptor, 10'(beat_x[8]) - 10'(REACH), 10'(beat_y[8]) - 10'(REACH)};
         if (reset) record_valid_9 <= 1'b0;
     end
