@@ -119,17 +119,22 @@ endif()
 if(verilator_FOUND)
   # The feature extractor's unit test (tests/rtl/feature_extractor/): the RTL verilated at 160x120
   # with the C++ defaults of the fixed-point format, against binofeat::extract().
-  # Three models: the C++ defaults; a 21-bit integral word (it wraps at 160x120); the injected
-  # fault (one more output register), used only by the second test program.
+  # Four models: the C++ defaults at 160x120; a 21-bit integral word (it wraps at 160x120);
+  # another size (200x90, neither a power of two); the injected fault (one more output register),
+  # used only by the second test program.
   add_library(binofeat_rtl_feature_extractor STATIC)
-  foreach(model "160x120;" "160x120_integral21;-GINTEGRAL_BITS=21"
-          "160x120_injected;-DBINOFEAT_INJECT_EXTRA_STAGE")
+  foreach(model "160x120:-GWIDTH=160 -GHEIGHT=120"
+          "160x120_integral21:-GWIDTH=160 -GHEIGHT=120 -GINTEGRAL_BITS=21"
+          "200x90:-GWIDTH=200 -GHEIGHT=90"
+          "160x120_injected:-GWIDTH=160 -GHEIGHT=120 -DBINOFEAT_INJECT_EXTRA_STAGE")
+    string(REPLACE ":" ";" model "${model}")
     list(GET model 0 name)
-    list(GET model 1 extra)
+    list(GET model 1 arguments)
+    separate_arguments(arguments)
     verilate(binofeat_rtl_feature_extractor PREFIX Vfeature_extractor_${name}
              TOP_MODULE feature_extractor SOURCES ${BINOFEAT_RTL_FEATURE_EXTRACTOR_SOURCES}
              INCLUDE_DIRS ${CMAKE_SOURCE_DIR}/rtl/feature_extractor
-             VERILATOR_ARGS -Wall -GWIDTH=160 -GHEIGHT=120 ${extra})
+             VERILATOR_ARGS -Wall ${arguments})
   endforeach()
   # -O1 as the match executor's models.
   target_compile_options(binofeat_rtl_feature_extractor PRIVATE -w -O1)

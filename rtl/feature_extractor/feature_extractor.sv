@@ -42,7 +42,8 @@ module feature_extractor #(
     /* verilator lint_on UNUSEDSIGNAL */
 
     // round(threshold x 2^(2 RESPONSE_FRAC_BITS)), det(H) units; sampled at an image's first
-    // pixel (the beat with s_tuser), the image's last key point is decided 2 W beats before it.
+    // pixel (the beat with s_tuser): the previous image's last NMS decision came 2 W beats
+    // before that image's end, so a new value never reaches it.
     input logic signed [63:0] threshold,
 
     output logic                   record_valid,

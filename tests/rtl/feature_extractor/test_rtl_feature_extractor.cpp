@@ -11,9 +11,10 @@
 //       beats, rows and images.
 // The expectations come from extract() and the contract, never from the RTL. A second model has
 // a 21-bit integral word, which wraps at 160x120 (255 x 160 x 120 > 2^21), against extract() with
-// integral_bits = 21. With BINOFEAT_INJECT_EXTRA_STAGE (test_rtl_feature_extractor_injected) the
-// RTL has one more output register (a fault): the values still agree, and the cycle check must
-// report every key point exactly one cycle late.
+// integral_bits = 21; a third is verilated at 200x90 (neither side a power of two). With
+// BINOFEAT_INJECT_EXTRA_STAGE (test_rtl_feature_extractor_injected) the RTL has one more output
+// register (a fault): the values still agree, and the cycle check must report every key point
+// exactly one cycle late.
 #include <gtest/gtest.h>
 #include <verilated.h>
 
@@ -29,6 +30,7 @@ using Model = Vfeature_extractor_160x120_injected;
 #else
 #include "Vfeature_extractor_160x120.h"
 #include "Vfeature_extractor_160x120_integral21.h"
+#include "Vfeature_extractor_200x90.h"
 using Model = Vfeature_extractor_160x120;
 #endif
 #include "algorithm/extractor.hpp"
@@ -39,7 +41,7 @@ using Model = Vfeature_extractor_160x120;
 namespace binofeat::rtl_test {
 namespace {
 
-constexpr int kWidth = 160, kHeight = 120;  // the verilated model's WIDTH, HEIGHT
+constexpr int kWidth = 160, kHeight = 120;  // the main models' WIDTH, HEIGHT
 constexpr int kReach = kDescribeReach;      // 28: the pixel that completes a key point's windows
 // The contract's pipeline depth: the record is valid in the 9th cycle after the completing
 // beat's (rtl/feature_extractor/feature_extractor.sv, stages c0..c9).
@@ -107,9 +109,9 @@ Run stream(const std::vector<ImageU8>& images, const ExtractorParams& params, co
     idle(3);
     top->reset = 0;
     for (const ImageU8& img : images) {
-        std::vector<std::uint64_t> beats(static_cast<std::size_t>(kWidth) * kHeight);
-        for (int y = 0; y < kHeight; ++y) {
-            for (int x = 0; x < kWidth; ++x) {
+        std::vector<std::uint64_t> beats(static_cast<std::size_t>(img.width) * img.height);
+        for (int y = 0; y < img.height; ++y) {
+            for (int x = 0; x < img.width; ++x) {
                 if (gaps.beat_gap_max > 0) {
                     random = random * 1664525u + 1013904223u;
                     idle(static_cast<int>((random >> 16) % (gaps.beat_gap_max + 1u)));
@@ -117,8 +119,8 @@ Run stream(const std::vector<ImageU8>& images, const ExtractorParams& params, co
                 top->s_tvalid = 1;
                 top->s_tdata = img.at(x, y);
                 top->s_tuser = x == 0 && y == 0;
-                top->s_tlast = x == kWidth - 1;
-                beats[static_cast<std::size_t>(y) * kWidth + x] = cycle;
+                top->s_tlast = x == img.width - 1;
+                beats[static_cast<std::size_t>(y) * img.width + x] = cycle;
                 step();
             }
             idle(gaps.row_gap);
@@ -168,7 +170,8 @@ Outcome check(const std::vector<ImageU8>& images, const ExtractorParams& params,
         }
         ++o.compared;
         const std::uint64_t beat =
-            run.beat_cycle[expected[k].image][static_cast<std::size_t>(f.y + kReach) * kWidth +
+            run.beat_cycle[expected[k].image][static_cast<std::size_t>(f.y + kReach) *
+                                                  static_cast<std::size_t>(images[0].width) +
                                               static_cast<std::size_t>(f.x + kReach)];
         o.delays.push_back(static_cast<long long>(e.cycle) - static_cast<long long>(beat));
         if (e.cycle != beat + kPipelineCycles) ++o.cycle_failures;
@@ -192,10 +195,10 @@ std::size_t contract_check(const std::vector<ImageU8>& images, const ExtractorPa
     return o.compared;
 }
 
-std::vector<ImageU8> scene_images(int frames) {
+std::vector<ImageU8> scene_images(int frames, int width = kWidth, int height = kHeight) {
     SceneParams p;
-    p.width = kWidth;
-    p.height = kHeight;
+    p.width = width;
+    p.height = height;
     p.frames = frames;
     const SceneGenerator scene(p);
     std::vector<ImageU8> out;
@@ -284,6 +287,21 @@ TEST(RtlFeatureExtractor, NarrowIntegralWordContractCheck) {
     EXPECT_GT(contract_check<Vfeature_extractor_160x120_integral21>(images, p, Gaps{},
                                                                     "integral word of 21 bits"),
               0u);
+}
+
+// Another size: the line buffers' depth, the counters and the border follow WIDTH and HEIGHT.
+TEST(RtlFeatureExtractor, OtherSizeContractCheck) {
+    EXPECT_GT(contract_check<Vfeature_extractor_200x90>(scene_images(2, 200, 90), ExtractorParams{},
+                                                        Gaps{}, "scene at 200x90, 2 frames"),
+              0u);
+    ExtractorParams p;
+    p.threshold = 2.0;
+    Gaps g;
+    g.beat_gap_max = 2;
+    g.row_gap = 3;
+    EXPECT_GT(contract_check<Vfeature_extractor_200x90>(scene_images(1, 200, 90), p, g,
+                                                        "scene at 200x90, threshold 2, idle gaps"),
+              50u);
 }
 #else
 // The injected register: the same records, each exactly one cycle after the contract's cycle.
