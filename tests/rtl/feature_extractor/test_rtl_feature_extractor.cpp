@@ -8,7 +8,7 @@
 //       that completes its windows, pixel (x + 28, y + 28) of its image (docs/timing.md, the
 //       Feature extractor row: initiation interval 1, no per-line overhead, a key point leaves a
 //       fixed pipeline depth after that pixel enters), with or without idle cycles between
-//       beats, rows and images.
+//       beats, rows and images, and when an image is cut short by the next one's tuser.
 // The expectations come from extract() and the contract, never from the RTL. A second model has
 // a 21-bit integral word, which wraps at 160x120 (255 x 160 x 120 > 2^21), against extract() with
 // integral_bits = 21; a third is verilated at 200x90 (neither side a power of two). With
@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #ifdef BINOFEAT_INJECT_EXTRA_STAGE
@@ -62,17 +63,20 @@ struct Emitted {
     Descriptor descriptor;
 };
 
-struct Run {
+struct StreamRun {
     std::vector<Emitted> records;
     std::vector<std::vector<std::uint64_t>> beat_cycle;  // per image, per pixel y * W + x
     std::uint64_t cycles = 0;
 };
 
+// Streams the images; image i stops after rows[i] rows when `rows` gives it (an image cut short:
+// the next one's s_tuser comes early).
 template <typename Top>
-Run stream(const std::vector<ImageU8>& images, const ExtractorParams& params, const Gaps& gaps) {
+StreamRun stream(const std::vector<ImageU8>& images, const ExtractorParams& params,
+                 const Gaps& gaps, const std::vector<int>& rows = {}) {
     auto context = std::make_unique<VerilatedContext>();
     auto top = std::make_unique<Top>(context.get(), "top");
-    Run run;
+    StreamRun run;
     std::uint64_t cycle = 0;
     std::uint32_t random = gaps.seed;
     // One cycle: the clock falls with this cycle's inputs, the outputs of this cycle's registers
@@ -108,9 +112,11 @@ Run stream(const std::vector<ImageU8>& images, const ExtractorParams& params, co
     top->reset = 1;
     idle(3);
     top->reset = 0;
-    for (const ImageU8& img : images) {
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        const ImageU8& img = images[i];
+        const int height = i < rows.size() ? rows[i] : img.height;
         std::vector<std::uint64_t> beats(static_cast<std::size_t>(img.width) * img.height);
-        for (int y = 0; y < img.height; ++y) {
+        for (int y = 0; y < height; ++y) {
             for (int x = 0; x < img.width; ++x) {
                 if (gaps.beat_gap_max > 0) {
                     random = random * 1664525u + 1013904223u;
@@ -152,7 +158,7 @@ Outcome check(const std::vector<ImageU8>& images, const ExtractorParams& params,
     for (std::size_t i = 0; i < images.size(); ++i) {
         for (const Feature& f : extract(images[i], params)) expected.push_back({i, f});
     }
-    const Run run = stream<Top>(images, params, gaps);
+    const StreamRun run = stream<Top>(images, params, gaps);
     EXPECT_EQ(run.records.size(), expected.size()) << what << ": records emitted";
     Outcome o;
     const std::size_t n = std::min(run.records.size(), expected.size());
@@ -287,6 +293,38 @@ TEST(RtlFeatureExtractor, NarrowIntegralWordContractCheck) {
     EXPECT_GT(contract_check<Vfeature_extractor_160x120_integral21>(images, p, Gaps{},
                                                                     "integral word of 21 bits"),
               0u);
+}
+
+// An image cut short (s_tuser of the next image after 70 of its 120 rows, then again after 29
+// rows): its key points whose completing beat came are emitted on their cycles, the flags left in
+// the FIFO are not, and the next image is extract()'s as if nothing had happened.
+TEST(RtlFeatureExtractor, ImageCutShortContractCheck) {
+    const std::vector<ImageU8> opencv = opencv_images();
+    const std::vector<ImageU8> images{opencv[0], opencv[1], opencv[2], opencv[3]};
+    const std::vector<int> rows{70, kHeight, 29, kHeight};
+    std::vector<std::pair<std::size_t, Feature>> expected;
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        for (const Feature& f : extract(images[i], ExtractorParams{})) {
+            if (f.y + kReach < rows[i]) expected.emplace_back(i, f);
+        }
+    }
+    const StreamRun run = stream<Model>(images, ExtractorParams{}, Gaps{}, rows);
+    ASSERT_EQ(run.records.size(), expected.size());
+    std::size_t first_image = 0;
+    for (std::size_t k = 0; k < expected.size(); ++k) {
+        const Emitted& e = run.records[k];
+        const auto& [image, f] = expected[k];
+        first_image += image == 0 ? 1 : 0;
+        EXPECT_TRUE(e.x == f.x && e.y == f.y && e.descriptor == f.descriptor)
+            << "record " << k << " of image " << image;
+        const std::uint64_t beat =
+            run.beat_cycle[image][static_cast<std::size_t>(f.y + kReach) * kWidth +
+                                  static_cast<std::size_t>(f.x + kReach)];
+        EXPECT_EQ(e.cycle, beat + kPipelineCycles) << "record " << k << " of image " << image;
+    }
+    EXPECT_GT(first_image, 0u);
+    std::printf("  an image cut short: %zu key points compared (%zu of the cut image)\n",
+                expected.size(), first_image);
 }
 
 // Another size: the line buffers' depth, the counters and the border follow WIDTH and HEIGHT.
