@@ -109,7 +109,8 @@ endforeach()
 add_library(binofeat_hw STATIC ${BINOFEAT_BLOCK_CONFIGS} models/ddr/ddr3_device.cpp
             models/common/resources.cpp models/common/figures.cpp sc_main/soc_config.cpp
             sc_main/soc_figures.cpp sc_main/soc_resources.cpp sc_main/synthesized.cpp
-            models/match_executor/match_executor_verilated_list.cpp)
+            models/match_executor/match_executor_verilated_list.cpp
+            models/feature_extractor/feature_extractor_verilated_list.cpp)
 target_include_directories(binofeat_hw PUBLIC models sc_main src)
 # The verilated match executors of the co-simulation (cmake/rtl.cmake): the list of their
 # parameters, which the configuration is checked against (empty without Verilator).
@@ -230,6 +231,7 @@ add_library(binofeat_models STATIC
   models/feature_extractor/feature_extractor_factory.cpp models/match_executor/match_executor.cpp
   models/match_executor/match_executor_cycle.cpp models/match_executor/match_executor_factory.cpp
   models/match_executor/match_executor_rtl.cpp models/common/cosim.cpp
+  models/feature_extractor/feature_extractor_rtl.cpp
   models/tx_fifo/tx_fifo.cpp models/dma/dma.cpp models/arm/arm.cpp models/ethernet/ethernet.cpp
   sc_main/soc.cpp)
 target_include_directories(binofeat_models PUBLIC models sc_main)

@@ -19,7 +19,8 @@ set(BINOFEAT_RTL_FEATURE_EXTRACTOR_SOURCES
 
 find_package(verilator HINTS /usr/share/verilator $ENV{VERILATOR_ROOT} QUIET)
 if(NOT verilator_FOUND)
-  target_sources(binofeat_models PRIVATE models/match_executor/match_executor_verilated_none.cpp)
+  target_sources(binofeat_models PRIVATE models/match_executor/match_executor_verilated_none.cpp
+                 models/feature_extractor/feature_extractor_verilated_none.cpp)
   message(STATUS "Verilator not found: the RTL unit tests (tests/rtl/) are not built; "
                  "bash scripts/setup.sh installs it")
   foreach(name test_rtl_match_executor test_rtl_match_executor_injected test_cosim
@@ -59,7 +60,25 @@ else()
 
   # The co-simulation's models (cmake/rtl_models.cmake lists them): match_executor.sv alone, with
   # --trace for the RTL's own VCD, behind VerilatedMatchExecutor.
-  add_library(binofeat_rtl_cosim STATIC models/match_executor/match_executor_verilated.cpp)
+  add_library(binofeat_rtl_cosim STATIC models/match_executor/match_executor_verilated.cpp
+              models/feature_extractor/feature_extractor_verilated.cpp)
+  foreach(entry ${BINOFEAT_COSIM_FEATURE_MODELS})
+    string(REPLACE ":" ";" model "${entry}")
+    list(GET model 0 name)
+    list(GET model 1 width)
+    list(GET model 2 height)
+    list(GET model 3 integral)
+    list(GET model 4 injected)
+    set(defines)
+    if(injected)
+      set(defines -DBINOFEAT_INJECT_EXTRA_STAGE)
+    endif()
+    verilate(binofeat_rtl_cosim PREFIX Vfeature_extractor_cosim_${name} TOP_MODULE feature_extractor
+             TRACE SOURCES ${BINOFEAT_RTL_FEATURE_EXTRACTOR_SOURCES}
+             INCLUDE_DIRS ${CMAKE_SOURCE_DIR}/rtl/feature_extractor
+             VERILATOR_ARGS -Wall -GWIDTH=${width} -GHEIGHT=${height} -GINTEGRAL_BITS=${integral}
+                            ${defines})
+  endforeach()
   foreach(entry ${BINOFEAT_COSIM_MODELS})
     string(REPLACE ":" ";" model "${entry}")
     list(GET model 0 name)

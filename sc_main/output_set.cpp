@@ -90,9 +90,17 @@ bool holds_only_run_files(const fs::path& target) {
 }  // namespace
 
 const std::vector<std::string>& OutputSet::run_files() {
-    static const std::vector<std::string> files = {
-        "stats.json",  "stats_schema.json", "config.cfg", "features.csv",
-        "matches.csv", "ethernet.pcap",     "trace.vcd",  "match_executor_rtl.vcd"};
+    static const std::vector<std::string> files = {"stats.json",
+                                                   "stats_schema.json",
+                                                   "config.cfg",
+                                                   "features.csv",
+                                                   "matches.csv",
+                                                   "ethernet.pcap",
+                                                   "trace.vcd",
+                                                   "match_executor_rtl.vcd",
+                                                   "feature_extractor_rtl.vcd",
+                                                   "feature_extractor_rtl_L.vcd",
+                                                   "feature_extractor_rtl_R.vcd"};
     return files;
 }
 

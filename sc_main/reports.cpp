@@ -215,6 +215,8 @@ RunFigures gather_figures(const RunSpec& spec, const Run& run, const RunEnd& end
     stats["matches"] = run.results().matches();
     if (run.accuracy()) stats["accuracy"] = run.accuracy()->json();
     if (spec.vcd.enabled) stats["trace"] = trace_document(run, end);
+    if (const Json cosim = soc.feature_extractor->cosim_json(); !cosim.is_null())
+        stats["cosim"]["feature_extractor"] = cosim;
     if (const model::CosimComparison* cosim = soc.match_executor->cosim())
         stats["cosim"]["match_executor"] = cosim->json();
     stats["input"] = run.source().describe();

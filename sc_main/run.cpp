@@ -103,6 +103,7 @@ Run::Run(RunSpec& spec) : spec_(spec) {
         tracer_.open(output_->file("trace.vcd"), spec.output_folder + "/trace.vcd");
         // The RTL's own signals, with match_executor.implementation=rtl (docs/tracing.md).
         soc_->match_executor->trace_rtl(output_->file("match_executor_rtl.vcd"));
+        soc_->feature_extractor->trace_rtl(output_->file("feature_extractor_rtl.vcd"));
     }
 }
 

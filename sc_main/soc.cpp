@@ -117,7 +117,9 @@ void Soc::build_chain(ResultSink& results) {
     const AxiPort port = axi_port(cfg_.ddr);
     const int register_access_cycles = cfg_.arm.reg_access_cycles;
     const bool rtl = cfg_.match_executor.implementation == "rtl";
-    if (cfg_.check_mode || rtl) twin_clock_ = std::make_unique<ClockTick>("pl_clock", pl_.period());
+    const bool feature_rtl = cfg_.feature_extractor.implementation == "rtl";
+    if (cfg_.check_mode || rtl || feature_rtl)
+        twin_clock_ = std::make_unique<ClockTick>("pl_clock", pl_.period());
     const ClockTick* twin = cfg_.check_mode ? twin_clock_.get() : nullptr;
     const RectifyMap* maps[2] = {&maps_[0], &maps_[1]};
     rectifier = make_rectifier("rectifier", cfg_.rectifier, cfg_.width, cfg_.height, cfg_.cameras(),
@@ -129,9 +131,10 @@ void Soc::build_chain(ResultSink& results) {
         [&results](ImageFeatures&& f) { results.image_features(std::move(f)); });
     ExpectedImages expected;
     if (work_) expected = [this](int camera, int n) { return work_->expected(camera, n); };
-    feature_extractor = make_feature_extractor(
-        "feature_extractor", cfg_.feature_extractor, cfg_.width, cfg_.height, cfg_.algo.extractor,
-        pl_, twin, *rectifier, *multi_buffer, stats, tracer_, expected);
+    feature_extractor =
+        make_feature_extractor("feature_extractor", cfg_.feature_extractor, cfg_.width, cfg_.height,
+                               cfg_.algo.extractor, pl_, twin, *rectifier, *multi_buffer, stats,
+                               tracer_, expected, feature_rtl ? twin_clock_.get() : nullptr);
     tx_fifo = std::make_unique<TxFifo>("tx_fifo", cfg_.tx_fifo.depth, stats, tracer_);
     MatchExecutorSurroundings surroundings;
     surroundings.binocular = cfg_.binocular();

@@ -1,5 +1,6 @@
 #include "soc_config.hpp"
 
+#include "feature_extractor/feature_extractor_verilated.hpp"
 #include "io/algo_params.hpp"
 #include "io/params.hpp"
 #include "io/results.hpp"
@@ -83,6 +84,28 @@ void validate(SocConfig& c) {
     } else if (c.match_executor.rtl_injected_stage) {
         throw ParamError(
             "match_executor.rtl_injected_stage needs match_executor.implementation=rtl");
+    }
+    if (c.feature_extractor.implementation == "rtl") {
+        if (c.check_mode)
+            throw ParamError(
+                "feature_extractor.implementation=rtl and soc.check_mode=true are two different "
+                "checks of the model: run them apart");
+        const FixedPointFormat defaults;
+        const ExtractorParams& e = c.algo.extractor;
+        if (e.datapath != Datapath::Fixed || e.omega != ExtractorParams{}.omega ||
+            e.fx.inv_area_shift != defaults.inv_area_shift ||
+            e.fx.response_frac_bits != defaults.response_frac_bits ||
+            e.fx.omega_frac_bits != defaults.omega_frac_bits)
+            throw ParamError(
+                "feature_extractor.implementation=rtl: the RTL has the default fixed-point "
+                "datapath (algo.datapath, omega, inv_area_shift, response_frac_bits, "
+                "omega_frac_bits)");
+        const std::string problem = verilated_feature_problem(
+            {c.width, c.height, e.fx.integral_bits, c.feature_extractor.rtl_injected_stage});
+        if (!problem.empty()) throw ParamError(problem);
+    } else if (c.feature_extractor.rtl_injected_stage) {
+        throw ParamError(
+            "feature_extractor.rtl_injected_stage needs feature_extractor.implementation=rtl");
     }
     const int per_packet = (c.ethernet.max_payload - static_cast<int>(kPayloadHeader)) / 8;
     if (per_packet < 1) throw ParamError("ethernet.max_payload is too small for one result");

@@ -100,6 +100,19 @@ void register_resource_figures(FigureRegistry& r) {
         r.add("resources.utilisation." + k, "", "total / capacity: " + w, kSoc);
     }
     r.add("resources.blocks.<block>.basis", "", "one line: what the block's figures count", kSoc);
+    // The RTL co-simulation (<block>.implementation=rtl, docs/rtl.md).
+    r.add("cosim.<block>.frames_compared", "frames",
+          "frames (the extractor: images) whose ends the RTL and the TLM model both reported",
+          kSoc);
+    r.add("cosim.<block>.events_compared", "events",
+          "events (frame starts, words, records, ends) paired between the RTL and the TLM model",
+          kSoc);
+    r.add("cosim.<block>.max_cycle_difference", "cycles",
+          "largest difference between the cycle of an RTL event and the TLM model's", kSoc);
+    r.add("cosim.<block>.first_difference", "",
+          "the first paired event that differs in cycle, kind or value (null: none)", kSoc);
+    r.add("cosim.<block>.unmatched_events", "events",
+          "events one side reported and the other did not, before the run's last cycle", kSoc);
     for (const auto& [key, unit, what] : columns) {
         r.add("resources.blocks.<block>.synthesized." + std::string(key), unit,
               std::string("Yosys's ") + what + " of the block's RTL (synth/<block>.json)", kSoc);

@@ -1,14 +1,16 @@
-// The RTL co-simulation (match_executor.implementation=rtl, docs/rtl.md): the verilated match
-// executor drives the SoC and the TLM model runs beside it. Its outputs and its per-frame
-// figures are those of the TLM run, and every frame start, result word and end-of-frame word
-// comes in the cycle the TLM model gives it (cosim.match_executor.max_cycle_difference = 0), in
-// extractor-bound and matcher-bound regimes, at 160x120 and 320x240, with one and two
-// extractors; an extra register stage in the RTL is caught.
+// The RTL co-simulation (<block>.implementation=rtl, docs/rtl.md): the verilated match executor
+// or feature extractor (or both) drives the SoC and the TLM model runs beside it. The outputs
+// and the per-frame figures are those of the TLM run, and every event (a frame's start, result
+// words and end-of-frame words; key-point records and section closes) comes in the cycle the
+// TLM model gives it (cosim.<block>.max_cycle_difference = 0), in extractor-bound and
+// matcher-bound regimes, at 160x120 and 320x240, with one and two extractors; an extra register
+// stage in either RTL is caught.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "program.hpp"
 
@@ -30,11 +32,39 @@ json run(const std::string& dir, const std::string& args) {
     return text.empty() ? json() : json::parse(text);
 }
 
-// The RTL run against the TLM run of the same arguments; the comparison's figures.
-json expect_same(const std::string& name, const std::string& args) {
+// features.csv without the scale and response columns, which the RTL's record does not carry.
+std::string records_of(const std::string& path) {
+    std::string out;
+    for (const std::string& line : binofeat::test::lines(path)) {
+        std::vector<std::string> cells;
+        std::string cell;
+        for (const char ch : line + ",") {
+            if (ch == ',') {
+                cells.push_back(cell);
+                cell.clear();
+            } else {
+                cell += ch;
+            }
+        }
+        if (cells.size() != 7) return "a line of " + std::to_string(cells.size()) + " columns";
+        out += cells[0] + "," + cells[1] + "," + cells[2] + "," + cells[3] + "," + cells[6] + "\n";
+    }
+    return out;
+}
+
+// The RTL run (of `blocks`: "me", "fe" or both) against the TLM run of the same arguments; the
+// whole stats.json of the RTL run.
+json expect_same(const std::string& name, const std::string& args,
+                 const std::vector<std::string>& blocks = {"match_executor"}) {
     const json tlm = run(name + "_tlm", args);
-    const json rtl = run(name + "_rtl", args + " --set match_executor.implementation=rtl");
-    const json& cosim = rtl["cosim"]["match_executor"];
+    std::string rtl_args = args;
+    for (const std::string& b : blocks) rtl_args += " --set " + b + ".implementation=rtl";
+    const json rtl = run(name + "_rtl", rtl_args);
+    json cosim;
+    for (const std::string& b : blocks) {
+        cosim = rtl["cosim"][b];
+        EXPECT_EQ(0, cosim["max_cycle_difference"].get<int>()) << b << args << cosim.dump();
+    }
     EXPECT_EQ(0, cosim["max_cycle_difference"].get<int>()) << args << "\n" << cosim.dump();
     EXPECT_TRUE(cosim["first_difference"].is_null()) << args << "\n" << cosim.dump();
     EXPECT_EQ(0, cosim["unmatched_events"].get<int>()) << args;
@@ -44,8 +74,12 @@ json expect_same(const std::string& name, const std::string& args) {
     EXPECT_FALSE(tlm.contains("cosim"));
     EXPECT_EQ(tlm["frames"], rtl["frames"]) << args;
     EXPECT_EQ(tlm["stages"]["match_executor"], rtl["stages"]["match_executor"]) << args;
-    for (const char* file : {"features.csv", "matches.csv", "ethernet.pcap"})
+    for (const char* file : {"matches.csv", "ethernet.pcap"})
         EXPECT_EQ(slurp(name + "_tlm/" + file), slurp(name + "_rtl/" + file)) << file << args;
+    EXPECT_EQ(records_of(name + "_tlm/features.csv"), records_of(name + "_rtl/features.csv"));
+    if (blocks == std::vector<std::string>{"match_executor"}) {
+        EXPECT_EQ(slurp(name + "_tlm/features.csv"), slurp(name + "_rtl/features.csv")) << args;
+    }
     return rtl;
 }
 
@@ -110,4 +144,45 @@ TEST(Cosim, ARunWithoutItsVerilatedModelIsRefused) {
                      kSim, "--quiet --out cosim_refused --set me.rtl_injected_stage=true" + kSmall,
                      &err));
     EXPECT_NE(err.find("needs match_executor.implementation=rtl"), std::string::npos) << err;
+}
+
+// The extractor's RTL: every record and section close in the TLM model's cycle, one and two
+// extractors, extractor-bound and matcher-bound (the extractor waits for free sections), and
+// with the match executor's RTL beside it.
+TEST(Cosim, FeatureExtractor) {
+    const std::vector<std::string> fe = {"feature_extractor"};
+    expect_same("cosim_rtl_fe", "--frames 4" + kSmall, fe);
+    expect_same("cosim_rtl_fe2", "--frames 3 --set fe.count=2" + kSmall, fe);
+    expect_same("cosim_rtl_fe_medium", "--frames 3 --set algo.threshold=20" + kMedium, fe);
+    const json js = expect_same("cosim_rtl_fe_me",
+                                "--frames 3 --set me.cores=1 --set algo.threshold=1" + kMedium, fe);
+    EXPECT_GT(js["cosim"]["feature_extractor"]["events_compared"].get<int>(), 1000);
+    expect_same("cosim_rtl_both", "--frames 3 --set fe.count=2" + kSmall,
+                {"feature_extractor", "match_executor"});
+}
+
+TEST(Cosim, AnExtraRegisterStageInTheExtractorIsCaught) {
+    const std::string args = "--frames 2" + kSmall;
+    run("cosim_fe_stage_tlm", args);
+    const json rtl = run("cosim_fe_stage_rtl", args +
+                                                   " --set fe.implementation=rtl --set "
+                                                   "fe.rtl_injected_stage=true");
+    const json& cosim = rtl["cosim"]["feature_extractor"];
+    EXPECT_EQ(1, cosim["max_cycle_difference"].get<int>()) << cosim.dump();
+    EXPECT_NE(cosim["first_difference"].get<std::string>().find("of frame 0: RTL frame 0 word"),
+              std::string::npos)
+        << cosim.dump();
+    EXPECT_EQ(slurp("cosim_fe_stage_tlm/matches.csv"), slurp("cosim_fe_stage_rtl/matches.csv"));
+    std::string err;
+    EXPECT_EQ(2, run_program(kSim,
+                             "--quiet --out cosim_refused --set fe.implementation=rtl "
+                             "--set soc.width=200 --set soc.height=100",
+                             &err));
+    EXPECT_NE(err.find("no verilated feature extractor for 200x100"), std::string::npos) << err;
+    EXPECT_EQ(2, run_program(kSim,
+                             "--quiet --out cosim_refused --set fe.implementation=rtl "
+                             "--set algo.datapath=float" +
+                                 kSmall,
+                             &err));
+    EXPECT_NE(err.find("the default fixed-point datapath"), std::string::npos) << err;
 }

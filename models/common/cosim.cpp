@@ -1,5 +1,6 @@
 #include "common/cosim.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace binofeat::model {
@@ -70,6 +71,28 @@ void CosimComparison::finish(std::uint64_t cycle) {
     for (std::deque<CosimEvent>* side : {&rtl_, &tlm_}) {
         while (!side->empty() && side->back().cycle >= cycle) side->pop_back();
     }
+}
+
+nlohmann::ordered_json CosimComparison::merged(const std::vector<const CosimComparison*>& parts) {
+    nlohmann::ordered_json j = parts.empty() ? CosimComparison().json() : parts[0]->json();
+    for (std::size_t i = 1; i < parts.size(); ++i) {
+        const nlohmann::ordered_json p = parts[i]->json();
+        for (const char* key : {"frames_compared", "events_compared", "unmatched_events"})
+            j[key] = j[key].get<std::uint64_t>() + p[key].get<std::uint64_t>();
+        j["max_cycle_difference"] = std::max(j["max_cycle_difference"].get<std::uint64_t>(),
+                                             p["max_cycle_difference"].get<std::uint64_t>());
+    }
+    if (parts.size() > 1) {
+        j["first_difference"] = nullptr;
+        for (std::size_t i = 0; i < parts.size(); ++i) {
+            if (!parts[i]->first_difference_.empty()) {
+                j["first_difference"] =
+                    "lane " + std::to_string(i) + ": " + parts[i]->first_difference_;
+                break;
+            }
+        }
+    }
+    return j;
 }
 
 nlohmann::ordered_json CosimComparison::json() const {

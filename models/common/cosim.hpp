@@ -9,6 +9,7 @@
 #include <deque>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace binofeat::model {
 
@@ -31,6 +32,10 @@ class CosimComparison {
     // null), unmatched_events (reported by one side only, before the last cycle)}.
     nlohmann::ordered_json json() const;
     std::uint64_t max_cycle_difference() const { return max_difference_; }
+    // Several comparisons (a block's lanes) as one: the counts added, the largest difference,
+    // the first difference of the first lane that has one (named by its lane when there are
+    // several).
+    static nlohmann::ordered_json merged(const std::vector<const CosimComparison*>& parts);
 
   private:
     void pair();

@@ -6,7 +6,8 @@ namespace binofeat::model {
 
 FeatureExtractor::FeatureExtractor(sc_core::sc_module_name name, const FeatureExtractorConfig& cfg,
                                    int width, int height, const ExtractorParams& algorithm,
-                                   const Clock& pl, MultiBuffer& mb, Stats& stats, Tracer& tracer)
+                                   const Clock& pl, MultiBuffer& mb, Stats& stats, Tracer& tracer,
+                                   FeatureExtractorShadowSides* shadow)
     : sc_module(name),
       fe2mb("fe2mb"),
       cfg_(cfg),
@@ -14,7 +15,8 @@ FeatureExtractor::FeatureExtractor(sc_core::sc_module_name name, const FeatureEx
       pl_(pl),
       mb_(mb),
       stats_(stats),
-      activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))) {
+      activity_(stats.activity(basename(), tracer.probe(basename(), "busy", 1))),
+      shadow_(shadow) {
     const int lanes = cfg.count;
     for (int l = 0; l < lanes; ++l) {
         auto lane = std::make_unique<Lane>(width, height, algorithm);
@@ -46,7 +48,8 @@ void FeatureExtractor::stream(int l, StreamTransfer& t, sc_core::sc_time& delay)
     if (t.sof) {
         const sc_core::sc_time wait_from = sc_core::sc_time_stamp();
         lane.stall.set(1);
-        lane.section = mb_.acquire(t.frame, t.camera);  // may stall the stream
+        lane.section = shadow_ ? shadow_->acquire(l, t.frame, t.camera)
+                               : mb_.acquire(t.frame, t.camera);  // may stall the stream
         lane.stall.set(0);
         stats_.stall(basename(), "multi_buffer", sc_core::sc_time_stamp() - wait_from);
         lane.frame.set(static_cast<std::uint64_t>(t.frame));
@@ -110,8 +113,10 @@ void FeatureExtractor::output(int l) {
         pl_.wait_until(o.cycle);
         if (o.close) {
             close_section(fe2mb, mb_, o.section, offered);
+            if (shadow_) shadow_->emitted(l, o.cycle, true, o.f);
         } else if (write_record(fe2mb, mb_, o.section, offered, o.f, mb_.section_records())) {
             lane.keypoints.set(++lane.keypoint_count);
+            if (shadow_) shadow_->emitted(l, o.cycle, false, o.f);
         }
     }
 }

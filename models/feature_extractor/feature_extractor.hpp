@@ -37,6 +37,19 @@
 
 namespace binofeat::model {
 
+// What a FeatureExtractor run as a shadow (the RTL co-simulation's TLM reference,
+// feature_extractor_rtl.hpp) gets instead of the multi buffer's sections: the section the RTL's
+// side already acquired for the image. Its fe2mb writes go to the wrapper, not to the SoC.
+class FeatureExtractorShadowSides {
+  public:
+    virtual ~FeatureExtractorShadowSides() = default;
+    virtual int acquire(int lane, int frame, int camera) = 0;
+    // A record stored or a section closed, with the cycle the model gives it: its pipeline's
+    // output cycle (the write itself may come later: a row's key points are known once the
+    // row has entered, and no reader sees a section before its close).
+    virtual void emitted(int lane, std::uint64_t cycle, bool close, const Feature& f) = 0;
+};
+
 class FeatureExtractor : public sc_core::sc_module, public FeatureExtractorInterface {
   public:
     tlm_utils::simple_initiator_socket<FeatureExtractor> fe2mb;  // the multi buffer's write port
@@ -46,9 +59,10 @@ class FeatureExtractor : public sc_core::sc_module, public FeatureExtractorInter
 
     // `algorithm`: the detector's and descriptor's parameters (algo.*) for `width` x `height`
     // images; the key points go into `mb`'s sections (as many as a section holds).
+    // `shadow`: run as a shadow (above).
     FeatureExtractor(sc_core::sc_module_name name, const FeatureExtractorConfig& cfg, int width,
                      int height, const ExtractorParams& algorithm, const Clock& pl, MultiBuffer& mb,
-                     Stats& stats, Tracer& tracer);
+                     Stats& stats, Tracer& tracer, FeatureExtractorShadowSides* shadow = nullptr);
     int lanes() const { return static_cast<int>(lanes_.size()); }
     // What the worker threads expect camera c's camera frame n to give (nullptr: not known).
     std::function<std::shared_ptr<const ExpectedImage>(int camera, int camera_frame)> expected;
@@ -89,6 +103,7 @@ class FeatureExtractor : public sc_core::sc_module, public FeatureExtractorInter
     Stats& stats_;
     std::vector<std::unique_ptr<Lane>> lanes_;
     Activity& activity_;
+    FeatureExtractorShadowSides* shadow_;
 };
 
 }  // namespace binofeat::model

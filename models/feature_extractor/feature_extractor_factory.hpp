@@ -27,10 +27,12 @@ using ExpectedImages =
 // The parameters are FeatureExtractor's, and: `input`, the rectifier whose lanes feed the
 // extractor's (one per lane); `expected`, FeatureExtractor::expected (the cycle-level twin
 // extracts every row itself and takes none).
+// With `feature_extractor.implementation=rtl` it builds the verilated RTL (FeatureExtractorRtl)
+// stepped by `rtl_clock`, the C++ model beside it as its reference.
 std::unique_ptr<FeatureExtractorInterface> make_feature_extractor(
     sc_core::sc_module_name name, const FeatureExtractorConfig& cfg, int width, int height,
     const ExtractorParams& algorithm, const Clock& pl, const ClockTick* twin_clock,
     RectifierBase& input, MultiBuffer& mb, Stats& stats, Tracer& tracer,
-    ExpectedImages expected = {});
+    ExpectedImages expected = {}, const ClockTick* rtl_clock = nullptr);
 
 }  // namespace binofeat::model

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
 #include <tlm>
 
 namespace binofeat::model {
@@ -17,6 +19,10 @@ class FeatureExtractorInterface {
     // simulator figure); an implementation that takes none from the workers counts none.
     virtual std::uint64_t rows_expected() const = 0;
     virtual std::uint64_t rows() const = 0;
+    // The RTL co-simulation's comparison with the TLM model (null for the C++ models).
+    virtual nlohmann::ordered_json cosim_json() const { return nullptr; }
+    // The RTL's own signals into a VCD at `vcd_path` (false for the C++ models: nothing written).
+    virtual bool trace_rtl(const std::string& /*vcd_path*/) { return false; }
 };
 
 }  // namespace binofeat::model

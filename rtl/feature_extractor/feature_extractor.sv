@@ -47,7 +47,10 @@ module feature_extractor #(
     input logic signed [63:0] threshold,
 
     output logic                   record_valid,
-    output logic [RECORD_BITS-1:0] record
+    output logic [RECORD_BITS-1:0] record,
+    // The cycle after the image's last pixel reached the record stage: every record of the image
+    // has been emitted, and the multi buffer's write port is free for the section's close.
+    output logic                   image_done
 );
     localparam int SCALES = 8;
     localparam int WINDOW_ROWS = 52;
@@ -223,7 +226,7 @@ module feature_extractor #(
     );
 
     // c9: the record.
-    logic record_valid_9;
+    logic record_valid_9, last_pixel_9, last_pixel;
     logic [RECORD_BITS-1:0] record_9;
     always_ff @(posedge clock) begin
         // A flag the FIFO still held from an image cut short (a reset, an early s_tuser) names a
@@ -231,16 +234,24 @@ module feature_extractor #(
         record_valid_9 <= beat[8] && key_point && beat_x[8] >= COLUMN_BITS'(2 * REACH)
                        && beat_y[8] >= ROW_BITS'(2 * REACH);
         record_9 <= {descriptor, 10'(beat_x[8]) - 10'(REACH), 10'(beat_y[8]) - 10'(REACH)};
-        if (reset) record_valid_9 <= 1'b0;
+        last_pixel_9 <= beat[8] && beat_x[8] == COLUMN_BITS'(WIDTH - 1)
+                     && beat_y[8] == ROW_BITS'(HEIGHT - 1);
+        if (reset) begin
+            record_valid_9 <= 1'b0;
+            last_pixel_9 <= 1'b0;
+        end
     end
 `ifdef BINOFEAT_INJECT_EXTRA_STAGE
     // The unit test's injected fault: one more register before the output (never synthesized).
     always_ff @(posedge clock) begin
         record_valid <= record_valid_9 && !reset;
         record <= record_9;
+        last_pixel <= last_pixel_9 && !reset;
     end
 `else
     assign record_valid = record_valid_9;
     assign record = record_9;
+    assign last_pixel = last_pixel_9;
 `endif
+    always_ff @(posedge clock) image_done <= last_pixel && !reset;
 endmodule

@@ -230,7 +230,7 @@ ImageU8 shrink(const ImageU8& img) {
     return out;
 }
 
-std::vector<ImageU8> opencv_images() {
+[[maybe_unused]] std::vector<ImageU8> opencv_images() {
     std::vector<ImageU8> out;
     const std::string dir = BINOFEAT_DATA;
     for (const char* n : {"01", "02", "03", "04", "05"}) {

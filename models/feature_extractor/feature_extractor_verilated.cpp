@@ -1,0 +1,95 @@
+// The verilated feature extractors cmake/rtl.cmake builds (Vfeature_extractor_cosim_<name>),
+// each behind VerilatedFeatureExtractor.
+#include "feature_extractor/feature_extractor_verilated.hpp"
+
+#include <verilated.h>
+#include <verilated_vcd_c.h>
+
+#include "feature_extractor_verilated_headers.hpp"  // generated: each model's header
+#include "match_executor_verilated_list.hpp"        // generated: BINOFEAT_VERILATED_FEATURE_...
+
+namespace binofeat::model {
+
+namespace {
+
+template <typename Model>
+class Verilated : public VerilatedFeatureExtractor {
+  public:
+    Verilated() : context_(std::make_unique<VerilatedContext>()) {
+        context_->traceEverOn(true);
+        model_ = std::make_unique<Model>(context_.get(), "feature_extractor");
+        model_->s_tvalid = 0;
+        model_->reset = 1;
+        for (int i = 0; i < 3; ++i) {
+            model_->clock = 0;
+            model_->eval();
+            model_->clock = 1;
+            model_->eval();
+        }
+        model_->reset = 0;
+        model_->clock = 0;
+        model_->eval();
+    }
+    ~Verilated() override {
+        if (vcd_) vcd_->close();
+        model_->final();
+    }
+    VerilatedFeatureOutputs settle(bool valid, std::uint8_t pixel, bool first,
+                                   std::int64_t threshold) override {
+        Model& m = *model_;
+        m.s_tvalid = valid;
+        m.s_tdata = pixel;
+        m.s_tuser = first;
+        m.s_tlast = 0;
+        m.threshold = static_cast<std::uint64_t>(threshold);
+        m.clock = 0;
+        m.eval();
+        VerilatedFeatureOutputs out;
+        out.record_valid = m.record_valid;
+        out.image_done = m.image_done;
+        if (out.record_valid) {
+            const auto bit = [&m](int b) { return (m.record[b / 32] >> (b % 32)) & 1u; };
+            for (int b = 0; b < 10; ++b) {
+                out.record.y |= static_cast<int>(bit(b)) << b;
+                out.record.x |= static_cast<int>(bit(10 + b)) << b;
+            }
+            for (int i = 0; i < kBriefPairs; ++i)
+                if (bit(147 - i)) out.record.descriptor.set_bit(i);
+        }
+        return out;
+    }
+    void edge() override {
+        model_->clock = 1;
+        model_->eval();
+        model_->clock = 0;
+    }
+    void trace(const std::string& vcd_path) override {
+        vcd_ = std::make_unique<VerilatedVcdC>();
+        model_->trace(vcd_.get(), 99);
+        vcd_->set_time_unit("1ps");
+        vcd_->set_time_resolution("1ps");
+        vcd_->open(vcd_path.c_str());
+    }
+    void dump(std::uint64_t ps) override {
+        if (vcd_) vcd_->dump(ps);
+    }
+
+  private:
+    std::unique_ptr<VerilatedContext> context_;
+    std::unique_ptr<Model> model_;
+    std::unique_ptr<VerilatedVcdC> vcd_;
+};
+
+}  // namespace
+
+std::unique_ptr<VerilatedFeatureExtractor> make_verilated_feature_extractor(
+    const VerilatedFeatureParameters& p) {
+#define X(name, width, height, integral, injected)                          \
+    if (VerilatedFeatureParameters{width, height, integral, injected} == p) \
+        return std::make_unique<Verilated<Vfeature_extractor_cosim_##name>>();
+    BINOFEAT_VERILATED_FEATURE_EXTRACTORS
+#undef X
+    return nullptr;
+}
+
+}  // namespace binofeat::model
