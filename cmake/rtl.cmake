@@ -77,7 +77,7 @@ else()
              TRACE SOURCES ${BINOFEAT_RTL_FEATURE_EXTRACTOR_SOURCES}
              INCLUDE_DIRS ${CMAKE_SOURCE_DIR}/rtl/feature_extractor
              VERILATOR_ARGS -Wall -GWIDTH=${width} -GHEIGHT=${height} -GINTEGRAL_BITS=${integral}
-                            ${defines})
+                            -GOBSERVE=1'b1 ${defines})
   endforeach()
   foreach(entry ${BINOFEAT_COSIM_MODELS})
     string(REPLACE ":" ";" model "${entry}")

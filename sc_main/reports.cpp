@@ -33,10 +33,26 @@ Json resources_document(const std::vector<model::BlockCost>& cost, const RunFigu
     for (const model::BlockCost& block : cost) {
         blocks[block.block] = resources_json(block.r);
         blocks[block.block]["basis"] = block.basis;
-        const Json synthesized = model::synthesized_figures(block.block, configuration);
-        if (!synthesized.is_null()) blocks[block.block]["synthesized"] = synthesized;
+    }
+    // Yosys's figures of each RTL block, beside the model's estimate of the same hardware (the
+    // model's blocks named as the RTL block, or inside it: feature_extractor.detector, ...).
+    Json synthesized = Json::object();
+    for (const std::string& rtl : model::synthesized_blocks()) {
+        Json s = model::synthesized_figures(rtl, configuration);
+        model::Resources estimate;
+        Json covered = Json::array();
+        for (const model::BlockCost& block : cost) {
+            if (block.block == rtl || block.block.rfind(rtl + ".", 0) == 0) {
+                estimate = estimate + block.r;
+                covered.push_back(block.block);
+            }
+        }
+        s["model"] = resources_json(estimate);
+        s["model_blocks"] = covered;
+        synthesized[rtl] = s;
     }
     return {{"blocks", blocks},
+            {"synthesized", synthesized},
             {"matcher", resources_json(model::matcher(cost))},
             {"total", resources_json(used)},
             {"device", {{"part", device.part}, {"capacity", resources_json(device.capacity)}}},

@@ -114,16 +114,21 @@ void register_resource_figures(FigureRegistry& r) {
     r.add("cosim.<block>.unmatched_events", "events",
           "events one side reported and the other did not, before the run's last cycle", kSoc);
     for (const auto& [key, unit, what] : columns) {
-        r.add("resources.blocks.<block>.synthesized." + std::string(key), unit,
+        r.add("resources.synthesized.<block>." + std::string(key), unit,
               std::string("Yosys's ") + what + " of the block's RTL (synth/<block>.json)", kSoc);
     }
-    r.add("resources.blocks.<block>.synthesized.parameters.<name>", "",
+    r.add("resources.synthesized.<block>.parameters.<name>", "",
           "a synthesis parameter of the RTL Yosys synthesized", kSoc);
-    r.add("resources.blocks.<block>.synthesized.config", "",
+    r.add("resources.synthesized.<block>.config", "",
           "the configuration scripts/synth.sh took the parameters from", kSoc);
-    r.add("resources.blocks.<block>.synthesized.yosys_version", "", "the Yosys that synthesized it",
-          kSoc);
-    r.add("resources.blocks.<block>.synthesized.same_design_point", "",
+    r.add("resources.synthesized.<block>.yosys_version", "", "the Yosys that synthesized it", kSoc);
+    for (const auto& [key, unit, what] : columns) {
+        r.add("resources.synthesized.<block>.model." + std::string(key), unit,
+              std::string("the model's ") + what + " of the same hardware", kSoc);
+    }
+    r.add("resources.synthesized.<block>.model_blocks[]", "",
+          "the model's blocks that hardware is (resources.blocks)", kSoc);
+    r.add("resources.synthesized.<block>.same_design_point", "",
           "whether this run's configuration gives the block the synthesized parameters", kSoc);
     r.add("resources.device.part", "", "the device", kSoc);
     r.add("resources.fits", "", "whether the design fits the device", kSoc);

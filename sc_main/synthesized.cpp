@@ -13,6 +13,11 @@ namespace {
 std::map<std::string, std::string> rtl_parameters(const std::string& block, const SocConfig& c) {
     const std::string records = std::to_string(c.algo.max_records);
     if (block == "multi_buffer") return {{"SECTION_RECORDS", records}};
+    if (block == "feature_extractor") {
+        return {{"WIDTH", std::to_string(c.width)},
+                {"HEIGHT", std::to_string(c.height)},
+                {"INTEGRAL_BITS", std::to_string(c.algo.extractor.fx.integral_bits)}};
+    }
     if (block == "match_executor") {
         return {{"CORES", std::to_string(c.match_executor.cores)},
                 {"SECTION_RECORDS", records},
@@ -25,6 +30,12 @@ std::map<std::string, std::string> rtl_parameters(const std::string& block, cons
 }
 
 }  // namespace
+
+std::vector<std::string> synthesized_blocks() {
+    std::vector<std::string> names;
+    for (const auto& entry : kSynthesizedBlocks) names.emplace_back(entry.first);
+    return names;
+}
 
 nlohmann::ordered_json synthesized_figures(const std::string& block, const SocConfig& c) {
     for (const auto& [name, text] : kSynthesizedBlocks) {

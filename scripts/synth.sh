@@ -32,6 +32,9 @@ latency=$(value match_executor.core_latency me.core_latency); latency=${latency:
 clear=$(value match_executor.clear_cycles me.clear_cycles); clear=${clear:-1}
 ratio=$(value algo.ratio_percent); ratio=${ratio:-0}
 left_right=$(value algo.left_right); left_right=${left_right:-false}
+width=$(value soc.width); width=${width:-640}
+height=$(value soc.height); height=${height:-480}
+integral=$(value algo.integral_bits); integral=${integral:-28}
 ratio_test=0; [ "$ratio" -gt 0 ] && ratio_test=1
 left_right_check=0; case "$left_right" in true|1|on|yes) left_right_check=1 ;; esac
 
@@ -39,13 +42,18 @@ version=$(yosys -V | head -n 1)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# synth BLOCK "PARAMETERS" FILES...
+# synth BLOCK "PARAMETERS" FILES... (each block's files from its folder rtl/BLOCK/, which is also
+# where its `include files are found)
 synth() {
   local block=$1 params=$2; shift 2
+  case " ${BINOFEAT_SYNTH_BLOCKS:-multi_buffer match_executor feature_extractor} " in
+    *" $block "*) ;;
+    *) return 0 ;;
+  esac
   local files=() chparam=""
   for f in "$@"; do files+=("rtl/$f"); done
   for p in $params; do chparam+=" -set ${p%%=*} ${p#*=}"; done
-  local script="read_verilog -sv ${files[*]}; chparam$chparam $block; synth_xilinx -family xc7 -noiopad -top $block; tee -q -o $work/$block.stat.json stat -json"
+  local script="read_verilog -sv -I rtl/$block ${files[*]}; chparam$chparam $block; synth_xilinx -family xc7 -noiopad -top $block; flatten; tee -q -o $work/$block.stat.json stat -json"
   echo "synth.sh: $block ($params)" >&2
   (cd "$root" && yosys -q -l "$work/$block.log" -p "$script" >/dev/null)
   /usr/bin/python3 - "$work/$block.stat.json" "$out/$block.json" "$block" "$version" "$script" "$params" "$config" <<'EOF'
@@ -88,3 +96,10 @@ synth multi_buffer "SECTION_RECORDS=$records" \
   multi_buffer/multi_buffer_section.sv multi_buffer/multi_buffer.sv
 synth match_executor "CORES=$cores SECTION_RECORDS=$records CORE_LATENCY=$latency CLEAR_CYCLES=$clear RATIO_TEST=$ratio_test LEFT_RIGHT_CHECK=$left_right_check" \
   match_executor/match_core.sv match_executor/match_result_check.sv match_executor/match_executor.sv
+# One lane, at the configuration's image size and integral word (the fixed-point format is the
+# defaults'; the co-simulation's observation port is off, OBSERVE=0).
+synth feature_extractor "WIDTH=$width HEIGHT=$height INTEGRAL_BITS=$integral" \
+  feature_extractor/feature_extractor_line_buffer.sv feature_extractor/feature_extractor_integrator.sv \
+  feature_extractor/feature_extractor_hessian_core.sv feature_extractor/feature_extractor_nms.sv \
+  feature_extractor/feature_extractor_averaging_filter.sv feature_extractor/feature_extractor_brief.sv \
+  feature_extractor/feature_extractor.sv

@@ -32,26 +32,6 @@ json run(const std::string& dir, const std::string& args) {
     return text.empty() ? json() : json::parse(text);
 }
 
-// features.csv without the scale and response columns, which the RTL's record does not carry.
-std::string records_of(const std::string& path) {
-    std::string out;
-    for (const std::string& line : binofeat::test::lines(path)) {
-        std::vector<std::string> cells;
-        std::string cell;
-        for (const char ch : line + ",") {
-            if (ch == ',') {
-                cells.push_back(cell);
-                cell.clear();
-            } else {
-                cell += ch;
-            }
-        }
-        if (cells.size() != 7) return "a line of " + std::to_string(cells.size()) + " columns";
-        out += cells[0] + "," + cells[1] + "," + cells[2] + "," + cells[3] + "," + cells[6] + "\n";
-    }
-    return out;
-}
-
 // The RTL run (of `blocks`: "me", "fe" or both) against the TLM run of the same arguments; the
 // whole stats.json of the RTL run.
 json expect_same(const std::string& name, const std::string& args,
@@ -74,12 +54,8 @@ json expect_same(const std::string& name, const std::string& args,
     EXPECT_FALSE(tlm.contains("cosim"));
     EXPECT_EQ(tlm["frames"], rtl["frames"]) << args;
     EXPECT_EQ(tlm["stages"]["match_executor"], rtl["stages"]["match_executor"]) << args;
-    for (const char* file : {"matches.csv", "ethernet.pcap"})
+    for (const char* file : {"features.csv", "matches.csv", "ethernet.pcap"})
         EXPECT_EQ(slurp(name + "_tlm/" + file), slurp(name + "_rtl/" + file)) << file << args;
-    EXPECT_EQ(records_of(name + "_tlm/features.csv"), records_of(name + "_rtl/features.csv"));
-    if (blocks == std::vector<std::string>{"match_executor"}) {
-        EXPECT_EQ(slurp(name + "_tlm/features.csv"), slurp(name + "_rtl/features.csv")) << args;
-    }
     return rtl;
 }
 

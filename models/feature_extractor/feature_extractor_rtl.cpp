@@ -1,5 +1,6 @@
 #include "feature_extractor/feature_extractor_rtl.hpp"
 
+#include <cmath>
 #include <cstring>
 
 #include "algorithm/kernels.hpp"
@@ -12,10 +13,13 @@ std::uint64_t picoseconds(const sc_core::sc_time& t) {
     return static_cast<std::uint64_t>(t.to_seconds() * 1e12 + 0.5);
 }
 
-// A record as one event value: its coordinates and its descriptor's bits, mixed.
+// A record as one event value: its coordinates, descriptor, scale and response, mixed.
 std::uint64_t record_value(const Feature& f) {
+    std::uint64_t response = 0;
+    std::memcpy(&response, &f.response, sizeof response);
     return f.descriptor.lo ^ (f.descriptor.hi << 1 | f.descriptor.hi >> 63) ^
-           (static_cast<std::uint64_t>(f.x) << 20 | static_cast<std::uint64_t>(f.y));
+           (static_cast<std::uint64_t>(f.x) << 20 | static_cast<std::uint64_t>(f.y)) ^
+           static_cast<std::uint64_t>(f.scale) << 40 ^ (response << 7 | response >> 57);
 }
 
 }  // namespace
@@ -29,6 +33,7 @@ FeatureExtractorRtl::FeatureExtractorRtl(
       fe2mb("fe2mb"),
       width_(width),
       threshold_(fixed_constants(algorithm).threshold_q),
+      det_frac_bits_(fixed_constants(algorithm).det_frac_bits),
       pl_(pl),
       clock_(clock),
       mb_(mb),
@@ -145,8 +150,9 @@ void FeatureExtractorRtl::step(int l) {
         lane.acted = false;
     }
     const bool valid = !lane.beats.empty() && lane.beats.front().cycle == c;
-    const VerilatedFeatureOutputs out = lane.model->settle(
-        valid, valid ? lane.beats.front().pixel : 0, valid && lane.beats.front().first, threshold_);
+    VerilatedFeatureOutputs out = lane.model->settle(valid, valid ? lane.beats.front().pixel : 0,
+                                                     valid && lane.beats.front().first, threshold_);
+    out.record.response = std::ldexp(static_cast<double>(out.det), -det_frac_bits_);
     // The outputs are registers: what they say is known at the cycle's first evaluation.
     if (!lane.acted) {
         lane.acted = true;

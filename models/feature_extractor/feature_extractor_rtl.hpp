@@ -98,6 +98,7 @@ class FeatureExtractorRtl : public sc_core::sc_module,
 
     int width_;
     std::int64_t threshold_;  // det(H) units, as the RTL's threshold input
+    int det_frac_bits_;       // of the observation port's det(H)
     const Clock& pl_;
     const ClockTick& clock_;
     MultiBuffer& mb_;

@@ -55,6 +55,8 @@ class Verilated : public VerilatedFeatureExtractor {
             }
             for (int i = 0; i < kBriefPairs; ++i)
                 if (bit(147 - i)) out.record.descriptor.set_bit(i);
+            out.record.scale = static_cast<int>(m.record_scale);
+            out.det = static_cast<std::int64_t>(m.record_response);
         }
         return out;
     }

@@ -15,7 +15,8 @@ namespace binofeat::model {
 
 struct VerilatedFeatureOutputs {
     bool record_valid = false;
-    Feature record;  // x, y and descriptor (scale and response are not in the RTL's record)
+    Feature record;        // x, y, descriptor and scale (the record's and the observation port's)
+    std::int64_t det = 0;  // det(H) at the scale, from the observation port (fixed point)
     bool image_done = false;
 };
 

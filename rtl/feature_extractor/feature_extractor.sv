@@ -27,6 +27,10 @@ module feature_extractor #(
     parameter int OMEGA_FRAC_BITS = 10,
     parameter int OMEGA_Q = 922,  // round(0.9 x 2^OMEGA_FRAC_BITS)
     parameter logic [128*24-1:0] BRIEF_PATTERN = `FEATURE_EXTRACTOR_BRIEF_PATTERN,
+    // The co-simulation's observation port: record_scale and record_response carry each key
+    // point's scale and det(H), which the record does not (they widen the flag FIFO; 0 in
+    // synthesis, where the ports are constant 0).
+    parameter bit OBSERVE = 1'b0,
     localparam int PIPELINE_CYCLES = 9,
     localparam int RECORD_BITS = 148
 ) (
@@ -50,7 +54,9 @@ module feature_extractor #(
     output logic [RECORD_BITS-1:0] record,
     // The cycle after the image's last pixel reached the record stage: every record of the image
     // has been emitted, and the multi buffer's write port is free for the section's close.
-    output logic                   image_done
+    output logic                   image_done,
+    output logic [2:0]             record_scale,  // with OBSERVE (above), with record_valid
+    output logic signed [63:0]     record_response  // det(H), 2 RESPONSE_FRAC_BITS fraction bits
 );
     localparam int SCALES = 8;
     localparam int WINDOW_ROWS = 52;
@@ -150,10 +156,15 @@ module feature_extractor #(
 
     // c5..c7: the det(H) window, the NMS and the threshold.
     logic flag;  // c7: pixel (X - 26, Y - 26)
+    /* verilator lint_off UNUSEDSIGNAL */  // without OBSERVE: constant 0, not used
+    logic [2:0] flag_scale;
+    logic signed [DET_BITS-1:0] flag_det;
+    /* verilator lint_on UNUSEDSIGNAL */
     feature_extractor_nms #(
         .WIDTH(WIDTH),
         .HEIGHT(HEIGHT),
-        .DET_BITS(DET_BITS)
+        .DET_BITS(DET_BITS),
+        .OBSERVE(OBSERVE)
     ) u_nms (
         .clock(clock),
         .beat(beat[5]),
@@ -163,31 +174,59 @@ module feature_extractor #(
         .threshold(image_threshold),
         .column(beat_x[6]),
         .row(beat_y[6]),
-        .flag(flag)
+        .flag(flag),
+        .scale(flag_scale),
+        .det_at_scale(flag_det)
     );
 
-    // c7: the key-point flag FIFO, 2 W + 2 beats of 1 bit: two lines and two registers.
+    // c7: the key-point flag FIFO, 2 W + 2 beats of 1 bit (with OBSERVE, the flag, its scale and
+    // det(H)): two lines and two registers.
+    localparam int FLAG_BITS = OBSERVE ? 1 + 3 + DET_BITS : 1;
+    logic [FLAG_BITS-1:0] flag_word;
+    if (OBSERVE) begin : g_flag_observe
+        assign flag_word = {flag_det, flag_scale, flag};
+    end else begin : g_flag
+        assign flag_word = flag;
+    end
     /* verilator lint_off UNUSEDSIGNAL */
-    logic [1:0] flag_lines;  // line 0 is read only by line 1, inside the line buffer
+    logic [2*FLAG_BITS-1:0] flag_lines;  // line 0 is read only by line 1, inside the line buffer
     /* verilator lint_on UNUSEDSIGNAL */
-    logic [1:0] flag_columns;
+    logic [FLAG_BITS-1:0] flag_columns[2];
     feature_extractor_line_buffer #(
         .DEPTH(WIDTH),
-        .DATA_BITS(1),
+        .DATA_BITS(FLAG_BITS),
         .ROWS(2)
     ) u_flag_lines (
         .clock(clock),
         .beat(beat[7]),
         .address(beat_x[7]),
         .next_address(next_column(beat_x[7])),
-        .word(flag),
+        .word(flag_word),
         .row_words(flag_lines)
     );
     always_ff @(posedge clock) begin
-        if (beat[7]) flag_columns <= {flag_columns[0], flag_lines[1]};
+        if (beat[7]) begin
+            flag_columns[0] <= flag_lines[FLAG_BITS+:FLAG_BITS];
+            flag_columns[1] <= flag_columns[0];
+        end
     end
     logic key_point;  // c8: pixel (X - 28, Y - 28)
-    always_ff @(posedge clock) key_point <= flag_columns[1];
+    /* verilator lint_off UNUSEDSIGNAL */
+    logic [FLAG_BITS-1:0] key_point_word;
+    /* verilator lint_on UNUSEDSIGNAL */
+    always_ff @(posedge clock) key_point_word <= flag_columns[1];
+    assign key_point = key_point_word[0];
+    logic [2:0] observed_scale;
+    logic signed [63:0] observed_response;
+    if (OBSERVE) begin : g_observed
+        logic signed [DET_BITS-1:0] observed_det;
+        assign observed_det = key_point_word[FLAG_BITS-1-:DET_BITS];
+        assign observed_scale = key_point_word[3:1];
+        assign observed_response = 64'(observed_det);
+    end else begin : g_not_observed
+        assign observed_scale = '0;
+        assign observed_response = '0;
+    end
 
     // c0..c2: the averaging filter; c2..c7 its pipeline to the smoothed window.
     logic [SMOOTH_BITS-1:0] smoothed;  // c2
@@ -228,12 +267,16 @@ module feature_extractor #(
     // c9: the record.
     logic record_valid_9, last_pixel_9, last_pixel;
     logic [RECORD_BITS-1:0] record_9;
+    logic [2:0] scale_9;
+    logic signed [63:0] response_9;
     always_ff @(posedge clock) begin
         // A flag the FIFO still held from an image cut short (a reset, an early s_tuser) names a
         // pixel outside this image's border: it is not emitted.
         record_valid_9 <= beat[8] && key_point && beat_x[8] >= COLUMN_BITS'(2 * REACH)
                        && beat_y[8] >= ROW_BITS'(2 * REACH);
         record_9 <= {descriptor, 10'(beat_x[8]) - 10'(REACH), 10'(beat_y[8]) - 10'(REACH)};
+        scale_9 <= observed_scale;
+        response_9 <= observed_response;
         last_pixel_9 <= beat[8] && beat_x[8] == COLUMN_BITS'(WIDTH - 1)
                      && beat_y[8] == ROW_BITS'(HEIGHT - 1);
         if (reset) begin
@@ -246,11 +289,15 @@ module feature_extractor #(
     always_ff @(posedge clock) begin
         record_valid <= record_valid_9 && !reset;
         record <= record_9;
+        record_scale <= scale_9;
+        record_response <= response_9;
         last_pixel <= last_pixel_9 && !reset;
     end
 `else
     assign record_valid = record_valid_9;
     assign record = record_9;
+    assign record_scale = scale_9;
+    assign record_response = response_9;
     assign last_pixel = last_pixel_9;
 `endif
     always_ff @(posedge clock) image_done <= last_pixel && !reset;

@@ -12,6 +12,7 @@ module feature_extractor_nms #(
     parameter int WIDTH = 640,
     parameter int HEIGHT = 480,
     parameter int DET_BITS = 36,
+    parameter bit OBSERVE = 1'b0,  // drive scale and det (the co-simulation's observation port)
     localparam int SCALES = 8,
     localparam int COLUMN_BITS = $clog2(WIDTH),
     localparam int ROW_BITS = $clog2(HEIGHT)
@@ -24,7 +25,11 @@ module feature_extractor_nms #(
     input logic signed [63:0] threshold,  // round(threshold x 2^(2F)), a register
     input logic [COLUMN_BITS-1:0] column,  // c6: the beat's X
     input logic [ROW_BITS-1:0] row,  // c6: the beat's Y
-    output logic flag  // c7: pixel (X - 26, Y - 26) of the beat is a key point
+    output logic flag,  // c7: pixel (X - 26, Y - 26) of the beat is a key point
+    // c7, with OBSERVE: the key point's scale (the largest det(H) among the scales where it is a
+    // maximum; the lowest of equal ones) and det(H) there; 0 without.
+    output logic [2:0] scale,
+    output logic signed [DET_BITS-1:0] det_at_scale
 );
     localparam int BORDER = 28;
     localparam int REACH = 26;  // the window's centre is pixel (X - 26, Y - 26)
@@ -83,4 +88,25 @@ module feature_extractor_nms #(
                         && column <= COLUMN_BITS'(WIDTH - 1 - BORDER + REACH)
                         && row >= ROW_BITS'(BORDER + REACH) && row <= ROW_BITS'(HEIGHT - 1 - BORDER + REACH);
     always_ff @(posedge clock) flag <= within_border && maximum != '0;
+    if (OBSERVE) begin : g_observe
+        logic [2:0] best_scale;
+        logic signed [DET_BITS-1:0] best;
+        always_comb begin
+            best_scale = '0;
+            best = '0;
+            for (int s = 1; s < SCALES - 1; s++) begin
+                if (maximum[s] && (best_scale == '0 || window[s*9+4] > best)) begin
+                    best_scale = 3'(s);
+                    best = window[s*9+4];
+                end
+            end
+        end
+        always_ff @(posedge clock) begin
+            scale <= best_scale;
+            det_at_scale <= best;
+        end
+    end else begin : g_no_observe
+        assign scale = '0;
+        assign det_at_scale = '0;
+    end
 endmodule

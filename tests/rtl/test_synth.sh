@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # scripts/synth.sh into a temporary folder: every block's JSON is well-formed, names the Yosys
-# version and command, and has non-zero logic, flip-flops and (the multi buffer) block RAM.
+# version and command, and has non-zero logic, flip-flops and (the multi buffer) block RAM. The
+# matcher's blocks only: the feature extractor's synthesis takes minutes (synth/ has its figures,
+# made by scripts/synth.sh).
 #   bash tests/rtl/test_synth.sh SOURCE_DIR
 set -euo pipefail
 src="$1"
@@ -10,7 +12,8 @@ if ! command -v yosys >/dev/null; then
 fi
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-bash "$src/scripts/synth.sh" "$src/configs/paper.cfg" "$out" 2>/dev/null
+BINOFEAT_SYNTH_BLOCKS="multi_buffer match_executor" \
+  bash "$src/scripts/synth.sh" "$src/configs/paper.cfg" "$out" 2>/dev/null
 /usr/bin/python3 - "$out" <<'PY'
 import json, sys, os
 out = sys.argv[1]
