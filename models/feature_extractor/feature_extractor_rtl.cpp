@@ -99,7 +99,7 @@ void FeatureExtractorRtl::stream(int l, StreamTransfer& t, sc_core::sc_time& del
     if (t.first_beat == 0) lane.line.set(static_cast<std::uint64_t>(t.line), pl_.at(first));
     for (unsigned i = 0; i < t.beats; ++i)
         lane.beats.push_back({first + i, t.data[i], t.sof && i == 0});
-    lane.images.back().last_beat = first + t.beats - 1;
+    if (t.beats > 0) lane.images.back().last_beat = first + t.beats - 1;
     activity_.add(pl_.at(first), pl_.at(first + t.beats));
     if (t.eol) ++rows_;
     lane.posted.notify(sc_core::SC_ZERO_TIME);  // a beat for this very cycle: evaluate again
