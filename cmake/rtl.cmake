@@ -58,55 +58,67 @@ else()
   # Release default, which comes first on the command line) would only lengthen the build.
   target_compile_options(binofeat_rtl_match PRIVATE -w -O1)
 
-  # The co-simulation's models (cmake/rtl_models.cmake lists them): match_executor.sv alone, with
-  # --trace for the RTL's own VCD, behind VerilatedMatchExecutor.
-  add_library(binofeat_rtl_cosim STATIC models/match_executor/match_executor_verilated.cpp
-              models/feature_extractor/feature_extractor_verilated.cpp)
-  foreach(entry ${BINOFEAT_COSIM_FEATURE_MODELS})
-    string(REPLACE ":" ";" model "${entry}")
-    list(GET model 0 name)
-    list(GET model 1 width)
-    list(GET model 2 height)
-    list(GET model 3 integral)
-    list(GET model 4 injected)
-    set(defines)
-    if(injected)
-      set(defines -DBINOFEAT_INJECT_EXTRA_STAGE)
-    endif()
-    verilate(binofeat_rtl_cosim PREFIX Vfeature_extractor_cosim_${name} TOP_MODULE feature_extractor
-             TRACE SOURCES ${BINOFEAT_RTL_FEATURE_EXTRACTOR_SOURCES}
-             INCLUDE_DIRS ${CMAKE_SOURCE_DIR}/rtl/feature_extractor
-             VERILATOR_ARGS -Wall -GWIDTH=${width} -GHEIGHT=${height} -GINTEGRAL_BITS=${integral}
-                            -GOBSERVE=1'b1 ${defines})
-  endforeach()
-  foreach(entry ${BINOFEAT_COSIM_MODELS})
-    string(REPLACE ":" ";" model "${entry}")
-    list(GET model 0 name)
-    list(GET model 1 cores)
-    list(GET model 2 latency)
-    list(GET model 3 clear)
-    list(GET model 4 records)
-    list(GET model 5 injected)
-    set(defines)
-    if(injected)
-      set(defines -DBINOFEAT_INJECT_EXTRA_STAGE)
-    endif()
-    verilate(binofeat_rtl_cosim PREFIX Vmatch_executor_${name} TOP_MODULE match_executor TRACE
-             SOURCES ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_core.sv
-                     ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_result_check.sv
-                     ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_executor.sv
-             VERILATOR_ARGS -Wall -GCORES=${cores} -GCORE_LATENCY=${latency}
-                            -GCLEAR_CYCLES=${clear} -GSECTION_RECORDS=${records} ${defines})
-  endforeach()
-  target_include_directories(binofeat_rtl_cosim PRIVATE ${CMAKE_SOURCE_DIR}/models
-                             ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated/rtl)
-  set_source_files_properties(models/match_executor/match_executor_verilated.cpp PROPERTIES
-                              COMPILE_OPTIONS "-Wall;-Wextra")
-  target_compile_options(binofeat_rtl_cosim PRIVATE -w -O1)
-  target_link_libraries(binofeat_models PUBLIC binofeat_rtl_cosim)
-  # The co-simulation in the SoC against the TLM model (tests/test_cosim.cpp).
-  binofeat_test(test_cosim LIBS binofeat_io LABELS system TIMEOUT 900)
-  add_dependencies(test_cosim binofeat-sim)
+  # The sanitized build (CI) has no co-simulation models: test_cosim is a system test, run in the
+  # release build; its RTL unit tests run, on verilated code built without instrumentation (it is
+  # Verilator's, and instrumenting it only lengthened the build).
+  if(BINOFEAT_SANITIZE)
+    target_compile_options(binofeat_rtl_match PRIVATE -fno-sanitize=all)
+    target_sources(binofeat_models PRIVATE models/match_executor/match_executor_verilated_none.cpp
+                   models/feature_extractor/feature_extractor_verilated_none.cpp)
+    add_test(NAME test_cosim COMMAND ${CMAKE_COMMAND} -E echo
+             "SKIPPED: no co-simulation models in the sanitized build")
+    set_tests_properties(test_cosim PROPERTIES LABELS system SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  else()
+    # The co-simulation's models (cmake/rtl_models.cmake lists them): match_executor.sv alone, with
+    # --trace for the RTL's own VCD, behind VerilatedMatchExecutor.
+    add_library(binofeat_rtl_cosim STATIC models/match_executor/match_executor_verilated.cpp
+                models/feature_extractor/feature_extractor_verilated.cpp)
+    foreach(entry ${BINOFEAT_COSIM_FEATURE_MODELS})
+      string(REPLACE ":" ";" model "${entry}")
+      list(GET model 0 name)
+      list(GET model 1 width)
+      list(GET model 2 height)
+      list(GET model 3 integral)
+      list(GET model 4 injected)
+      set(defines)
+      if(injected)
+        set(defines -DBINOFEAT_INJECT_EXTRA_STAGE)
+      endif()
+      verilate(binofeat_rtl_cosim PREFIX Vfeature_extractor_cosim_${name} TOP_MODULE feature_extractor
+               TRACE SOURCES ${BINOFEAT_RTL_FEATURE_EXTRACTOR_SOURCES}
+               INCLUDE_DIRS ${CMAKE_SOURCE_DIR}/rtl/feature_extractor
+               VERILATOR_ARGS -Wall -GWIDTH=${width} -GHEIGHT=${height} -GINTEGRAL_BITS=${integral}
+                              -GOBSERVE=1'b1 ${defines})
+    endforeach()
+    foreach(entry ${BINOFEAT_COSIM_MODELS})
+      string(REPLACE ":" ";" model "${entry}")
+      list(GET model 0 name)
+      list(GET model 1 cores)
+      list(GET model 2 latency)
+      list(GET model 3 clear)
+      list(GET model 4 records)
+      list(GET model 5 injected)
+      set(defines)
+      if(injected)
+        set(defines -DBINOFEAT_INJECT_EXTRA_STAGE)
+      endif()
+      verilate(binofeat_rtl_cosim PREFIX Vmatch_executor_${name} TOP_MODULE match_executor TRACE
+               SOURCES ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_core.sv
+                       ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_result_check.sv
+                       ${CMAKE_SOURCE_DIR}/rtl/match_executor/match_executor.sv
+               VERILATOR_ARGS -Wall -GCORES=${cores} -GCORE_LATENCY=${latency}
+                              -GCLEAR_CYCLES=${clear} -GSECTION_RECORDS=${records} ${defines})
+    endforeach()
+    target_include_directories(binofeat_rtl_cosim PRIVATE ${CMAKE_SOURCE_DIR}/models
+                               ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated/rtl)
+    set_source_files_properties(models/match_executor/match_executor_verilated.cpp PROPERTIES
+                                COMPILE_OPTIONS "-Wall;-Wextra")
+    target_compile_options(binofeat_rtl_cosim PRIVATE -w -O1)
+    target_link_libraries(binofeat_models PUBLIC binofeat_rtl_cosim)
+    # The co-simulation in the SoC against the TLM model (tests/test_cosim.cpp).
+    binofeat_test(test_cosim LIBS binofeat_io LABELS system TIMEOUT 900)
+    add_dependencies(test_cosim binofeat-sim)
+  endif()
 
   foreach(variant "" _injected)
     set(name test_rtl_match_executor${variant})
@@ -157,6 +169,9 @@ if(verilator_FOUND)
   endforeach()
   # -O1 as the match executor's models.
   target_compile_options(binofeat_rtl_feature_extractor PRIVATE -w -O1)
+  if(BINOFEAT_SANITIZE)
+    target_compile_options(binofeat_rtl_feature_extractor PRIVATE -fno-sanitize=all)
+  endif()
   foreach(variant "" _injected)
     set(name test_rtl_feature_extractor${variant})
     add_executable(${name} tests/rtl/feature_extractor/test_rtl_feature_extractor.cpp)

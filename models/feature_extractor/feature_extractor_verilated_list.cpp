@@ -17,8 +17,9 @@ std::vector<VerilatedFeatureParameters> verilated_feature_models() {
 std::string verilated_feature_problem(const VerilatedFeatureParameters& p) {
     const std::vector<VerilatedFeatureParameters> models = verilated_feature_models();
     if (models.empty()) {
-        return "feature_extractor.implementation=rtl: this build has no verilated RTL (Verilator "
-               "was missing; bash scripts/setup.sh installs it)";
+        return "feature_extractor.implementation=rtl: this build has no verilated RTL (built "
+               "without "
+               "Verilator or sanitized; bash scripts/setup.sh installs Verilator)";
     }
     auto text = [](const VerilatedFeatureParameters& m) {
         return std::to_string(m.width) + "x" + std::to_string(m.height) + ", algo.integral_bits " +

@@ -18,8 +18,9 @@ std::vector<VerilatedMatchParameters> verilated_match_models() {
 std::string verilated_match_problem(const VerilatedMatchParameters& p) {
     const std::vector<VerilatedMatchParameters> models = verilated_match_models();
     if (models.empty()) {
-        return "match_executor.implementation=rtl: this build has no verilated RTL (Verilator was "
-               "missing; bash scripts/setup.sh installs it)";
+        return "match_executor.implementation=rtl: this build has no verilated RTL (built without "
+               "Verilator "
+               "or sanitized; bash scripts/setup.sh installs Verilator)";
     }
     auto text = [](const VerilatedMatchParameters& m) {
         return "cores " + std::to_string(m.cores) + ", core_latency " +
