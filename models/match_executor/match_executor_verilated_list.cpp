@@ -34,7 +34,7 @@ std::string verilated_match_problem(const VerilatedMatchParameters& p) {
         built += (built.empty() ? "" : "; ") + text(m);
     }
     return "match_executor.implementation=rtl: no verilated match executor with " + text(p) +
-           " (this build has: " + built + "; cmake/rtl.cmake lists them)";
+           " (this build has: " + built + "; cmake/rtl_models.cmake lists them)";
 }
 
 }  // namespace binofeat::model
