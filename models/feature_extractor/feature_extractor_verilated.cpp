@@ -2,9 +2,7 @@
 // each behind VerilatedFeatureExtractor.
 #include "feature_extractor/feature_extractor_verilated.hpp"
 
-#include <verilated.h>
-#include <verilated_vcd_c.h>
-
+#include "common/verilated_clock.hpp"
 #include "feature_extractor_verilated_headers.hpp"  // generated: each model's header
 #include "match_executor_verilated_list.hpp"        // generated: BINOFEAT_VERILATED_FEATURE_...
 
@@ -15,35 +13,16 @@ namespace {
 template <typename Model>
 class Verilated : public VerilatedFeatureExtractor {
   public:
-    Verilated() : context_(std::make_unique<VerilatedContext>()) {
-        context_->traceEverOn(true);
-        model_ = std::make_unique<Model>(context_.get(), "feature_extractor");
-        model_->s_tvalid = 0;
-        model_->reset = 1;
-        for (int i = 0; i < 3; ++i) {
-            model_->clock = 0;
-            model_->eval();
-            model_->clock = 1;
-            model_->eval();
-        }
-        model_->reset = 0;
-        model_->clock = 0;
-        model_->eval();
-    }
-    ~Verilated() override {
-        if (vcd_) vcd_->close();
-        model_->final();
-    }
+    Verilated() : clock_("feature_extractor") {}
     VerilatedFeatureOutputs settle(bool valid, std::uint8_t pixel, bool first,
                                    std::int64_t threshold) override {
-        Model& m = *model_;
+        Model& m = clock_.model();
         m.s_tvalid = valid;
         m.s_tdata = pixel;
         m.s_tuser = first;
         m.s_tlast = 0;
         m.threshold = static_cast<std::uint64_t>(threshold);
-        m.clock = 0;
-        m.eval();
+        clock_.settle();
         VerilatedFeatureOutputs out;
         out.record_valid = m.record_valid;
         out.image_done = m.image_done;
@@ -60,26 +39,12 @@ class Verilated : public VerilatedFeatureExtractor {
         }
         return out;
     }
-    void edge() override {
-        model_->clock = 1;
-        model_->eval();
-        model_->clock = 0;
-    }
-    void trace(const std::string& vcd_path) override {
-        vcd_ = std::make_unique<VerilatedVcdC>();
-        model_->trace(vcd_.get(), 99);
-        vcd_->set_time_unit("1ps");
-        vcd_->set_time_resolution("1ps");
-        vcd_->open(vcd_path.c_str());
-    }
-    void dump(std::uint64_t ps) override {
-        if (vcd_) vcd_->dump(ps);
-    }
+    void edge() override { clock_.edge(); }
+    void trace(const std::string& vcd_path) override { clock_.trace(vcd_path); }
+    void dump(std::uint64_t ps) override { clock_.dump(ps); }
 
   private:
-    std::unique_ptr<VerilatedContext> context_;
-    std::unique_ptr<Model> model_;
-    std::unique_ptr<VerilatedVcdC> vcd_;
+    VerilatedClock<Model> clock_;
 };
 
 }  // namespace

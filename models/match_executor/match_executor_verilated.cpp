@@ -3,9 +3,7 @@
 // clear, records, injected).
 #include "match_executor/match_executor_verilated.hpp"
 
-#include <verilated.h>
-#include <verilated_vcd_c.h>
-
+#include "common/verilated_clock.hpp"
 #include "match_executor_verilated_headers.hpp"  // generated: each model's header
 #include "match_executor_verilated_list.hpp"     // generated: BINOFEAT_VERILATED_MODELS
 
@@ -16,27 +14,10 @@ namespace {
 template <typename Model>
 class Verilated : public VerilatedMatchExecutor {
   public:
-    Verilated() : context_(std::make_unique<VerilatedContext>()) {
-        context_->traceEverOn(true);
-        model_ = std::make_unique<Model>(context_.get(), "match_executor");
-        model_->reset = 1;
-        for (int i = 0; i < 3; ++i) {
-            model_->clock = 0;
-            model_->eval();
-            model_->clock = 1;
-            model_->eval();
-        }
-        model_->reset = 0;
-        model_->clock = 0;
-        model_->eval();
-    }
-    ~Verilated() override {
-        if (vcd_) vcd_->close();
-        model_->final();
-    }
+    Verilated() : clock_("match_executor") {}
 
     VerilatedMatchOutputs settle(const VerilatedMatchInputs& in) override {
-        Model& m = *model_;
+        Model& m = clock_.model();
         m.binocular = in.binocular;
         m.hamming_threshold = in.hamming_threshold;
         m.parallel_tolerance = in.parallel_tolerance;
@@ -57,8 +38,7 @@ class Verilated : public VerilatedMatchExecutor {
             m.rp_read_record[i] = in.rp_record[static_cast<std::size_t>(i)];
         }
         m.tx_ready = in.tx_ready;
-        m.clock = 0;
-        m.eval();
+        clock_.settle();
         VerilatedMatchOutputs out;
         out.frame_take = m.frame_take;
         out.release_previous = m.release_previous;
@@ -74,26 +54,12 @@ class Verilated : public VerilatedMatchExecutor {
         out.fsm_state = m.fsm_state;
         return out;
     }
-    void edge() override {
-        model_->clock = 1;
-        model_->eval();
-        model_->clock = 0;
-    }
-    void trace(const std::string& vcd_path) override {
-        vcd_ = std::make_unique<VerilatedVcdC>();
-        model_->trace(vcd_.get(), 99);
-        vcd_->set_time_unit("1ps");
-        vcd_->set_time_resolution("1ps");
-        vcd_->open(vcd_path.c_str());
-    }
-    void dump(std::uint64_t ps) override {
-        if (vcd_) vcd_->dump(ps);
-    }
+    void edge() override { clock_.edge(); }
+    void trace(const std::string& vcd_path) override { clock_.trace(vcd_path); }
+    void dump(std::uint64_t ps) override { clock_.dump(ps); }
 
   private:
-    std::unique_ptr<VerilatedContext> context_;
-    std::unique_ptr<Model> model_;
-    std::unique_ptr<VerilatedVcdC> vcd_;
+    VerilatedClock<Model> clock_;
 };
 
 }  // namespace
