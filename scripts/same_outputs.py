@@ -131,6 +131,49 @@ def run(sim, name, args, work):
     return done.returncode, out, (done.stderr.strip().splitlines() or [""])[-1]
 
 
+def vcd_values(path):
+    """A VCD as its signals (id -> scope.name) and, per timestamp, each changed signal's value at
+    the end of that instant (the last change written for it there wins, as a viewer shows it)."""
+    names, scope, at, values = {}, [], 0, {}
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            w = line.split()
+            if not w:
+                continue
+            if w[0] == "$scope":
+                scope.append(w[2])
+            elif w[0] == "$upscope":
+                scope.pop()
+            elif w[0] == "$var":
+                names[w[3]] = ".".join(scope + [w[4]])
+            elif w[0].startswith("#"):
+                at = int(w[0][1:])
+            elif w[0][0] in "bB" and len(w) == 2:
+                values.setdefault(at, {})[w[1]] = w[0][1:]
+            elif w[0][0] in "01xzXZ" and not w[0].startswith("$"):
+                values.setdefault(at, {})[w[0][1:]] = w[0][0]
+    return names, values
+
+
+def vcd_difference(pa, pb):
+    """What differs between two VCDs that are not byte for byte the same: the same signals with
+    the same value at the end of every instant ("the same changes, in another order within an
+    instant"), or the signals whose values differ."""
+    na, va = vcd_values(pa)
+    nb, vb = vcd_values(pb)
+    if na != nb:
+        return "trace.vcd: the signals differ"
+    moved = {}
+    for t in set(va) | set(vb):
+        a, b = va.get(t, {}), vb.get(t, {})
+        for sid in set(a) | set(b):
+            if a.get(sid) != b.get(sid):
+                moved[na[sid]] = moved.get(na[sid], 0) + 1
+    if not moved:
+        return "trace.vcd differs only in the order of changes within an instant"
+    return "trace.vcd differs: " + ", ".join(f"{n} at {c} instants" for n, c in sorted(moved.items()))
+
+
 def differences(a, b):
     found = []
     names = sorted(set(os.listdir(a)) | set(os.listdir(b)))
@@ -151,6 +194,8 @@ def differences(a, b):
         elif f == "config.cfg":
             if config_lines(pa) != config_lines(pb):
                 found.append("config.cfg: the parameters differ")
+        elif f.endswith(".vcd") and not filecmp.cmp(pa, pb, shallow=False):
+            found.append(vcd_difference(pa, pb))
         elif not filecmp.cmp(pa, pb, shallow=False):
             found.append(f"{f} differs")
     return found

@@ -43,6 +43,9 @@ Ddr3Memory::Ddr3Memory(sc_core::sc_module_name name, const Clock& pl, const DdrC
                        const AddressMap& map, Stats& stats, Tracer& tracer)
     : Ddr(name, pl, cfg, map, stats, tracer), device_(ddr3_timing(cfg)), round_([this](Request& r) {
           r.access = device_.access(r.address, r.length, r.write, pl_.at(r.start).value());
+          // Traced in the controller's order: a burst's data phase starting where the previous
+          // one's ends shows as the new burst, whichever requester the kernel resumes first.
+          trace_data(r, ps_time(r.access.first_data_ps), ps_time(r.access.data_end_ps));
           if (!r.write) {
               const auto w = static_cast<std::uint64_t>(cfg_.beat_bytes);
               r.read_end = read_channel(*channels_.at(static_cast<std::size_t>(r.port)), r,
@@ -104,7 +107,6 @@ std::uint64_t Ddr3Memory::transact(const Burst& burst, tlm::tlm_generic_payload&
     const std::uint64_t first_data = ps_value(a.first_data_ps), data_end = ps_value(a.data_end_ps);
     // The device is busy from when the controller took the burst to its last data beat.
     activity_.add(pl_.value_at(r.start), data_end);
-    trace_data(r, ps_time(a.first_data_ps), ps_time(a.data_end_ps));
     std::uint64_t response = 0;
     if (r.write) {
         response = edge_at_or_after(pl_, data_end);

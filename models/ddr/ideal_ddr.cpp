@@ -13,6 +13,8 @@ void IdealDdr::grant(Request& r) {
     r.start = std::max(r.arrival, next_free_);
     r.occupancy = static_cast<std::uint64_t>(std::ceil(r.length / cfg_.bytes_per_cycle));
     next_free_ = r.start + r.occupancy;
+    // Traced in the server's order (as Ddr3Memory does).
+    trace_data(r, pl_.at(r.start), pl_.at(next_free_));
 }
 
 // In cycles and kernel time values (Clock::value_at); an sc_time only for what leaves the model:
@@ -23,7 +25,6 @@ std::uint64_t IdealDdr::transact(const Burst& burst, tlm::tlm_generic_payload& p
     round_.join(r);
     const std::uint64_t start = r.start, end = r.start + r.occupancy;
     const std::uint64_t done = end + static_cast<std::uint64_t>(cfg_.latency_cycles);
-    trace_data(r, pl_.at(start), pl_.at(end));
     activity_.add(pl_.value_at(start), pl_.value_at(end));
     const sc_core::sc_time now = sc_core::sc_time_stamp();
     delay = pl_.at(done) - now;
