@@ -133,6 +133,8 @@ TEST(SceneSource, LoopsWhereTheMotionEnds) {
     EXPECT_EQ(s->frame(0, length).data, first);
     EXPECT_EQ(s->frame(1, 2 * length + 1).data, second);
     EXPECT_NE(s->frame(0, length - 1).data, first);
+    EXPECT_EQ(s->frame_key(length + 3), 3);
+    EXPECT_EQ(s->next_visit(3), length + 3);
 
     p.motion_z = 0;  // nothing to run into: a million frames
     auto far = make_scene_source(p, 1);
@@ -191,6 +193,13 @@ TEST(FileSource, RepeatedPairsShareAKey) {
     EXPECT_EQ(s->frame(1, 2).data, s->frame(1, 0).data);
     auto mono = make_file_source({l1, l2, l1}, {});
     EXPECT_EQ(0, mono->frame_key(2));
+    // The next visit of a pair's files, within the list.
+    EXPECT_EQ(2, s->next_visit(0));
+    EXPECT_EQ(-1, s->next_visit(1));
+    EXPECT_EQ(-1, s->next_visit(2));
+    EXPECT_EQ(-1, s->next_visit(3));
+    EXPECT_EQ(-1, s->next_visit(4));  // past the list
+    EXPECT_EQ(2, mono->next_visit(0));
 }
 
 TEST(FileSource, Monocular) {

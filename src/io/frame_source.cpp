@@ -64,6 +64,7 @@ class SceneSource final : public FrameSource {
 
     bool has_frame(int n) override { return n >= 0; }
     int frame_key(int n) override { return n < 0 ? -1 : n % gen_.params().frames; }
+    int next_visit(int n) override { return n < 0 ? -1 : n + gen_.params().frames; }
 
     std::string describe() const override {
         return "scene " + size_text(width(), height()) + " seed " +
@@ -162,6 +163,12 @@ class FileSource final : public FrameSource {
     }
     int frame_key(int n) override {
         return n < 0 ? -1 : keys_[static_cast<std::size_t>(n) % keys_.size()];
+    }
+    int next_visit(int n) override {
+        if (!has_frame(n)) return -1;
+        for (std::size_t m = static_cast<std::size_t>(n) + 1; m < keys_.size(); ++m)
+            if (keys_[m] == keys_[static_cast<std::size_t>(n)]) return static_cast<int>(m);
+        return -1;
     }
 
     std::string describe() const override { return describe_; }

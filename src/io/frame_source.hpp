@@ -31,6 +31,9 @@ class FrameSource {
     // the same key (>= 0) have the same images (a scene's frame n % length, a file pair listed
     // twice, a video's frame once its length is known). -1: not known. Ask after has_frame(n).
     virtual int frame_key(int /*n*/) { return -1; }
+    // The next frame after n with frame n's key (the same images), or -1: none, or not known.
+    // Ask after has_frame(n). A reader keeps what it worked out for a frame only for this.
+    virtual int next_visit(int /*n*/) { return -1; }
     // The inputs that ended before their own header said they would (a video cut short), one
     // line each naming the file, the frames read and the frames declared. Known once the end
     // has been read; empty for a source that cannot tell.

@@ -162,13 +162,17 @@ void FrameWork::read_task(int n) {
     Entry e;
     bool ok = true;
     int key = -1;  // the source's name for the frame's images, if it has one
-    bool seen = false;
+    bool seen = false, again = false;  // a visit of it was memoised; it comes again in the run
     try {
         bool held = true;
         {
             std::lock_guard<std::mutex> lk(inner_mutex_);
             held = inner_.has_frame(n);
             if (held) key = inner_.frame_key(n);
+            if (key >= 0) {
+                const int next = inner_.next_visit(n);
+                again = next >= 0 && (end_ < 0 || next < end_);
+            }
         }
         if (key >= 0) {
             std::lock_guard<std::mutex> lk(m_);
@@ -192,7 +196,9 @@ void FrameWork::read_task(int n) {
         ended_ = true;
     } else {
         const int cameras = inner_.cameras();
-        if (key >= 0 && !seen) {
+        // Memoised only if it comes again: frames that never repeat (a camera's) would fill the
+        // memo with fresh memory for nothing, page fault by page fault.
+        if (key >= 0 && !seen && again) {
             std::size_t bytes = 0;
             for (int c = 0; c < cameras; ++c) bytes += e.image[c]->data.size();
             if (memo_bytes_ + bytes <= kMemoBytes && memo_.emplace(key, e).second)

@@ -126,8 +126,9 @@ class FrameWork {
     std::mutex m_;            // the rest
     std::condition_variable changed_;
     std::map<int, Entry> entries_;
-    // The frames the source says repeat (FrameSource::frame_key), by key, with what is expected
-    // of them: a frame seen before is neither read nor extracted again. Up to kMemoBytes in
+    // The frames the source says repeat within the run (FrameSource::frame_key, next_visit), by
+    // key, with what is expected of them: a frame seen before is neither read nor extracted
+    // again. Up to kMemoBytes in
     // all (images, rectified copies, key points).
     std::map<int, Entry> memo_;
     std::size_t memo_bytes_ = 0;

@@ -57,6 +57,10 @@ std::vector<SurfacePlane> make_layout(const SceneParams& p);
 
 // Frame `frame`'s left camera, or its right one.
 Camera make_camera(const SceneParams& p, int frame, bool right);
+// Of make_camera(p, frame, ·): the focal length and the depth of the camera centre, which alone
+// decide whether a frame can be rendered (SceneGenerator::max_frames).
+double camera_focal(const SceneParams& p, int frame);
+double camera_depth(const SceneParams& p, int frame);
 
 // c0 + x * c1.
 struct Affine {

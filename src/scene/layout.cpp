@@ -61,6 +61,10 @@ std::vector<SurfacePlane> make_layout(const SceneParams& p) {
     return planes;
 }
 
+double camera_focal(const SceneParams& p, int frame) { return p.focal_px * std::pow(p.zoom, frame); }
+
+double camera_depth(const SceneParams& p, int frame) { return frame * p.motion_z; }
+
 Camera make_camera(const SceneParams& p, int frame, bool right) {
     const double a = frame * p.rotation_deg * kPi / 180.0;
     Camera cam{};
@@ -68,12 +72,12 @@ Camera make_camera(const SceneParams& p, int frame, bool right) {
     cam.s = std::sin(a);
     cam.cx = frame * p.motion_x;
     cam.cy = frame * p.motion_y;
-    cam.cz = frame * p.motion_z;
+    cam.cz = camera_depth(p, frame);
     if (right) {  // the baseline lies along the camera's own x axis
         cam.cx += cam.c * p.baseline;
         cam.cy += cam.s * p.baseline;
     }
-    cam.f = p.focal_px * std::pow(p.zoom, frame);
+    cam.f = camera_focal(p, frame);
     cam.px = (p.width - 1) / 2.0;
     cam.py = (p.height - 1) / 2.0;
     return cam;

@@ -150,15 +150,17 @@ void require(bool ok, const std::string& what) {
 // gets the reason.
 int first_impossible_frame(const SceneParams& p, int count, std::string* why) {
     const double nearest = make_layout(p).front().z;
+    // Without zoom and motion in z every frame is frame 0 here: it decides for all.
+    const bool still = p.zoom == 1.0 && p.motion_z == 0.0;
     for (int k = 0; k < count; ++k) {
-        const Camera cam = make_camera(p, k, false);
-        const double depth = nearest - cam.cz;
+        if (still && k == 1) return count;
+        const double f = camera_focal(p, k), depth = nearest - camera_depth(p, k);
         const char* problem = nullptr;
-        if (!(std::isfinite(cam.f) && cam.f >= 1 && cam.f <= 1e7)) {
+        if (!(std::isfinite(f) && f >= 1 && f <= 1e7)) {
             problem = "zoom takes the focal length outside 1..1e7 pixels";
         } else if (!(depth > 0)) {
             problem = "motion_z takes the camera past the nearest plane";
-        } else if (!(cam.f * p.baseline / depth <= kMaxDisparity)) {
+        } else if (!(f * p.baseline / depth <= kMaxDisparity)) {
             problem = "motion_z/zoom bring the nearest plane above 128 px disparity";
         }
         if (problem) {
