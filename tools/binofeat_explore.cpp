@@ -68,6 +68,7 @@ const char* kUsage =
     "                          local processes (default), GNU parallel on ssh logins, or one\n"
     "                          Slurm array task per point (the paths shared by every machine)\n"
     "  --jobs N                points at once (local), per login (parallel); default: the cores\n"
+    "                          (each point gets binofeat-sim --threads cores/N, at least 1)\n"
     "  --sshloginfile FILE     --engine parallel: one [cores/]sshlogin a line\n"
     "  --slurm-args \"...\"      --engine slurm: more sbatch options (partition, time limit)\n"
     "  --no-report             do not draw DIR/index.html\n"
@@ -87,6 +88,19 @@ const char* kUsage =
     "answer), 2 bad input (nothing run or written) or a result file that cannot be written,\n"
     "5 a point failed (no stats.json, or binofeat-sim exited 2), was interrupted or did not\n"
     "run, 130/143/129 stopped by SIGINT/SIGTERM/SIGHUP.\n";
+
+// binofeat-sim's --threads for each point, so that the points running at once do not
+// oversubscribe the cores of the machine they run on: its cores / the points at once, at least 1
+// (binofeat-sim runs that many workers beside its simulation thread; 1 is no second thread). For
+// GNU parallel and Slurm the command counts the cores where it runs (nproc; a Slurm task sees
+// its allocation); a Slurm task is one point. docs/explore.md, "Engines".
+std::string point_threads(const std::string& engine, int jobs) {
+    if (engine == "local")
+        return std::to_string(
+            std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / jobs));
+    const std::string per = engine == "slurm" ? "1" : std::to_string(jobs);
+    return "\"$(t=$(($(nproc) / " + per + ")); echo $((t > 0 ? t : 1)))\"";
+}
 
 struct Axis {
     std::string key;
@@ -485,7 +499,8 @@ int main(int argc, char** argv) {
             for (const std::string& b : base) cmd += " " + quote(b);
             for (const auto& [k, v] : p.set) cmd += " --set " + quote(k + "=" + v);
             if (!frames.empty()) cmd += " --frames " + quote(frames);
-            if (!sim_args.empty()) cmd += " " + sim_args;
+            cmd += " --threads " + point_threads(engine, jobs);
+            if (!sim_args.empty()) cmd += " " + sim_args;  // a --threads there wins
             // A point starts in an empty folder with its key (point.json); the exit code marks
             // it done; its stderr is kept beside its results. The shell traps the stop signals,
             // so it outlives them: it waits for binofeat-sim (which stops at a frame boundary,
