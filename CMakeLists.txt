@@ -297,7 +297,9 @@ set_tests_properties(test_ddr_trace PROPERTIES TIMEOUT 600 LABELS system)
 include(cmake/eval.cmake)
 include(cmake/rtl.cmake)
 if(BINOFEAT_BENCH)
-  add_executable(bench_sim bench/bench_sim.cpp)
+  # bench/speed.py's baseline for binofeat-ref: the same job with OpenCV ORB (docs/benchmarks.md).
+  add_executable(orb_pipeline bench/orb_pipeline.cpp)
+  target_link_libraries(orb_pipeline PRIVATE ${OpenCV_LIBS})
 endif()
 
 # Regression baselines: every preset's figures against tests/baselines/ (docs/baselines.md).

@@ -48,6 +48,8 @@ struct JpegCheck {
     jpeg_error_mgr mgr;
     std::jmp_buf jump;
     CheckResult* result;
+    ImageU8* grey;  // gets the image where libjpeg alone gives what OpenCV would (plain_jpeg)
+    bool decoded;   // it did
 };
 
 [[noreturn]] void jpeg_fail(j_common_ptr c) {
@@ -63,8 +65,24 @@ void jpeg_message(j_common_ptr c, int level) {
     if (level < 0) jpeg_fail(c);
 }
 
-// Decodes the whole JPEG stream up to EOI, output discarded (grey where libjpeg can give it, so
-// no colour conversion is spent on it).
+// Whether cv::imdecode(IMREAD_GRAYSCALE) of this JPEG is libjpeg's own grey output with its
+// default settings (OpenCV 4.6 asks libjpeg for JCS_GRAYSCALE and changes nothing else): 8-bit
+// YCbCr or grey, and no EXIF block (whose orientation OpenCV would apply). The others go to
+// OpenCV.
+bool plain_jpeg(const jpeg_decompress_struct& cinfo) {
+    if (cinfo.data_precision != 8 || cinfo.num_components == 4) return false;
+    if (cinfo.jpeg_color_space != JCS_YCbCr && cinfo.jpeg_color_space != JCS_GRAYSCALE)
+        return false;
+    for (jpeg_saved_marker_ptr m = cinfo.marker_list; m != nullptr; m = m->next)
+        if (m->marker == JPEG_APP0 + 1 && m->data_length >= 6 &&
+            std::memcmp(m->data, "Exif\0\0", 6) == 0)
+            return false;
+    return true;
+}
+
+// Decodes the whole JPEG stream up to EOI. A plain JPEG (plain_jpeg) is decoded into s.grey as
+// OpenCV would decode it; any other, output discarded (grey where libjpeg can give it, so no
+// colour conversion is spent on it).
 void run_jpeg_check(JpegCheck& s, const std::uint8_t* data, std::size_t size,
                     std::uint64_t max_pixels) {
     jpeg_decompress_struct& cinfo = s.cinfo;
@@ -78,6 +96,7 @@ void run_jpeg_check(JpegCheck& s, const std::uint8_t* data, std::size_t size,
     }
     jpeg_create_decompress(&cinfo);
     jpeg_mem_src(&cinfo, data, static_cast<unsigned long>(size));
+    jpeg_save_markers(&cinfo, JPEG_APP0 + 1, 0xFFFF);
     jpeg_read_header(&cinfo, TRUE);
     CheckResult& r = *s.result;
     r.width = cinfo.image_width;
@@ -89,6 +108,21 @@ void run_jpeg_check(JpegCheck& s, const std::uint8_t* data, std::size_t size,
     }
     if (cinfo.jpeg_color_space == JCS_YCbCr || cinfo.jpeg_color_space == JCS_GRAYSCALE)
         cinfo.out_color_space = JCS_GRAYSCALE;
+    if (s.grey != nullptr && plain_jpeg(cinfo)) {
+        jpeg_start_decompress(&cinfo);
+        ImageU8& img = *s.grey;
+        img.width = static_cast<int>(cinfo.output_width);
+        img.height = static_cast<int>(cinfo.output_height);
+        img.data.resize(static_cast<std::size_t>(r.width * r.height));
+        while (cinfo.output_scanline < cinfo.output_height) {
+            JSAMPROW row = img.data.data() + std::size_t{cinfo.output_scanline} * r.width;
+            jpeg_read_scanlines(&cinfo, &row, 1);
+        }
+        jpeg_finish_decompress(&cinfo);
+        jpeg_destroy_decompress(&cinfo);
+        s.decoded = true;
+        return;
+    }
     cinfo.dct_method = JDCT_IFAST;
     cinfo.do_fancy_upsampling = FALSE;
     jpeg_start_decompress(&cinfo);
@@ -99,11 +133,14 @@ void run_jpeg_check(JpegCheck& s, const std::uint8_t* data, std::size_t size,
     jpeg_destroy_decompress(&cinfo);
 }
 
-void check_jpeg(const std::uint8_t* data, std::size_t size, std::uint64_t max_pixels,
-                CheckResult& r) {
+// True if `grey` holds the image (a plain JPEG), false if OpenCV must decode it.
+bool check_jpeg(const std::uint8_t* data, std::size_t size, std::uint64_t max_pixels,
+                CheckResult& r, ImageU8& grey) {
     JpegCheck s{};
     s.result = &r;
+    s.grey = &grey;
     run_jpeg_check(s, data, size, max_pixels);
+    return s.decoded && r.verdict == Verdict::ok;
 }
 
 // libpng: errors and warnings jump back with the message. As for JPEG, what changes after
@@ -278,8 +315,10 @@ ImageU8 decode_grey(const std::uint8_t* data, std::size_t size, const std::strin
                          " file with a DICOM or DTED mark, which OpenCV would misread");
     }
     CheckResult check;
+    ImageU8 img;
+    bool decoded = false;  // by libjpeg alone, as OpenCV would have (no plugin to load)
     if (format == std::string("JPEG")) {
-        check_jpeg(data, size, max_pixels, check);
+        decoded = check_jpeg(data, size, max_pixels, check, img);
     } else if (format == std::string("PNG")) {
         check_png(data, size, max_pixels, check);
     }
@@ -288,8 +327,9 @@ ImageU8 decode_grey(const std::uint8_t* data, std::size_t size, const std::strin
                          "' is truncated or corrupt: " + one_line(check.message));
     }
     if (check.verdict == Verdict::too_large) too_large(name, check.width, check.height, max_pixels);
+    if (decoded) return img;
 
-    ImageU8 img;
+    img = ImageU8();
     std::string reason;
     bool not_8_bit = false;
     bool ok = false;
