@@ -7,15 +7,15 @@
 // measured.
 //
 // usage: orb_pipeline --left L... --right R... --out DIR
-#include <opencv2/core.hpp>
-#include <opencv2/features2d.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include <sys/stat.h>
 
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
-#include <sys/stat.h>
 #include <vector>
 
 namespace {
@@ -67,15 +67,16 @@ int main(int argc, char** argv) {
         orb->detectAndCompute(right, cv::noArray(), kr, dr);
         for (const auto* side : {&kl, &kr})
             for (const cv::KeyPoint& k : *side)
-                features << i << ',' << (side == &kl ? 'L' : 'R') << ',' << k.pt.x << ','
-                         << k.pt.y << ',' << k.response << '\n';
+                features << i << ',' << (side == &kl ? 'L' : 'R') << ',' << k.pt.x << ',' << k.pt.y
+                         << ',' << k.response << '\n';
         const auto match = [&](const char* kind, const cv::Mat& other_descriptors,
                                const std::vector<cv::KeyPoint>& other) {
             if (dl.empty() || other_descriptors.empty()) return;
             std::vector<std::vector<cv::DMatch>> nearest;
             matcher.knnMatch(dl, other_descriptors, nearest, 2);
             for (const auto& pair : nearest) {
-                if (pair.empty() || (pair.size() == 2 && pair[0].distance >= 0.8f * pair[1].distance))
+                if (pair.empty() ||
+                    (pair.size() == 2 && pair[0].distance >= 0.8f * pair[1].distance))
                     continue;
                 const cv::DMatch& m = pair[0];
                 matches << i << ',' << kind << ',' << kl[m.queryIdx].pt.x << ','

@@ -131,6 +131,7 @@ void Soc::build_chain(ResultSink& results) {
         [&results](ImageFeatures&& f) { results.image_features(std::move(f)); });
     ExpectedImages expected;
     if (work_) expected = [this](int camera, int n) { return work_->expected(camera, n); };
+    if (!cfg_.check_mode) rectifier->use_expected(expected);
     feature_extractor =
         make_feature_extractor("feature_extractor", cfg_.feature_extractor, cfg_.width, cfg_.height,
                                cfg_.algo.extractor, pl_, twin, *rectifier, *multi_buffer, stats,

@@ -20,10 +20,6 @@
 
 namespace binofeat::model {
 
-// What the worker threads expect camera c's camera frame n to give (nullptr: not known).
-using ExpectedImages =
-    std::function<std::shared_ptr<const ExpectedImage>(int camera, int camera_frame)>;
-
 // The parameters are FeatureExtractor's, and: `input`, the rectifier whose lanes feed the
 // extractor's (one per lane); `expected`, FeatureExtractor::expected (the cycle-level twin
 // extracts every row itself and takes none).

@@ -43,6 +43,7 @@
 #include "common/stream_wires.hpp"
 #include "common/tracer.hpp"
 #include "frame_buffers/frame_buffers.hpp"
+#include "io/frame_work.hpp"
 #include "rectifier_config.hpp"
 
 namespace binofeat::model {
@@ -63,6 +64,12 @@ class RectifierBase : public sc_core::sc_module {
     virtual StreamOutput output(int lane) = 0;
 
     int lanes() const { return static_cast<int>(lanes_.size()); }
+    // What the worker threads expect of each camera frame (FrameWork::expected): a real map's
+    // rows are then copied from its rectified image while every source row they need, as read
+    // from DDR, equals the camera image it was worked out from (remap_row on the first that
+    // differs, and from there on). The rows are the same either way; only the time to work
+    // them out differs.
+    void use_expected(ExpectedImages expected) { expected_ = std::move(expected); }
     // Where the map lives and what it costs: table size, DDR traffic, on-chip bits.
     nlohmann::ordered_json map_figures() const;
 
@@ -79,6 +86,11 @@ class RectifierBase : public sc_core::sc_module {
         int loaded = 0;       // source rows below this have been read
         int evicted = 0;      // source rows below this have left the buffer
         ImageU8 source;       // the rows read so far (the line buffer's contents)
+        // What the worker threads made of the camera's image (use_expected), asked for at the
+        // image's first output row; dropped at the first source row that differs from it.
+        std::shared_ptr<const ExpectedImage> expected;
+        bool asked = false;
+        int checked = 0;  // source rows below this equal the expected camera image's
     };
     struct Lane {
         std::deque<std::shared_ptr<Job>> jobs;
@@ -108,7 +120,7 @@ class RectifierBase : public sc_core::sc_module {
     bool lut_row_loaded(const Lane& lane, const Job& job, int y) const;
     void count_lut_wait(std::uint64_t cycles);
     // The rectified row y of the job's image (width_ pixels).
-    void rectify_row(const Job& job, int y, std::uint8_t* row) const;
+    void rectify_row(Job& job, int y, std::uint8_t* row) const;
     // Row y has left: its LUT entries and the source rows no later row needs are freed.
     void row_sent(Lane& lane, Job& job, int y);
     // The image's last row has left at `end`: the rest of the buffer is freed, the stage is
@@ -139,6 +151,7 @@ class RectifierBase : public sc_core::sc_module {
     void read_rows(std::uint64_t address, std::uint8_t* data, std::size_t bytes, unsigned engine);
 
     RectifierConfig cfg_;
+    ExpectedImages expected_;
     int cameras_;
     AxiPort port_;
     AddressMap map_;

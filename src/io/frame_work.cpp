@@ -161,7 +161,7 @@ void FrameWork::schedule_locked() {
 void FrameWork::read_task(int n) {
     Entry e;
     bool ok = true;
-    int key = -1;  // the source's name for the frame's images, if it has one
+    int key = -1;                      // the source's name for the frame's images, if it has one
     bool seen = false, again = false;  // a visit of it was memoised; it comes again in the run
     try {
         bool held = true;
@@ -229,6 +229,7 @@ void FrameWork::expect_task(int n, int key, int camera, std::shared_ptr<const Im
     WorkerExtractor& mine = t_extractor;
     try {
         x = std::make_shared<ExpectedImage>();
+        x->camera = image;
         x->rectified = identity_[camera]
                            ? image
                            : std::make_shared<const ImageU8>(remap(*image, *maps_[camera]));

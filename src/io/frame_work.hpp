@@ -27,11 +27,17 @@ namespace binofeat {
 // One camera frame as the extractor should see it: rectified, with the key points each row
 // completes (the Extractor's output for row y is features[row_end[y - 1], row_end[y]) ).
 struct ExpectedImage {
+    // The camera's image it was worked out from.
+    std::shared_ptr<const ImageU8> camera;
     // The camera's own image where its rectification is the identity (no copy).
     std::shared_ptr<const ImageU8> rectified;
     std::vector<Feature> features;
     std::vector<std::uint32_t> row_end;
 };
+
+// What the worker threads expect camera c's camera frame n to give (nullptr: not known).
+using ExpectedImages =
+    std::function<std::shared_ptr<const ExpectedImage>(int camera, int camera_frame)>;
 
 // An Extractor that takes its key points from an ExpectedImage while the rows pushed are the
 // expected image's, byte for byte, and extracts them itself from the first row that differs

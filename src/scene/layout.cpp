@@ -61,9 +61,13 @@ std::vector<SurfacePlane> make_layout(const SceneParams& p) {
     return planes;
 }
 
-double camera_focal(const SceneParams& p, int frame) { return p.focal_px * std::pow(p.zoom, frame); }
+double camera_focal(const SceneParams& p, int frame) {
+    return p.focal_px * std::pow(p.zoom, frame);
+}
 
-double camera_depth(const SceneParams& p, int frame) { return frame * p.motion_z; }
+double camera_depth(const SceneParams& p, int frame) {
+    return frame * p.motion_z;
+}
 
 Camera make_camera(const SceneParams& p, int frame, bool right) {
     const double a = frame * p.rotation_deg * kPi / 180.0;

@@ -79,15 +79,25 @@ struct Record {
     std::map<std::uint64_t, std::string> banks;  // bank 0 of each camera, half a cycle after
     std::uint64_t lut_bytes_read = 0, lut_wait_cycles = 0;
     nlohmann::ordered_json figures;
-    bool pixels_match = true;  // every row as the golden remap_row gives it
+    bool pixels_match = true;                       // every row as the golden remap_row gives it
+    std::vector<std::vector<std::uint8_t>> pixels;  // each output row's
 };
 std::map<std::string, Record> g_record;
+
+// What the worker threads expect of the frame (RectifierBase::use_expected).
+enum class Expected {
+    none,
+    marked,       // the camera images as in DDR; rectified images of a mark (kMark) instead
+    marked_wrong  // the same, but the left camera image differs from DDR's in row 3
+};
+constexpr std::uint8_t kMark = 0xA5;
 
 struct Case {
     bool real_map;
     std::string where;  // rectifier.map
     int lut_fifo_rows;
     std::vector<std::uint64_t> samples;
+    Expected expected = Expected::none;
 };
 
 std::uint8_t pixel(int camera, int x, int y) {
@@ -167,6 +177,7 @@ struct ExtractorInput : sc_core::sc_module {
         delay = sc_core::SC_ZERO_TIME;
         const std::uint64_t start = pl.now_edge();
         record.out.push_back({start, t.camera, t.line, t.sof, t.eof});
+        record.pixels.emplace_back(t.data, t.data + t.beats);
         std::vector<std::uint8_t> expected(kWidth);
         remap_row(source[t.camera], *maps[t.camera], t.line, expected.data());
         if (t.beats != kWidth || std::memcmp(expected.data(), t.data, kWidth) != 0)
@@ -192,6 +203,7 @@ struct Bench : sc_core::sc_module {
     std::unique_ptr<Rectifier> rectifier;
     std::unique_ptr<Memory> memory;
     std::unique_ptr<ExtractorInput> extractor;
+    std::shared_ptr<const ExpectedImage> expected_[2];
 
     Bench(sc_core::sc_module_name n, const Case& k)
         : sc_module(n), record(g_record[std::string(basename())]), c(k) {
@@ -214,6 +226,18 @@ struct Bench : sc_core::sc_module {
         memory = std::make_unique<Memory>(("memory_" + name).c_str(), pl, map, record);
         extractor =
             std::make_unique<ExtractorInput>(("extractor_" + name).c_str(), pl, record, maps);
+        if (c.expected != Expected::none) {
+            for (int camera = 0; camera < 2; ++camera) {
+                auto x = std::make_shared<ExpectedImage>();
+                ImageU8 image = extractor->source[camera];
+                if (c.expected == Expected::marked_wrong && camera == 0) image.at(5, 3) ^= 1;
+                x->camera = std::make_shared<const ImageU8>(std::move(image));
+                x->rectified = std::make_shared<const ImageU8>(kWidth, kHeight, kMark);
+                expected_[camera] = x;
+            }
+            rectifier->use_expected(
+                [this](int camera, int n) { return n == 0 ? expected_[camera] : nullptr; });
+        }
         rectifier->rect2ddr.bind(memory->rect2ddr);
         rectifier->rect2fe(0).bind(extractor->rect2fe);
         SC_HAS_PROCESS(Bench);
@@ -248,6 +272,9 @@ const std::map<std::string, Case> kCases = {
     {"lut_bram", {true, "lut_bram", 4, {409, 410, 921, 922}}},
     {"lut_ddr", {true, "lut_ddr", 4, {409, 410, 921, 922}}},
     {"lut_ddr_one_row", {true, "lut_ddr", 1, {487, 488, 1207, 1208}}},
+    {"expected", {true, "lut_bram", 4, {}, Expected::marked}},
+    {"expected_wrong", {true, "lut_bram", 4, {}, Expected::marked_wrong}},
+    {"expected_identity", {false, "lut_bram", 4, {}, Expected::marked}},
 };
 
 using Reads = std::vector<Read>;
@@ -373,6 +400,43 @@ TEST(RectifierLut, InDdrAOneRowFifoAddsItsFetchToEveryRow) {
                         {560, 650, 740, 830, 920, 1010, 1100, 1190}),
               r.rows);
     EXPECT_EQ((States{{487, "R/R"}, {488, "-/R"}, {1207, "-/R"}, {1208, "-/-"}}), r.banks);
+    EXPECT_TRUE(r.pixels_match);
+}
+
+// The worker threads' rectified rows are taken while the source rows read from DDR equal the
+// camera image they were worked out from (here marked, to tell them from remap_row's), and the
+// timing is the same either way.
+TEST(RectifierExpected, RowsAreTakenWhileTheSourceRowsAreAsExpected) {
+    const Record& r = g_record["expected"];
+    EXPECT_EQ(g_record["lut_bram"].out, r.out);
+    EXPECT_EQ(g_record["lut_bram"].rows, r.rows);
+    ASSERT_EQ(2u * kHeight, r.pixels.size());
+    for (const auto& row : r.pixels) EXPECT_EQ(std::vector<std::uint8_t>(kWidth, kMark), row);
+}
+
+// Left row 3 differs from the expected camera image: output rows 0 and 1 (source rows 0..2)
+// are the expected ones, row 2 (source rows 2 and 3) and every later row of the image are
+// remap_row's of what DDR holds; the right image is as expected again.
+TEST(RectifierExpected, FromTheFirstSourceRowThatDiffersTheRowsAreRemapped) {
+    const Record& r = g_record["expected_wrong"];
+    ASSERT_EQ(2u * kHeight, r.pixels.size());
+    const std::vector<std::uint8_t> mark(kWidth, kMark);
+    const RectifyMap map = half_row_map();
+    ImageU8 source(kWidth, kHeight);
+    for (int y = 0; y < kHeight; ++y)
+        for (int x = 0; x < kWidth; ++x) source.at(x, y) = pixel(0, x, y);
+    for (int y = 0; y < kHeight; ++y) {
+        std::vector<std::uint8_t> remapped(kWidth);
+        remap_row(source, map, y, remapped.data());
+        EXPECT_EQ(y < 2 ? mark : remapped, r.pixels[static_cast<std::size_t>(y)]) << "row " << y;
+    }
+    for (int y = kHeight; y < 2 * kHeight; ++y)
+        EXPECT_EQ(mark, r.pixels[static_cast<std::size_t>(y)]) << "right row " << y - kHeight;
+}
+
+// An identity map copies what DDR holds, whatever is expected.
+TEST(RectifierExpected, AnIdentityMapCopiesTheSourceRows) {
+    const Record& r = g_record["expected_identity"];
     EXPECT_TRUE(r.pixels_match);
 }
 
