@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <systemc>
@@ -17,7 +18,8 @@
 
 namespace binofeat::model {
 
-// `Request` has the fields port, id, arrival and granted (Ddr::Burst and what derives from it).
+// `Request` has the fields port, id, arrival, granted and returned (an sc_event*; Ddr::Burst and
+// what derives from it).
 template <class Request>
 class ArbitrationRound {
   public:
@@ -30,6 +32,12 @@ class ArbitrationRound {
         options.set_sensitivity(&wake_);
         sc_core::sc_spawn([this] { close(); }, sc_core::sc_gen_unique_name("arbitration"),
                           &options);
+        sc_core::sc_spawn_options admitting;
+        admitting.spawn_method();
+        admitting.dont_initialize();
+        admitting.set_sensitivity(&due_);
+        sc_core::sc_spawn([this] { admit(); }, sc_core::sc_gen_unique_name("admission"),
+                          &admitting);
     }
 
     // Joins the current round and returns (in an SC_THREAD) once the round has been granted, in
@@ -39,17 +47,72 @@ class ArbitrationRound {
     // not the order in which the kernel runs the processes, decides among them. A request made
     // in the closing delta itself opens the next round.
     void join(Request& r) {
-        if (round_.empty()) wake_.notify(sc_core::SC_ZERO_TIME);
-        const std::size_t slot = round_.size();
-        if (slot == returned_.size()) returned_.push_back(std::make_unique<sc_core::sc_event>());
-        round_.push_back(&r);
-        last_join_delta_ = sc_core::sc_delta_count();
-        // The process waits, without polling, for its slot's event: the closing method notifies
-        // it for the delta after the grant.
-        while (!r.granted) sc_core::wait(*returned_[slot]);
+        sc_core::sc_event& returned = take_event(r);
+        enter(r);
+        wait_for_grant(r, returned);
+    }
+
+    // As join(), at `start` (now or later: the first delta of that time step, where a process
+    // woken then would join), without waking the calling process before: a write joins when
+    // its port has taken its data.
+    void join_at(Request& r, const sc_core::sc_time& start) {
+        const sc_core::sc_time now = sc_core::sc_time_stamp();
+        if (start <= now) return join(r);
+        sc_core::sc_event& returned = take_event(r);
+        pending_.push_back({start, &r});
+        due_.notify(start - now);  // an earlier one already notified stays
+        wait_for_grant(r, returned);
     }
 
   private:
+    struct Pending {
+        sc_core::sc_time start;
+        Request* request;
+    };
+
+    sc_core::sc_event& take_event(Request& r) {
+        if (free_.empty()) {
+            events_.push_back(std::make_unique<sc_core::sc_event>());
+            free_.push_back(events_.back().get());
+        }
+        sc_core::sc_event* e = free_.back();
+        free_.pop_back();
+        r.returned = e;
+        return *e;
+    }
+
+    void enter(Request& r) {
+        if (round_.empty()) wake_.notify(sc_core::SC_ZERO_TIME);
+        round_.push_back(&r);
+        last_join_delta_ = sc_core::sc_delta_count();
+    }
+
+    // The process waits, without polling, for its event: the closing method notifies it for
+    // the delta after the grant.
+    void wait_for_grant(Request& r, sc_core::sc_event& returned) {
+        while (!r.granted) sc_core::wait(returned);
+        free_.push_back(&returned);
+    }
+
+    // The admitting method: in the first delta of a time step some pending request starts at,
+    // those requests join the round (in the order they were made), and the next one is due.
+    void admit() {
+        const sc_core::sc_time now = sc_core::sc_time_stamp();
+        std::size_t kept = 0;
+        for (const Pending& p : pending_) {
+            if (p.start <= now) {
+                enter(*p.request);
+            } else {
+                pending_[kept++] = p;
+            }
+        }
+        pending_.resize(kept);
+        if (pending_.empty()) return;
+        sc_core::sc_time next = pending_.front().start;
+        for (const Pending& p : pending_) next = std::min(next, p.start);
+        due_.notify(next - now);
+    }
+
     // The closing method: it runs in the delta after a round's first request and in every delta
     // after that until one passed without a join; then it grants the round.
     void close() {
@@ -58,9 +121,10 @@ class ArbitrationRound {
             sc_core::next_trigger(sc_core::SC_ZERO_TIME);
             return;
         }
-        // The requests return in the order they joined: the slots' events are notified in it.
-        for (std::size_t slot = round_.size(); slot-- > 0;)
-            returned_[slot]->notify(sc_core::SC_ZERO_TIME);
+        // The requests return in the order they joined: their events are notified the last
+        // first, as the kernel triggers a delta's notifications in the reverse of their order.
+        for (std::size_t i = round_.size(); i-- > 0;)
+            round_[i]->returned->notify(sc_core::SC_ZERO_TIME);
         grant_round();
     }
 
@@ -85,10 +149,13 @@ class ArbitrationRound {
     }
 
     std::function<void(Request&)> grant_;
-    std::vector<Request*> round_;  // requests of the current round, in the order they joined
-    // One event per place in a round: a waiting request's return (kept for the next rounds).
-    std::vector<std::unique_ptr<sc_core::sc_event>> returned_;
+    std::vector<Request*> round_;   // requests of the current round, in the order they joined
+    std::vector<Pending> pending_;  // requests made for a later time step (join_at)
+    // A waiting request's return: one event per request in flight, reused.
+    std::vector<std::unique_ptr<sc_core::sc_event>> events_;
+    std::vector<sc_core::sc_event*> free_;
     sc_core::sc_event wake_;  // a round has opened: the closing method runs in the next delta
+    sc_core::sc_event due_;   // a pending request's time step has come
     std::uint64_t last_join_delta_ = 0;
 };
 

@@ -104,6 +104,7 @@ class Ddr : public sc_core::sc_module {
         unsigned length = 0;
         bool write = false;
         bool granted = false;  // its arbitration round has been granted (arbitration.hpp)
+        sc_core::sc_event* returned = nullptr;  // what its process waits on meanwhile
     };
     struct Port {
         std::string name, master;

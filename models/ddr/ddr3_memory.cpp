@@ -97,9 +97,8 @@ std::uint64_t Ddr3Memory::transact(const Burst& burst, tlm::tlm_generic_payload&
         port.write_free = r.start;
         port.write_busy->add(pl_.value_at(r.start - beats), pl_.value_at(r.start));
     }
-    pl_.wait_until(r.start);
     r.arrival = r.start;  // the controller's order: when it has the request
-    round_.join(r);
+    round_.join_at(r, pl_.at(r.start));
     const Ddr3Access& a = r.access;
     port.hits += static_cast<std::uint64_t>(a.row_hits);
     port.misses += static_cast<std::uint64_t>(a.row_misses);
