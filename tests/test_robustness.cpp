@@ -399,18 +399,21 @@ TEST(Inputs, AVideoCutShortWarnsAndIsCounted) {
     EXPECT_EQ(0, json::parse(slurp("cut_out/stats.json"))["inputs"]["truncated"].get<int>());
 }
 
-// The image and video plugin (src/io/media.hpp) is loaded only to read files: a copy of the
-// program without it runs the built-in scene, and names the plugin, in one line, for files.
+// The image and video plugin (src/io/media.hpp) is loaded only to read what libjpeg alone
+// cannot (src/io/image_io.cpp: a plain JPEG needs no OpenCV): a copy of the program without it
+// runs the built-in scene and plain JPEGs, and names the plugin, in one line, for a PNG.
 TEST(BadInput, AMissingMediaPluginIsOneLineAndTheSceneNeedsNone) {
     ASSERT_EQ(0, std::system("rm -rf lonely && mkdir lonely && cp " BINOFEAT_BINARY_DIR
                              "/binofeat-sim lonely/"));
     EXPECT_EQ(0, binofeat::test::run_program(
                      "lonely/binofeat-sim", "--quiet --out lonely/scene " + kSmall + "--frames 2"));
+    EXPECT_EQ(0, binofeat::test::run_program("lonely/binofeat-sim",
+                                             "--quiet --out lonely/jpeg --left " + kData +
+                                                 "/left01.jpg --right " + kData + "/right01.jpg"));
     std::string err;
-    const int rc = binofeat::test::run_program("lonely/binofeat-sim",
-                                               "--quiet --out lonely/files --left " + kData +
-                                                   "/left01.jpg --right " + kData + "/right01.jpg",
-                                               &err);
+    const int rc = binofeat::test::run_program(
+        "lonely/binofeat-sim", "--quiet --out lonely/files --image " + kData + "/basketball1.png",
+        &err);
     EXPECT_EQ(2, rc);
     EXPECT_EQ(0u, err.find("binofeat-sim: error: ")) << err;
     EXPECT_NE(std::string::npos, err.find("libbinofeat_media.so")) << err;

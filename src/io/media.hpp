@@ -1,5 +1,6 @@
 // OpenCV's image decoders and video reader behind a plugin (libbinofeat_media.so, built beside
-// the programs) that is loaded when a program first decodes an image file or opens a video.
+// the programs) that is loaded when a program first decodes an image file libjpeg alone cannot
+// (image_io.cpp: a PNG, a CMYK or EXIF JPEG, ...) or opens a video.
 // OpenCV's imgcodecs and videoio bring in some 220 shared libraries (GDAL, GDCM, FFmpeg,
 // GStreamer, ...), whose loading and start-up cost a program about a quarter of a second; a run
 // on the built-in scene never loads them. The plugin holds only the OpenCV calls: the checks
