@@ -19,6 +19,8 @@ import subprocess
 import sys
 
 SOURCE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(SOURCE, "traces"))
+import vcd  # noqa: E402  traces/vcd.py
 DATA = "/usr/share/doc/opencv-doc/examples/data"
 CALIB = f"--set rect.calib={SOURCE}/configs/opencv_stereo_calib.yml"
 PAPER = f"--config {SOURCE}/configs/paper.cfg"
@@ -134,25 +136,10 @@ def run(sim, name, args, work):
 def vcd_values(path):
     """A VCD as its signals (id -> scope.name) and, per timestamp, each changed signal's value at
     the end of that instant (the last change written for it there wins, as a viewer shows it)."""
-    names, scope, at, values = {}, [], 0, {}
-    with open(path, encoding="utf-8") as f:
-        for line in f:
-            w = line.split()
-            if not w:
-                continue
-            if w[0] == "$scope":
-                scope.append(w[2])
-            elif w[0] == "$upscope":
-                scope.pop()
-            elif w[0] == "$var":
-                names[w[3]] = ".".join(scope + [w[4]])
-            elif w[0].startswith("#"):
-                at = int(w[0][1:])
-            elif w[0][0] in "bB" and len(w) == 2:
-                values.setdefault(at, {})[w[1]] = w[0][1:]
-            elif w[0][0] in "01xzXZ" and not w[0].startswith("$"):
-                values.setdefault(at, {})[w[0][1:]] = w[0][0]
-    return names, values
+    trace, values = vcd.read(path), {}
+    for at, sid, value in trace.changes:
+        values.setdefault(at, {})[sid] = value
+    return {sid: trace.full_name(sid) for sid in trace.signals}, values
 
 
 def vcd_difference(pa, pb):

@@ -27,6 +27,7 @@ fi
 sim="$(realpath "$1")"
 src="$(realpath "$2")"
 py=/usr/bin/python3 # not the python3 on PATH (a different build)
+export PYTHONPATH="$src/traces" # check.py reads the traces with traces/vcd.py
 shot_out="$PWD/test_gtkwave.png"
 
 if ! command -v Xvfb >/dev/null 2>&1; then
@@ -101,33 +102,18 @@ cat >"$tmp/check.py" <<'EOF'
 """check.py plan VCD GTKW TCL EXPECT | check.py verify EXPECT OUTPUT LABEL | check.py shot XWD PNG"""
 import struct, sys, zlib
 
+import vcd as vcdlib  # traces/vcd.py (PYTHONPATH)
+
 
 def vcd(path):
-    """{full name with [msb:0]: [(time, value)]}, min and max time."""
-    ids, changes, t, tmin = {}, {}, 0, None
-    scope = []
-    with open(path) as f:
-        for line in f:
-            w = line.split()
-            if not w:
-                continue
-            if w[0] == "$scope":
-                scope.append(w[2])
-            elif w[0] == "$upscope":
-                scope.pop()
-            elif w[0] == "$var":
-                width = int(w[2])
-                full = ".".join(scope + [w[4]]) + (f"[{width - 1}:0]" if width > 1 else "")
-                ids[w[3]] = full
-                changes[full] = []
-            elif w[0].startswith("#"):
-                t = int(w[0][1:])
-                tmin = t if tmin is None else tmin
-            elif w[0].startswith("b") and len(w) == 2 and w[1] in ids:
-                changes[ids[w[1]]].append((t, int(w[0][1:], 2)))
-            elif w[0][0] in "01" and w[0][1:] in ids:
-                changes[ids[w[0][1:]]].append((t, int(w[0][0])))
-    return changes, tmin, t
+    """{full name with [msb:0]: [(time, value)]}, min and max time (traces/vcd.py)."""
+    trace = vcdlib.read(path)
+    changes = {trace.full_name(sid, with_width=True): [] for sid in trace.signals}
+    for t, sid, value in trace.changes:
+        if value in ("x", "z", "X", "Z"):
+            continue
+        changes[trace.full_name(sid, with_width=True)].append((t, int(value, 2)))
+    return changes, trace.first, trace.last if trace.last is not None else 0
 
 
 def translated(gtkw):

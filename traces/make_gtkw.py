@@ -22,6 +22,8 @@ import math
 import os
 import re
 
+import vcd  # traces/vcd.py, beside this script
+
 ORDER = ["camera_L", "camera_R", "capture_L", "capture_R", "frame_buffers", "ddr", "rectifier",
          "feature_extractor", "multi_buffer", "match_executor", "tx_fifo", "dma", "arm",
          "ethernet"]
@@ -48,23 +50,11 @@ WAVE_PX = 1040  # the wave area's width in pixels at that size (measured with GT
 
 
 def read_signals(path):
-    scope, signals, first = [], {}, None
-    with open(path) as f:
-        for line in f:
-            t = line.split()
-            if not t:
-                continue
-            if t[0] == "$scope":
-                scope.append(t[2])
-            elif t[0] == "$upscope":
-                scope.pop()
-            elif t[0] == "$var":
-                width, name = int(t[2]), t[4]
-                block = scope[1] if len(scope) > 1 else scope[0]
-                full = ".".join(scope + [name]) + (f"[{width - 1}:0]" if width > 1 else "")
-                signals.setdefault(block, []).append((name, full, width))
-            elif t[0] == "$enddefinitions":
-                break
+    """{block: [(name, full name with [msb:0], width)]}, the block a signal's module under soc."""
+    trace, signals = vcd.read(path, definitions_only=True), {}
+    for sid, (scope, name, width) in trace.signals.items():
+        block = scope[1] if len(scope) > 1 else scope[0]
+        signals.setdefault(block, []).append((name, trace.full_name(sid, with_width=True), width))
     return signals
 
 
