@@ -10,6 +10,8 @@
 //
 // The parts, in the order they act: options.hpp (the command line into a RunSpec), run.hpp (the
 // SoC built and simulated), reports.hpp (stats.json, config.cfg, the baseline, the summary).
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -88,6 +90,11 @@ int sc_main(int argc, char** argv) {
 // program's own one-line messages).
 int main(int argc, char** argv) {
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
+    // Frames come and go at a few hundred kilobytes each: glibc would give such blocks back to
+    // the system and fault them in again, page by page (docs/speed.md). Kept in the process,
+    // they are reused; the peak is the same.
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     try {
         cli::watch_stop_signals(on_stop_signal);  // before the program's own threads
     } catch (const std::exception& e) {
