@@ -197,6 +197,7 @@ binofeat_test(test_ref_tool LIBS binofeat_io LABELS fast)
 binofeat_test(test_frame_source LIBS binofeat_io LABELS fast)
 binofeat_test(test_frame_work LIBS binofeat_io LABELS fast)
 binofeat_test(test_image_io LIBS binofeat_io PNG::PNG LABELS fast)
+binofeat_test(test_results LIBS binofeat_io LABELS fast)
 
 if(BINOFEAT_BENCH)
   find_package(benchmark REQUIRED)

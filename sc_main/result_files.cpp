@@ -36,7 +36,8 @@ void ResultFiles::packet(PcapRecord&& r) {
     if (!udp_payload(r.frame, payload_) || !parse_payload(payload_.data(), payload_.size(), v))
         return;
     Frame& f = open_[v.frame];
-    for (std::uint64_t w : v.words) f.matches.push_back(unpack_result(w, v.frame));
+    for (std::uint64_t w : v.words)
+        f.matches.push_back(unpack_result(w, v.frame, v.coordinate_bits));
     if (v.last) {
         f.complete = true;
         write_ready();

@@ -138,6 +138,7 @@ void Soc::build_chain(ResultSink& results) {
     tx_fifo = std::make_unique<TxFifo>("tx_fifo", cfg_.tx_fifo.depth, stats, tracer_);
     MatchExecutorSurroundings surroundings;
     surroundings.binocular = cfg_.binocular();
+    surroundings.coordinate_bits = cfg_.coordinate_bits;
     surroundings.register_access_cycles = register_access_cycles;
     surroundings.injected_cycles = cfg_.check_inject_cycles;
     surroundings.section_records = cfg_.algo.max_records;
@@ -149,10 +150,11 @@ void Soc::build_chain(ResultSink& results) {
     dma = std::make_unique<Dma>("dma", cfg_.dma, register_access_cycles, port, pl_, *tx_fifo, stats,
                                 tracer_);
     // The driver's constants: the thresholds it programs, the cameras it enables, the result
-    // ring it reads and the UDP payload it fills.
+    // ring it reads and the UDP payload it fills (its size, and its version by the result
+    // words' coordinate width).
     const ArmSoftware software{cfg_.algo.match, cfg_.binocular(),
                                static_cast<std::uint64_t>(cfg_.dma.ring_bytes),
-                               cfg_.ethernet.max_payload};
+                               cfg_.ethernet.max_payload, cfg_.coordinate_bits};
     arm = std::make_unique<Arm>("arm", cfg_.arm, software, port, pl_, stats, tracer_);
     ethernet = std::make_unique<EthernetMac>("ethernet", cfg_.ethernet, stats, tracer_);
     ethernet->on_sent = [&results](PcapRecord&& r) { results.packet(std::move(r)); };

@@ -1,5 +1,6 @@
 #include "soc_config.hpp"
 
+#include "common/address_map.hpp"
 #include "feature_extractor/feature_extractor_verilated.hpp"
 #include "io/algo_params.hpp"
 #include "io/params.hpp"
@@ -10,10 +11,15 @@ namespace binofeat::model {
 
 void register_params(ParamTable& t, SocConfig& c) {
     t.add("soc.mode", &c.mode, {"binocular", "monocular"}, "two cameras or one");
-    // The windows need 2 x kBorder + 1 pixels each way; records have 10-bit coordinates.
-    const int min_side = 2 * kBorder + 1;
-    t.add("soc.width", &c.width, min_side, 1024, "px", "image width (10-bit record coordinates)");
-    t.add("soc.height", &c.height, min_side, 1024, "px", "image height");
+    // The windows need 2 x kBorder + 1 pixels each way; a record's coordinates take the widest
+    // image of soc.coordinate_bits (validate).
+    const int min_side = 2 * kBorder + 1, max_side = 1 << kMaxCoordinateBits;
+    t.add("soc.width", &c.width, min_side, max_side, "px",
+          "image width (at most 2^soc.coordinate_bits)");
+    t.add("soc.height", &c.height, min_side, max_side, "px",
+          "image height (at most 2^soc.coordinate_bits)");
+    t.add("soc.coordinate_bits", &c.coordinate_bits, kMinCoordinateBits, kMaxCoordinateBits, "bits",
+          "bits of a record's x and y and of a result word's coordinates (the paper's 10)");
     t.add("soc.pl_clock_mhz", &c.pl_clock_mhz, 1, 1000, "MHz", "programmable-logic clock");
     t.add("soc.check_mode", &c.check_mode,
           "check mode: the processing chain (rectifier output, feature extractor, match "
@@ -49,8 +55,51 @@ void register_aliases(ParamTable& t) {
     t.alias("eth.", "ethernet.");
 }
 
+namespace {
+
+// What must fit a record's and a result word's coordinates of soc.coordinate_bits: the image's
+// sides, and the stereo checks' limits (compared with the difference of two coordinates).
+void validate_coordinates(const SocConfig& c) {
+    const std::string carry =
+        " (records carry " + std::to_string(c.coordinate_bits) + "-bit coordinates)";
+    const std::pair<const char*, int> sides[] = {{"soc.width", c.width}, {"soc.height", c.height}};
+    for (const auto& [name, side] : sides) {
+        if (side > (1 << c.coordinate_bits))
+            throw ParamError(std::string(name) + "=" + std::to_string(side) +
+                             " needs soc.coordinate_bits >= " +
+                             std::to_string(coordinate_bits_for(side)) + carry);
+    }
+    const std::pair<const char*, int> limits[] = {
+        {"algo.parallel_tolerance", c.algo.match.parallel_tolerance},
+        {"algo.max_disparity", c.algo.match.max_disparity}};
+    for (const auto& [name, limit] : limits) {
+        if (limit >= (1 << c.coordinate_bits))
+            throw ParamError(std::string(name) + "=" + std::to_string(limit) +
+                             " needs soc.coordinate_bits >= " +
+                             std::to_string(coordinate_bits_for(limit + 1)) + carry);
+    }
+}
+
+// The frame banks lie below the result ring (AddressMap); only images over 4096x4096 reach it.
+void validate_frame_banks(const SocConfig& c) {
+    AddressMap map;
+    map.frame_bytes = static_cast<std::uint64_t>(c.width) * static_cast<std::uint64_t>(c.height);
+    map.banks = c.frame_buffers.banks;
+    if (map.frames_bytes() > AddressMap::kResultBase)
+        throw ParamError("soc.width x soc.height = " + std::to_string(c.width) + "x" +
+                         std::to_string(c.height) +
+                         " with frame_buffers.banks=" + std::to_string(c.frame_buffers.banks) +
+                         ": the frame banks take " + std::to_string(map.frames_bytes() >> 20) +
+                         " MiB, more than the " + std::to_string(AddressMap::kResultBase >> 20) +
+                         " MiB below the result ring");
+}
+
+}  // namespace
+
 void validate(SocConfig& c) {
     c.algo.extractor.datapath = c.datapath_text == "float" ? Datapath::Float : Datapath::Fixed;
+    validate_coordinates(c);
+    validate_frame_banks(c);
     binofeat::validate(c.algo, c.width, c.height);
     // The table's range refuses 0 already; this guards a SocConfig built in code.
     if (c.match_executor.cores < 1)
@@ -79,7 +128,7 @@ void validate(SocConfig& c) {
                 "checks of the model: run them apart");
         const std::string problem = verilated_match_problem(
             {c.match_executor.cores, c.match_executor.core_latency, c.match_executor.clear_cycles,
-             c.algo.max_records, c.match_executor.rtl_injected_stage});
+             c.algo.max_records, c.match_executor.rtl_injected_stage, c.coordinate_bits});
         if (!problem.empty()) throw ParamError(problem);
     } else if (c.match_executor.rtl_injected_stage) {
         throw ParamError(
@@ -100,8 +149,9 @@ void validate(SocConfig& c) {
                 "feature_extractor.implementation=rtl: the RTL has the default fixed-point "
                 "datapath (algo.datapath, omega, inv_area_shift, response_frac_bits, "
                 "omega_frac_bits)");
-        const std::string problem = verilated_feature_problem(
-            {c.width, c.height, e.fx.integral_bits, c.feature_extractor.rtl_injected_stage});
+        const std::string problem =
+            verilated_feature_problem({c.width, c.height, e.fx.integral_bits,
+                                       c.feature_extractor.rtl_injected_stage, c.coordinate_bits});
         if (!problem.empty()) throw ParamError(problem);
     } else if (c.feature_extractor.rtl_injected_stage) {
         throw ParamError(

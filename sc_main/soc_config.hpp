@@ -30,6 +30,7 @@ struct SocConfig {
     std::string mode = "binocular";  // or "monocular"
     int width = 640;
     int height = 480;
+    int coordinate_bits = kPaperCoordinateBits;  // of a record's x and y and of a result word's
     double pl_clock_mhz = 100;
     bool check_mode = false;           // the cycle-level twin of the processing chain
     int check_inject_cycles = 0;       // test only: a fault injected into the twin

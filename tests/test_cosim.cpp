@@ -120,6 +120,19 @@ TEST(Cosim, ARunWithoutItsVerilatedModelIsRefused) {
                      kSim, "--quiet --out cosim_refused --set me.rtl_injected_stage=true" + kSmall,
                      &err));
     EXPECT_NE(err.find("needs match_executor.implementation=rtl"), std::string::npos) << err;
+    // The RTL's records have the paper's 10-bit coordinates, in either block.
+    for (const char* block : {"match_executor", "feature_extractor"}) {
+        EXPECT_EQ(2, run_program(kSim,
+                                 "--quiet --out cosim_refused --set " + std::string(block) +
+                                     ".implementation=rtl --set soc.coordinate_bits=11" + kSmall,
+                                 &err));
+        EXPECT_EQ("binofeat-sim: error: " + std::string(block) +
+                      ".implementation=rtl: the RTL's records have 10-bit coordinates, not "
+                      "soc.coordinate_bits=11 (every verilated " +
+                      (block[0] == 'm' ? "match executor" : "feature extractor") +
+                      " of cmake/rtl_models.cmake has them)",
+                  err);
+    }
 }
 
 // The extractor's RTL: every record and section close in the TLM model's cycle, one and two

@@ -220,6 +220,12 @@ TEST(BadInput, EachIsOneLineAndLeavesTheOutputFolderAsItWas) {
         "--frames 1e0",
         "--set me.cores=0",
         "--set soc.width=32 --set soc.height=32",
+        "--set soc.width=1920 --set soc.height=1080",
+        "--set soc.coordinate_bits=8",
+        "--set soc.coordinate_bits=14",
+        "--set soc.coordinate_bits=11 --set me.implementation=rtl",
+        "--set soc.width=8192 --set soc.height=8192 --set soc.coordinate_bits=13 "
+        "--set frame_buffers.banks=3",
         "--vcd-start 10",
         "--vcd --vcd-start 100 --vcd-end 50",
         "--vcd --vcd-blocks nope,ddr",
@@ -263,6 +269,29 @@ TEST(BadInput, MessagesNameTheFileAndTheField) {
         kSim, "--quiet --out name_out " + kSmall + "--frames 3 --vcd --vcd-frames 3", &err);
     EXPECT_NE(std::string::npos, err.find("--vcd-frames")) << err;
     EXPECT_NE(std::string::npos, err.find("3 frames")) << err;
+}
+
+// An image the records' coordinates cannot number, and a stereo check past them, are refused in
+// one line naming both parameters and the width they need.
+TEST(BadInput, ACoordinateWidthTooNarrowNamesTheWidthNeeded) {
+    const std::pair<std::string, std::string> cases[] = {
+        {"--set soc.width=1920 --set soc.height=1080",
+         "soc.width=1920 needs soc.coordinate_bits >= 11 (records carry 10-bit coordinates)"},
+        {"--set soc.height=300 --set soc.width=256 --set soc.coordinate_bits=8",
+         "soc.height=300 needs soc.coordinate_bits >= 9 (records carry 8-bit coordinates)"},
+        {"--set soc.width=8192 --set soc.coordinate_bits=12",
+         "soc.width=8192 needs soc.coordinate_bits >= 13 (records carry 12-bit coordinates)"},
+        {"--set algo.max_disparity=1024",
+         "algo.max_disparity=1024 needs soc.coordinate_bits >= 11 (records carry 10-bit "
+         "coordinates)"},
+    };
+    for (const auto& [args, message] : cases) {
+        std::string err;
+        EXPECT_EQ(2, binofeat::test::run_program(kSim, "--quiet --out width_out " + args, &err))
+            << args;
+        EXPECT_EQ("binofeat-sim: error: " + message, err) << args;
+        EXPECT_FALSE(exists("width_out")) << args;
+    }
 }
 
 // A symbolic --out is followed: the set is replaced inside the folder it names, the link stays a

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -404,29 +405,98 @@ TEST(Soc, BadConfigurationFailsWithOneLine) {
     }
 }
 
-TEST(Soc, EthernetPcapDecodesAsOneUdpStreamCarryingEveryMatch) {
-    run("soc_pcap", "--frames 4");
-    const std::string csv = slurp("soc_pcap/matches.csv");
-    const long matches = std::count(csv.begin(), csv.end(), '\n') - 1;
-    ASSERT_GT(matches, 100);
-    if (std::system("command -v tshark >/dev/null 2>&1") != 0)
-        GTEST_SKIP() << "tshark not installed";
-    ASSERT_EQ(
-        0, std::system("tshark -r soc_pcap/ethernet.pcap -T fields -e udp.srcport -e udp.dstport "
-                       "-e data.len > soc_pcap/fields.txt 2>/dev/null"));
-    std::istringstream in(slurp("soc_pcap/fields.txt"));
-    long results = 0, packets = 0;
-    std::set<std::string> streams;
-    for (std::string src, dst; in >> src >> dst;) {
-        long len = 0;
-        in >> len;
-        streams.insert(src + ">" + dst);
-        results += (len - 10) / 8;  // 10-byte payload header, 8 bytes per result
-        ++packets;
+namespace {
+
+// The matches.csv rows an ethernet.pcap carries, decoded here by docs/formats.md's layout (not
+// by the model's own decoder): the payload's version and, in version 2, the coordinate width
+// in the flags' upper nibble. `versions` collects the (version, width) pairs seen.
+std::vector<std::string> decode_pcap(const std::string& path,
+                                     std::set<std::pair<int, int>>& versions) {
+    const std::string s = slurp(path);
+    const auto byte = [&s](std::size_t i) {
+        return static_cast<std::uint64_t>(static_cast<unsigned char>(s.at(i)));
+    };
+    const auto le32 = [&](std::size_t i) {
+        return byte(i) | byte(i + 1) << 8 | byte(i + 2) << 16 | byte(i + 3) << 24;
+    };
+    std::vector<std::string> rows;
+    for (std::size_t at = 24; at + 16 <= s.size();) {
+        const std::size_t length = le32(at + 8), payload = at + 16 + 42;  // Ethernet, IPv4, UDP
+        at += 16 + length;
+        const int version = static_cast<int>(byte(payload + 2)),
+                  flags = static_cast<int>(byte(payload + 3));
+        const int c = version == 1 ? 10 : flags >> 4;
+        versions.insert({version, c});
+        const std::uint64_t frame = byte(payload + 4) << 8 | byte(payload + 5);
+        const std::size_t count = byte(payload + 8) << 8 | byte(payload + 9);
+        for (std::size_t i = 0; i < count; ++i) {
+            std::uint64_t w = 0;
+            for (std::size_t k = 0; k < 8; ++k) w = w << 8 | byte(payload + 10 + 8 * i + k);
+            const auto field = [&](int from, int bits) {
+                return std::to_string((w >> (64 - from - bits)) & ((1u << bits) - 1u));
+            };
+            rows.push_back(std::to_string(frame) + (w >> 63 ? ",trace," : ",stereo,") +
+                           field(1, c) + "," + field(1 + c, c) + "," + field(1 + 2 * c, c) + "," +
+                           field(1 + 3 * c, c) + "," + field(1 + 4 * c, 8));
+        }
     }
-    EXPECT_GE(packets, 4);
-    EXPECT_EQ(1u, streams.size());
-    EXPECT_EQ(matches, results);
+    std::sort(rows.begin(), rows.end());
+    return rows;
+}
+
+}  // namespace
+
+// The paper's 10-bit coordinates in version 1 payloads; an HD image's 11 bits in version 2. In
+// both, the pcap carries exactly matches.csv's rows, and tshark sees one UDP stream.
+TEST(Soc, EthernetPcapDecodesAsOneUdpStreamCarryingEveryMatch) {
+    const std::pair<std::string, std::string> cases[] = {
+        {"soc_pcap", "--frames 4"},
+        {"soc_pcap_hd",
+         "--frames 3 --set soc.width=1280 --set soc.height=720 --set "
+         "soc.coordinate_bits=11 --set algo.max_records=4096"}};
+    for (const auto& [dir, args] : cases) {
+        run(dir, args);
+        std::istringstream csv(slurp(dir + "/matches.csv"));
+        std::vector<std::string> rows;
+        int widest = 0;
+        for (std::string line; std::getline(csv, line);) {
+            if (line.rfind("frame,", 0) == 0) continue;
+            rows.push_back(line);
+            int x0 = 0;
+            std::sscanf(line.c_str(), "%*d,%*[a-z],%d", &x0);
+            widest = std::max(widest, x0);
+        }
+        std::sort(rows.begin(), rows.end());
+        ASSERT_GT(rows.size(), 100u) << args;
+        std::set<std::pair<int, int>> versions;
+        EXPECT_EQ(rows, decode_pcap(dir + "/ethernet.pcap", versions)) << args;
+        if (dir == "soc_pcap") {
+            EXPECT_EQ((std::set<std::pair<int, int>>{{1, 10}}), versions);
+        } else {
+            EXPECT_EQ((std::set<std::pair<int, int>>{{2, 11}}), versions);
+            EXPECT_GE(widest, 1024) << "no x0 needs the 11th bit";
+        }
+        if (std::system("command -v tshark >/dev/null 2>&1") != 0)
+            GTEST_SKIP() << "tshark not installed";
+        ASSERT_EQ(0, std::system(("tshark -r " + dir +
+                                  "/ethernet.pcap -T fields -e udp.srcport -e udp.dstport "
+                                  "-e data.len > " +
+                                  dir + "/fields.txt 2>/dev/null")
+                                     .c_str()));
+        std::istringstream in(slurp(dir + "/fields.txt"));
+        std::size_t results = 0, packets = 0;
+        std::set<std::string> streams;
+        for (std::string src, dst; in >> src >> dst;) {
+            std::size_t len = 0;
+            in >> len;
+            streams.insert(src + ">" + dst);
+            results += (len - 10) / 8;  // 10-byte payload header, 8 bytes per result
+            ++packets;
+        }
+        EXPECT_GE(packets, 3u) << args;
+        EXPECT_EQ(1u, streams.size()) << args;
+        EXPECT_EQ(rows.size(), results) << args;
+    }
 }
 
 TEST(Soc, VideoInputRunsMonocularAndASizeMismatchIsNamed) {

@@ -229,6 +229,16 @@ TEST(Options, PrintedRangesAreTheEnforcedOnes) {
             // algo.inv_area_shift >= algo.response_frac_bits (a cross-field check).
             if (e.name == "algo.response_frac_bits") t.set("algo.inv_area_shift", "30");
             if (e.name == "algo.inv_area_shift") t.set("algo.response_frac_bits", "0");
+            // The image and the stereo checks' limits fit soc.coordinate_bits (a cross-field
+            // check): the widest records for the largest, a small image for the narrowest.
+            const bool coordinate = e.name == "soc.width" || e.name == "soc.height" ||
+                                    e.name == "algo.max_disparity" ||
+                                    e.name == "algo.parallel_tolerance";
+            if (coordinate && end > 1023) t.set("soc.coordinate_bits", "13");
+            if (e.name == "soc.coordinate_bits" && end < 10) {
+                t.set("soc.width", "256");
+                t.set("soc.height", "256");
+            }
             t.set(e.name, text(end));
             EXPECT_NO_THROW(binofeat::model::validate(c)) << e.name << " = " << text(end);
             ++checked;
@@ -250,8 +260,8 @@ TEST(Options, PrintedRangesAreTheEnforcedOnes) {
     ASSERT_EQ(0, WEXITSTATUS(std::system((kSim + " --list-params > status_params.txt").c_str())));
     EXPECT_TRUE(contains(slurp("status_params.txt"), "[1, 4096]"));
     EXPECT_TRUE(contains(slurp("status_params.txt"),
-                         "image width (10-bit record coordinates) "
-                         "[57, 1024]"));
+                         "image width (at most 2^soc.coordinate_bits) "
+                         "[57, 8192]"));
 }
 
 // Every option a program's parser takes is in its --help, and so are the exit codes.

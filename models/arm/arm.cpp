@@ -92,8 +92,9 @@ void Arm::run() {
             // in progress, not an idle SoC, for the watchdog).
             activity_.add(working_since, cpu_.at(software));
             cpu_.wait_until(software);
-            std::vector<std::uint8_t> payload = make_payload(
-                static_cast<int>(frame), seq++, sent + n == words.size(), words.data() + sent, n);
+            std::vector<std::uint8_t> payload =
+                make_payload(static_cast<int>(frame), seq++, sent + n == words.size(),
+                             words.data() + sent, n, software_.coordinate_bits);
             // The MAC's queue may be full: the call returns when the packet is taken.
             const sc_core::sc_time before = sc_core::sc_time_stamp();
             sc_core::wait(transact(arm2eth, tlm::TLM_WRITE_COMMAND, frame, payload.data(),

@@ -20,10 +20,11 @@ namespace binofeat::model {
 
 // What the software knows of the rest of the SoC (the driver's constants).
 struct ArmSoftware {
-    MatchParams thresholds;           // programmed into the match executor at boot
-    bool binocular = true;            // whether the right capture is enabled
-    std::uint64_t result_ring_bytes;  // the DMA's result ring (dma.ring_bytes)
-    int udp_payload_bytes = 1472;     // per packet (ethernet.max_payload)
+    MatchParams thresholds;                      // programmed into the match executor at boot
+    bool binocular = true;                       // whether the right capture is enabled
+    std::uint64_t result_ring_bytes;             // the DMA's result ring (dma.ring_bytes)
+    int udp_payload_bytes = 1472;                // per packet (ethernet.max_payload)
+    int coordinate_bits = kPaperCoordinateBits;  // of the result words (soc.coordinate_bits)
 };
 
 class Arm : public sc_core::sc_module {

@@ -23,9 +23,11 @@ struct VerilatedFeatureOutputs {
 struct VerilatedFeatureParameters {
     int width = 640, height = 480, integral_bits = 28;
     bool injected_stage = false;  // -DBINOFEAT_INJECT_EXTRA_STAGE: one more output register
+    // The record's x and y: the RTL's are the paper's 10 bits (no parameter of rtl/).
+    int coordinate_bits = kPaperCoordinateBits;
     bool operator==(const VerilatedFeatureParameters& o) const {
         return width == o.width && height == o.height && integral_bits == o.integral_bits &&
-               injected_stage == o.injected_stage;
+               injected_stage == o.injected_stage && coordinate_bits == o.coordinate_bits;
     }
 };
 

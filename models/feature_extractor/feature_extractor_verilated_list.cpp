@@ -21,6 +21,12 @@ std::string verilated_feature_problem(const VerilatedFeatureParameters& p) {
                "without "
                "Verilator or sanitized; bash scripts/setup.sh installs Verilator)";
     }
+    if (p.coordinate_bits != kPaperCoordinateBits) {
+        return "feature_extractor.implementation=rtl: the RTL's records have 10-bit coordinates, "
+               "not soc.coordinate_bits=" +
+               std::to_string(p.coordinate_bits) +
+               " (every verilated feature extractor of cmake/rtl_models.cmake has them)";
+    }
     auto text = [](const VerilatedFeatureParameters& m) {
         return std::to_string(m.width) + "x" + std::to_string(m.height) + ", algo.integral_bits " +
                std::to_string(m.integral_bits) + (m.injected_stage ? " (injected stage)" : "");

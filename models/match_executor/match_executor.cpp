@@ -7,14 +7,15 @@
 namespace binofeat::model {
 
 MatchExecutor::MatchExecutor(sc_core::sc_module_name name, const MatchExecutorConfig& cfg,
-                             bool binocular, int register_access_cycles, const Clock& pl,
-                             MultiBuffer& mb, TxFifo& tx, Stats& stats, Tracer& tracer,
-                             MatchExecutorShadowSides* shadow)
+                             bool binocular, int coordinate_bits, int register_access_cycles,
+                             const Clock& pl, MultiBuffer& mb, TxFifo& tx, Stats& stats,
+                             Tracer& tracer, MatchExecutorShadowSides* shadow)
     : sc_module(name),
       mb2me("mb2me"),
       regs("regs"),
       cfg_(cfg),
       binocular_(binocular),
+      coordinate_bits_(coordinate_bits),
       pl_(pl),
       mb_(mb),
       tx_(tx),
@@ -141,7 +142,8 @@ void MatchExecutor::run() {
                             : core_result(stereo[j], MatchKind::Stereo, k, query, mp, m, &reverse);
                     if (pass) {
                         const sc_core::sc_time before = sc_core::sc_time_stamp();
-                        push({pack_result(m), k, false});  // may stall on a full FIFO
+                        push({pack_result(m, coordinate_bits_), k,
+                              false});  // may stall on a full FIFO
                         if (sc_core::sc_time_stamp() > before) {
                             activity_.add(working_since, before);
                             stats_.stall(name, "tx_fifo", sc_core::sc_time_stamp() - before);

@@ -51,12 +51,14 @@ class MatchExecutor : public sc_core::sc_module, public MatchExecutorInterface {
     tlm_utils::simple_target_socket<RegisterFile> regs;  // AXI-Lite: the checks' thresholds
 
     // `binocular`: whether there is a right image to match against (the stereo pass);
+    // `coordinate_bits`: the records' x and y and the result word's (soc.coordinate_bits);
     // `register_access_cycles`: the processor's AXI-Lite access time (arm.reg_access_cycles).
     // `shadow`: run as a shadow (above); its mb2me must still be bound, and `mb` and `tx` are not
     // acted on.
     MatchExecutor(sc_core::sc_module_name name, const MatchExecutorConfig& cfg, bool binocular,
-                  int register_access_cycles, const Clock& pl, MultiBuffer& mb, TxFifo& tx,
-                  Stats& stats, Tracer& tracer, MatchExecutorShadowSides* shadow = nullptr);
+                  int coordinate_bits, int register_access_cycles, const Clock& pl, MultiBuffer& mb,
+                  TxFifo& tx, Stats& stats, Tracer& tracer,
+                  MatchExecutorShadowSides* shadow = nullptr);
     tlm::tlm_initiator_socket<>& mb2me_socket() override { return mb2me; }
     tlm::tlm_target_socket<>& regs_socket() override { return regs; }
 
@@ -70,6 +72,7 @@ class MatchExecutor : public sc_core::sc_module, public MatchExecutorInterface {
 
     MatchExecutorConfig cfg_;
     bool binocular_;
+    int coordinate_bits_;
     const Clock& pl_;
     MultiBuffer& mb_;
     TxFifo& tx_;

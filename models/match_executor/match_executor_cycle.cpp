@@ -7,14 +7,16 @@
 namespace binofeat::model {
 
 MatchExecutorCycle::MatchExecutorCycle(sc_core::sc_module_name name, const MatchExecutorConfig& cfg,
-                                       bool binocular, int register_access_cycles,
-                                       int injected_cycles, const Clock& pl, const ClockTick& clock,
-                                       MultiBuffer& mb, TxFifo& tx, Stats& stats, Tracer& tracer)
+                                       bool binocular, int coordinate_bits,
+                                       int register_access_cycles, int injected_cycles,
+                                       const Clock& pl, const ClockTick& clock, MultiBuffer& mb,
+                                       TxFifo& tx, Stats& stats, Tracer& tracer)
     : sc_module(name),
       mb2me("mb2me"),
       regs("regs"),
       cfg_(cfg),
       binocular_(binocular),
+      coordinate_bits_(coordinate_bits),
       injected_cycles_(injected_cycles),
       pl_(pl),
       clock_(clock),
@@ -175,7 +177,7 @@ void MatchExecutorCycle::step() {
                               : core_result(stereo_[static_cast<std::size_t>(j)], MatchKind::Stereo,
                                             frame_index_, query, params_, m, &reverse_table_);
                 if (pass) {
-                    if (!tx_.try_push({pack_result(m), frame_index_, false})) {
+                    if (!tx_.try_push({pack_result(m, coordinate_bits_), frame_index_, false})) {
                         if (!stalled_) {
                             stalled_ = true;
                             stalled_since_ = pl_.at(c);

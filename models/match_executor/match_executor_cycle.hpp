@@ -36,10 +36,11 @@ class MatchExecutorCycle : public sc_core::sc_module, public MatchExecutorInterf
     tlm_utils::simple_initiator_socket<MatchExecutorCycle> mb2me;
     tlm_utils::simple_target_socket<RegisterFile> regs;
 
+    // The parameters are MatchExecutor's, and `injected_cycles` (soc.check_inject_cycles).
     MatchExecutorCycle(sc_core::sc_module_name name, const MatchExecutorConfig& cfg, bool binocular,
-                       int register_access_cycles, int injected_cycles, const Clock& pl,
-                       const ClockTick& clock, MultiBuffer& mb, TxFifo& tx, Stats& stats,
-                       Tracer& tracer);
+                       int coordinate_bits, int register_access_cycles, int injected_cycles,
+                       const Clock& pl, const ClockTick& clock, MultiBuffer& mb, TxFifo& tx,
+                       Stats& stats, Tracer& tracer);
     tlm::tlm_initiator_socket<>& mb2me_socket() override { return mb2me; }
     tlm::tlm_target_socket<>& regs_socket() override { return regs; }
 
@@ -53,6 +54,7 @@ class MatchExecutorCycle : public sc_core::sc_module, public MatchExecutorInterf
 
     MatchExecutorConfig cfg_;
     bool binocular_;
+    int coordinate_bits_;
     int injected_cycles_;  // test only: soc.check_inject_cycles
     const Clock& pl_;
     const ClockTick& clock_;

@@ -23,6 +23,7 @@ namespace binofeat::model {
 // (tx_fifo.depth) are the RTL's.
 struct MatchExecutorSurroundings {
     bool binocular = true;
+    int coordinate_bits = kPaperCoordinateBits;
     int register_access_cycles = 0, injected_cycles = 0, section_records = 0, tx_depth = 0;
     const ClockTick* twin_clock = nullptr;
     const ClockTick* rtl_clock = nullptr;

@@ -39,9 +39,10 @@ MatchExecutorRtl::MatchExecutorRtl(sc_core::sc_module_name name, const MatchExec
     frame_ = tracer.probe(basename(), "frame", 16);
     iteration_ = tracer.probe(basename(), "iteration", 16);
     MatchExecutorShadowSides* sides = this;
-    reference_ =
-        std::make_unique<MatchExecutor>("tlm_reference", cfg, binocular, register_access_cycles, pl,
-                                        mb, tx, reference_stats_, reference_tracer_, sides);
+    // The RTL's result words have the paper's coordinates (the configuration refuses others).
+    reference_ = std::make_unique<MatchExecutor>(
+        "tlm_reference", cfg, binocular, kPaperCoordinateBits, register_access_cycles, pl, mb, tx,
+        reference_stats_, reference_tracer_, sides);
     reference_->mb2me.bind(reference_mb2me_);
     reference_regs_.bind(reference_->regs);
     reference_mb2me_.register_b_transport(this, &MatchExecutorRtl::unused_b_transport);

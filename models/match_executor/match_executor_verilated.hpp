@@ -44,10 +44,12 @@ struct VerilatedMatchOutputs {
 struct VerilatedMatchParameters {
     int cores = 8, core_latency = 2, clear_cycles = 1, section_records = 1024;
     bool injected_stage = false;  // -DBINOFEAT_INJECT_EXTRA_STAGE: one more distance register
+    // The records' x and y: the RTL's are the paper's 10 bits (no parameter of rtl/).
+    int coordinate_bits = kPaperCoordinateBits;
     bool operator==(const VerilatedMatchParameters& o) const {
         return cores == o.cores && core_latency == o.core_latency &&
                clear_cycles == o.clear_cycles && section_records == o.section_records &&
-               injected_stage == o.injected_stage;
+               injected_stage == o.injected_stage && coordinate_bits == o.coordinate_bits;
     }
 };
 

@@ -22,6 +22,12 @@ std::string verilated_match_problem(const VerilatedMatchParameters& p) {
                "Verilator "
                "or sanitized; bash scripts/setup.sh installs Verilator)";
     }
+    if (p.coordinate_bits != kPaperCoordinateBits) {
+        return "match_executor.implementation=rtl: the RTL's records have 10-bit coordinates, not "
+               "soc.coordinate_bits=" +
+               std::to_string(p.coordinate_bits) +
+               " (every verilated match executor of cmake/rtl_models.cmake has them)";
+    }
     auto text = [](const VerilatedMatchParameters& m) {
         return "cores " + std::to_string(m.cores) + ", core_latency " +
                std::to_string(m.core_latency) + ", clear_cycles " + std::to_string(m.clear_cycles) +

@@ -23,6 +23,19 @@ constexpr int kDetectReach = (kMaxFilterSide - 1) / 2 + 1;  // 26
 constexpr int kDescribeReach = kBriefRadius + kSmoothRadius;  // 28
 // Only pixels whose every window fits inside the image can be key points.
 constexpr int kBorder = kDescribeReach > kDetectReach ? kDescribeReach : kDetectReach;
+// Bits of a key-point record's x and y, and of the result word's coordinates
+// (soc.coordinate_bits, docs/formats.md): the paper's 10 (images up to 1024 px each way), and
+// the range a design may choose. 13 is the most the 64-bit result word holds with its kind and
+// 8-bit distance (1 + 4 x 13 + 8 = 61).
+constexpr int kPaperCoordinateBits = 10;
+constexpr int kMinCoordinateBits = 8;
+constexpr int kMaxCoordinateBits = 13;
+// The fewest coordinate bits that number `side` pixels 0..side-1 (at least 1).
+constexpr int coordinate_bits_for(int side) {
+    int bits = 1;
+    while ((1 << bits) < side) ++bits;
+    return bits;
+}
 
 inline constexpr int filter_side(int scale) {
     return 9 + 6 * scale;
@@ -81,8 +94,9 @@ inline int hamming(const Descriptor& a, const Descriptor& b) {
     return __builtin_popcountll(a.hi ^ b.hi) + __builtin_popcountll(a.lo ^ b.lo);
 }
 
-// One key point as the feature extractor emits it: the 148-bit record (descriptor + 10-bit x +
-// 10-bit y) plus the strongest scale and its response, which the reference also reports.
+// One key point as the feature extractor emits it: the record (descriptor + x + y, 148 bits with
+// the paper's 10-bit coordinates; soc.coordinate_bits sets their width in the hardware, here they
+// are ints) plus the strongest scale and its response, which the reference also reports.
 struct Feature {
     int x = 0;
     int y = 0;

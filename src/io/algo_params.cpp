@@ -19,10 +19,15 @@ void register_params(ParamTable& t, AlgoParams& p, std::string& datapath_text) {
           "omega is stored as round(omega * 2^bits)");
     t.add("algo.hamming_threshold", &p.match.hamming_threshold, 0, 128, "bits",
           "a match passes when its Hamming distance <= this");
-    t.add("algo.parallel_tolerance", &p.match.parallel_tolerance, 0, 1023, "px",
-          "stereo parallel check: |yL - yR| <= this");
-    t.add("algo.max_disparity", &p.match.max_disparity, 0, 1023, "px",
-          "stereo parallel check: 0 <= xL - xR <= this");
+    // A coordinate's range, the widest record's: binofeat-sim checks them against its own
+    // soc.coordinate_bits.
+    const int max_coordinate = (1 << kMaxCoordinateBits) - 1;
+    t.add("algo.parallel_tolerance", &p.match.parallel_tolerance, 0, max_coordinate, "px",
+          "stereo parallel check: |yL - yR| <= this (binofeat-sim: below "
+          "2^soc.coordinate_bits)");
+    t.add("algo.max_disparity", &p.match.max_disparity, 0, max_coordinate, "px",
+          "stereo parallel check: 0 <= xL - xR <= this (binofeat-sim: below "
+          "2^soc.coordinate_bits)");
     t.add("algo.ratio_percent", &p.match.ratio_percent, 0, 100, "%",
           "ratio test: a match passes only when its distance x 100 < this x the second-best "
           "distance (0: off, the paper's first minimum alone)");
@@ -40,9 +45,14 @@ void validate(const AlgoParams& p, int width, int height) {
                          " is smaller than the " + std::to_string(min_side) + "x" +
                          std::to_string(min_side) + " the windows need");
     }
-    if (width > 1024 || height > 1024) {
+    // The widest record a design may choose (soc.coordinate_bits); binofeat-sim checks the
+    // image against its own width first.
+    const int max_side = 1 << kMaxCoordinateBits;
+    if (width > max_side || height > max_side) {
         throw ParamError("image " + std::to_string(width) + "x" + std::to_string(height) +
-                         " does not fit the 10-bit coordinates of a record (at most 1024x1024)");
+                         " does not fit the " + std::to_string(kMaxCoordinateBits) +
+                         "-bit coordinates of the widest record (at most " +
+                         std::to_string(max_side) + "x" + std::to_string(max_side) + ")");
     }
     if (p.extractor.fx.inv_area_shift < p.extractor.fx.response_frac_bits) {
         throw ParamError("algo.inv_area_shift must be >= algo.response_frac_bits");

@@ -5,26 +5,32 @@
 
 namespace binofeat {
 
-std::uint64_t pack_result(const Match& m) {
+std::uint64_t pack_result(const Match& m, int coordinate_bits) {
+    const int c = coordinate_bits;
     auto f = [](int v, int bits) { return static_cast<std::uint64_t>(v) & ((1u << bits) - 1u); };
-    return (static_cast<std::uint64_t>(m.kind == MatchKind::Trace) << 63) | (f(m.x0, 10) << 53) |
-           (f(m.y0, 10) << 43) | (f(m.x1, 10) << 33) | (f(m.y1, 10) << 23) |
-           (f(m.distance, 8) << 15);
+    return (static_cast<std::uint64_t>(m.kind == MatchKind::Trace) << 63) |
+           (f(m.x0, c) << (63 - c)) | (f(m.y0, c) << (63 - 2 * c)) | (f(m.x1, c) << (63 - 3 * c)) |
+           (f(m.y1, c) << (63 - 4 * c)) | (f(m.distance, 8) << result_reserved_bits(c));
 }
 
-Match unpack_result(std::uint64_t w, int frame) {
+Match unpack_result(std::uint64_t w, int frame, int coordinate_bits) {
+    const int c = coordinate_bits;
+    const std::uint64_t mask = (std::uint64_t{1} << c) - 1u;
     Match m;
     m.frame = frame;
     m.kind = (w >> 63) ? MatchKind::Trace : MatchKind::Stereo;
-    m.x0 = static_cast<int>((w >> 53) & 0x3FF);
-    m.y0 = static_cast<int>((w >> 43) & 0x3FF);
-    m.x1 = static_cast<int>((w >> 33) & 0x3FF);
-    m.y1 = static_cast<int>((w >> 23) & 0x3FF);
-    m.distance = static_cast<int>((w >> 15) & 0xFF);
+    m.x0 = static_cast<int>((w >> (63 - c)) & mask);
+    m.y0 = static_cast<int>((w >> (63 - 2 * c)) & mask);
+    m.x1 = static_cast<int>((w >> (63 - 3 * c)) & mask);
+    m.y1 = static_cast<int>((w >> (63 - 4 * c)) & mask);
+    m.distance = static_cast<int>((w >> result_reserved_bits(c)) & 0xFF);
     return m;
 }
 
 namespace {
+// The payload's versions: 1 for the paper's coordinate width, 2 (width in the flags) otherwise.
+constexpr std::uint8_t kPaperVersion = 1, kWideVersion = 2;
+
 void put16(std::vector<std::uint8_t>& b, std::uint32_t v) {
     b.push_back(static_cast<std::uint8_t>(v >> 8));
     b.push_back(static_cast<std::uint8_t>(v));
@@ -42,8 +48,12 @@ std::uint32_t get32le(const unsigned char* p) {
 }  // namespace
 
 std::vector<std::uint8_t> make_payload(int frame, int sequence, bool last,
-                                       const std::uint64_t* words, std::size_t count) {
-    std::vector<std::uint8_t> b = {'B', 'F', 1, static_cast<std::uint8_t>(last ? 1 : 0)};
+                                       const std::uint64_t* words, std::size_t count,
+                                       int coordinate_bits) {
+    const bool paper = coordinate_bits == kPaperCoordinateBits;
+    const std::uint8_t flags =
+        static_cast<std::uint8_t>((paper ? 0 : coordinate_bits << 4) | (last ? 1 : 0));
+    std::vector<std::uint8_t> b = {'B', 'F', paper ? kPaperVersion : kWideVersion, flags};
     put16(b, static_cast<std::uint32_t>(frame));
     put16(b, static_cast<std::uint32_t>(sequence));
     put16(b, static_cast<std::uint32_t>(count));
@@ -54,7 +64,17 @@ std::vector<std::uint8_t> make_payload(int frame, int sequence, bool last,
 }
 
 bool parse_payload(const std::uint8_t* d, std::size_t size, PayloadView& out) {
-    if (size < kPayloadHeader || d[0] != 'B' || d[1] != 'F' || d[2] != 1) return false;
+    if (size < kPayloadHeader || d[0] != 'B' || d[1] != 'F') return false;
+    if (d[2] == kPaperVersion) {
+        out.coordinate_bits = kPaperCoordinateBits;
+    } else if (d[2] == kWideVersion) {
+        out.coordinate_bits = d[3] >> 4;
+        if (out.coordinate_bits < kMinCoordinateBits || out.coordinate_bits > kMaxCoordinateBits ||
+            out.coordinate_bits == kPaperCoordinateBits)
+            return false;
+    } else {
+        return false;
+    }
     out.last = d[3] & 1;
     out.frame = static_cast<int>(get16(d + 4));
     out.sequence = static_cast<int>(get16(d + 6));

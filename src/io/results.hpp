@@ -11,22 +11,34 @@
 
 namespace binofeat {
 
-// bit 63 kind (0 stereo, 1 trace) | 62..53 x0 | 52..43 y0 | 42..33 x1 | 32..23 y1 |
-// 22..15 distance | 14..0 zero. The frame number travels in the packet header.
-std::uint64_t pack_result(const Match& m);
-Match unpack_result(std::uint64_t word, int frame);
+// The result word of `coordinate_bits` c (soc.coordinate_bits, kMinCoordinateBits..
+// kMaxCoordinateBits): bit 63 kind (0 stereo, 1 trace), then x0, y0, x1, y1 of c bits each from
+// bit 62 down, then the 8-bit distance, then result_reserved_bits(c) zero bits. The paper's c = 10:
+// 62..53 x0 | 52..43 y0 | 42..33 x1 | 32..23 y1 | 22..15 distance | 14..0 zero. The frame number
+// travels in the packet header.
+std::uint64_t pack_result(const Match& m, int coordinate_bits);
+Match unpack_result(std::uint64_t word, int frame, int coordinate_bits);
+constexpr int result_reserved_bits(int coordinate_bits) {
+    return 63 - 4 * coordinate_bits - 8;
+}
 
-// Payload: "BF" magic, version 1, flags (bit 0: last packet of the frame), frame (u16),
-// sequence of the packet within the frame (u16), count (u16), then count big-endian words.
+// Payload: "BF" magic, version, flags (bit 0: last packet of the frame), frame (u16), sequence
+// of the packet within the frame (u16), count (u16), then count big-endian words. Version 1
+// carries the paper's 10-bit coordinates; any other width is version 2, with the coordinate bits
+// in the flags' bits 4..7 (so that a receiver of version 1 refuses words it would misread).
 constexpr std::size_t kPayloadHeader = 10;
 std::vector<std::uint8_t> make_payload(int frame, int sequence, bool last,
-                                       const std::uint64_t* words, std::size_t count);
+                                       const std::uint64_t* words, std::size_t count,
+                                       int coordinate_bits);
 struct PayloadView {
     int frame = 0, sequence = 0, count = 0;
     bool last = false;
+    int coordinate_bits = kPaperCoordinateBits;  // of the words: 10 in version 1
     std::vector<std::uint64_t> words;
 };
-// Parses a payload; returns false when it is not one of ours.
+// Parses a payload; returns false when it is not one of ours: a version other than 1 and 2, or a
+// version 2 whose width make_payload would not write (outside kMinCoordinateBits..
+// kMaxCoordinateBits, or 10, which is version 1's).
 bool parse_payload(const std::uint8_t* data, std::size_t size, PayloadView& out);
 
 // An Ethernet II frame carrying a UDP/IPv4 datagram (no preamble, no FCS), checksums filled in.

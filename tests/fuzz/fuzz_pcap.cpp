@@ -1,7 +1,8 @@
 // libFuzzer target: the result stream's decoders. The input is read as a pcap file (read_pcap),
 // and each record, and the input itself, as an Ethernet frame (udp_payload) and as a result
-// payload (parse_payload). What decodes must encode back to the same bytes (make_payload,
-// pack_result, pcap_file); a difference aborts, as does a sanitizer report.
+// payload (parse_payload), of either version. What decodes must encode back to the same bytes
+// (make_payload, pack_result at the payload's coordinate width, pcap_file); a difference aborts,
+// as does a sanitizer report.
 
 #include <cstddef>
 #include <cstdint>
@@ -19,14 +20,19 @@ void check_payload(const std::vector<std::uint8_t>& bytes) {
     PayloadView view;
     if (!parse_payload(bytes.data(), bytes.size(), view)) return;
     if (view.count != static_cast<int>(view.words.size())) std::abort();
+    const int c = view.coordinate_bits;
+    if (c < kMinCoordinateBits || c > kMaxCoordinateBits) std::abort();
+    if ((bytes[2] == 1) != (c == kPaperCoordinateBits)) std::abort();
+    const std::uint64_t reserved = (std::uint64_t{1} << result_reserved_bits(c)) - 1u;
     for (std::uint64_t w : view.words) {
-        if (pack_result(unpack_result(w, view.frame)) != (w & ~std::uint64_t{0x7FFF})) std::abort();
+        if (pack_result(unpack_result(w, view.frame, c), c) != (w & ~reserved)) std::abort();
     }
-    if (bytes[3] <= 1) {  // flags other than "last" do not survive a parse
-        const std::vector<std::uint8_t> again = make_payload(view.frame, view.sequence, view.last,
-                                                             view.words.data(), view.words.size());
-        if (again != bytes) std::abort();
-    }
+    // Only the flags' defined bits survive a parse: "last", and in version 2 the width.
+    std::vector<std::uint8_t> expected = bytes;
+    expected[3] &= bytes[2] == 1 ? 0x01 : 0xF1;
+    const std::vector<std::uint8_t> again =
+        make_payload(view.frame, view.sequence, view.last, view.words.data(), view.words.size(), c);
+    if (again != expected) std::abort();
 }
 
 void check_frame(const std::vector<std::uint8_t>& frame) {

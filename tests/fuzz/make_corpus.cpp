@@ -100,6 +100,32 @@ void calibrations(const std::string& source, const std::string& dir) {
         save_stereo_calibration(dir + "/scaled_160x120." + ext, M1, D1, M2, D2, R, T, 160, 120);
 }
 
+// Version 2 payloads: at the narrowest and the widest coordinates, each field at its extremes.
+void wide_results(const std::string& dir) {
+    std::vector<PcapRecord> records;
+    for (const int c : {kMinCoordinateBits, kMaxCoordinateBits}) {
+        const int top = (1 << c) - 1;
+        std::vector<std::uint64_t> words;
+        for (int i = 0; i < 3; ++i) {
+            Match m;
+            m.kind = i % 2 ? MatchKind::Trace : MatchKind::Stereo;
+            m.x0 = i == 1 ? 0 : top;
+            m.y0 = i == 2 ? 0 : top;
+            m.x1 = top - i;
+            m.y1 = i;
+            m.distance = i == 0 ? 255 : 17 * i;
+            words.push_back(pack_result(m, c));
+        }
+        const auto payload = make_payload(5, 0, true, words.data(), words.size(), c);
+        records.push_back({1000000u * static_cast<std::uint64_t>(c), udp_frame(payload, 4)});
+        if (c == kMaxCoordinateBits)
+            std::ofstream(dir + "/payload_v2.bin", std::ios::binary)
+                .write(reinterpret_cast<const char*>(payload.data()),
+                       static_cast<std::streamsize>(payload.size()));
+    }
+    std::ofstream(dir + "/wide.pcap", std::ios::binary) << pcap_file(records);
+}
+
 void results(const std::string& dir) {
     std::vector<PcapRecord> records;
     std::vector<std::uint64_t> words;
@@ -111,13 +137,14 @@ void results(const std::string& dir) {
         m.x1 = m.x0 - 3;
         m.y1 = m.y0 + (i % 2);
         m.distance = 7 * i;
-        words.push_back(pack_result(m));
+        words.push_back(pack_result(m, kPaperCoordinateBits));
     }
-    const auto first = make_payload(3, 0, false, words.data(), 4);
-    const auto last = make_payload(3, 1, true, words.data() + 4, 2);
+    const auto first = make_payload(3, 0, false, words.data(), 4, kPaperCoordinateBits);
+    const auto last = make_payload(3, 1, true, words.data() + 4, 2, kPaperCoordinateBits);
     records.push_back({1000000, udp_frame(first, 1)});
     records.push_back({2500000, udp_frame(last, 2)});
-    records.push_back({4000000, udp_frame(make_payload(4, 0, true, nullptr, 0), 3)});
+    records.push_back(
+        {4000000, udp_frame(make_payload(4, 0, true, nullptr, 0, kPaperCoordinateBits), 3)});
     const std::string pcap = pcap_file(records);
     std::ofstream(dir + "/two_frames.pcap", std::ios::binary) << pcap;
     std::ofstream(dir + "/empty.pcap", std::ios::binary) << pcap_file({});
@@ -128,6 +155,7 @@ void results(const std::string& dir) {
     std::ofstream(dir + "/frame.bin", std::ios::binary)
         .write(reinterpret_cast<const char*>(frame.data()),
                static_cast<std::streamsize>(frame.size()));
+    wide_results(dir);
 }
 
 }  // namespace

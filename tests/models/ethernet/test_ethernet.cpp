@@ -58,7 +58,8 @@ struct Sender : sc_core::sc_module {
             std::vector<std::uint64_t> words;
             for (int i = 0; i < offer.results; ++i) words.push_back(0x5EED000000000000ull | i);
             std::vector<std::uint8_t> payload =
-                make_payload(offer.frame, offer.sequence, offer.last, words.data(), words.size());
+                make_payload(offer.frame, offer.sequence, offer.last, words.data(), words.size(),
+                             kPaperCoordinateBits);
             const std::uint64_t call = now_ps();
             sc_core::wait(transact(arm2eth, tlm::TLM_WRITE_COMMAND, 0, payload.data(),
                                    static_cast<unsigned>(payload.size())));

@@ -210,16 +210,16 @@ struct Bench : sc_core::sc_module {
           processor("processor", match_case.left_right) {
         writer.fe2mb.bind(multi_buffer.fe2mb);
         if (model == Model::Default) {
-            executor = std::make_unique<MatchExecutor>("match_executor", match_case.config,
-                                                       match_case.binocular, kRegisterAccessCycles,
-                                                       pl, multi_buffer, tx_fifo, stats, tracer);
+            executor = std::make_unique<MatchExecutor>(
+                "match_executor", match_case.config, match_case.binocular, kPaperCoordinateBits,
+                kRegisterAccessCycles, pl, multi_buffer, tx_fifo, stats, tracer);
             executor->mb2me.bind(multi_buffer.mb2me);
             processor.regs.bind(executor->regs);
         } else {
             clock = std::make_unique<ClockTick>("pl_clock", pl.period());
             twin = std::make_unique<MatchExecutorCycle>(
-                "match_executor", match_case.config, match_case.binocular, kRegisterAccessCycles, 0,
-                pl, *clock, multi_buffer, tx_fifo, stats, tracer);
+                "match_executor", match_case.config, match_case.binocular, kPaperCoordinateBits,
+                kRegisterAccessCycles, 0, pl, *clock, multi_buffer, tx_fifo, stats, tracer);
             twin->mb2me.bind(multi_buffer.mb2me);
             processor.regs.bind(twin->regs);
         }
@@ -406,7 +406,7 @@ TEST(MatchExecutorFsm, TransportWritesTraceThenStereoPerCore) {
         std::vector<Match> frame1;
         for (const Popped& popped : bench.drain.popped)
             if (popped.word.frame == 1 && !popped.word.eof)
-                frame1.push_back(unpack_result(popped.word.word, 1));
+                frame1.push_back(unpack_result(popped.word.word, 1, kPaperCoordinateBits));
         ASSERT_EQ(4u, frame1.size());
         const MatchKind kinds[] = {MatchKind::Trace, MatchKind::Stereo, MatchKind::Trace,
                                    MatchKind::Stereo};

@@ -114,8 +114,10 @@ Expected expect(const std::vector<Feature>& rl, const std::vector<Feature>& rr,
         stereo ? match_all(rl, rr, MatchKind::Stereo, k, p) : std::vector<Match>{};
     std::size_t it = 0, is = 0;
     for (int q = 0; q < static_cast<int>(rl.size()); ++q) {
-        if (it < t.size() && t[it].query == q) e.words.push_back(pack_result(t[it++]));
-        if (is < s.size() && s[is].query == q) e.words.push_back(pack_result(s[is++]));
+        if (it < t.size() && t[it].query == q)
+            e.words.push_back(pack_result(t[it++], kPaperCoordinateBits));
+        if (is < s.size() && s[is].query == q)
+            e.words.push_back(pack_result(s[is++], kPaperCoordinateBits));
     }
     auto iterations = [&](std::size_t queries, std::size_t candidates, int kinds) {
         for (std::size_t q0 = 0; q0 < queries; q0 += static_cast<std::size_t>(d.cores)) {
@@ -137,7 +139,7 @@ Expected expect(const std::vector<Feature>& rl, const std::vector<Feature>& rr,
 }
 
 std::string describe(std::uint64_t word) {
-    const Match m = unpack_result(word, 0);
+    const Match m = unpack_result(word, 0, kPaperCoordinateBits);
     std::ostringstream o;
     o << to_string(m.kind) << " (" << m.x0 << "," << m.y0 << ")->(" << m.x1 << "," << m.y1
       << ") d=" << m.distance;
