@@ -17,6 +17,7 @@ std::vector<BlockCost> estimate_resources(const SocConfig& cfg) {
     const AxiPortShape port{cfg.ddr.beat_bytes, cfg.ddr.burst_beats, cfg.ddr.outstanding};
     const int extractors = cfg.feature_extractor.count;
     const int records = cfg.algo.max_records;
+    const int coordinates = cfg.coordinate_bits;  // a record's x and y, a result word's
     std::vector<BlockCost> out;
     out.push_back(capture_resources(cfg.capture, "L", cfg.width, cfg.height, port));
     if (cfg.binocular()) {
@@ -26,11 +27,11 @@ std::vector<BlockCost> estimate_resources(const SocConfig& cfg) {
         rectifier_resources(cfg.rectifier, cfg.width, cfg.height, extractors, cfg.cameras(), port));
     out.push_back(
         detector_resources(cfg.feature_extractor, cfg.width, cfg.height, cfg.algo.extractor));
-    out.push_back(
-        descriptor_resources(cfg.feature_extractor, cfg.width, cfg.height, cfg.algo.extractor));
-    out.push_back(multi_buffer_resources(records, cfg.binocular(), extractors));
-    out.push_back(
-        match_executor_resources(cfg.match_executor, cfg.binocular(), records, cfg.algo.match));
+    out.push_back(descriptor_resources(cfg.feature_extractor, cfg.width, cfg.height, coordinates,
+                                       cfg.algo.extractor));
+    out.push_back(multi_buffer_resources(records, coordinates, cfg.binocular(), extractors));
+    out.push_back(match_executor_resources(cfg.match_executor, cfg.binocular(), coordinates,
+                                           records, cfg.algo.match));
     out.push_back(tx_fifo_resources(cfg.tx_fifo));
     out.push_back(dma_resources(cfg.dma, port));
     return out;

@@ -53,7 +53,10 @@ nlohmann::ordered_json synthesized_figures(const std::string& block, const SocCo
         j["parameters"] = yosys["parameters"];
         j["config"] = yosys["config"];
         j["yosys_version"] = yosys["yosys_version"];
-        j["same_design_point"] = synthesized == rtl_parameters(block, c);
+        // The RTL's records and result words have the paper's 10-bit coordinates, which are no
+        // parameter of rtl/: another soc.coordinate_bits is another design.
+        j["same_design_point"] =
+            synthesized == rtl_parameters(block, c) && c.coordinate_bits == kPaperCoordinateBits;
         return j;
     }
     return nullptr;

@@ -8,7 +8,8 @@
 # The sizes come from CONFIG as binofeat-sim reads them: match_executor.cores (or me.cores),
 # algo.max_records, match_executor.core_latency, match_executor.clear_cycles; the ratio test's and
 # the left-right check's hardware is synthesized when algo.ratio_percent > 0 / algo.left_right is
-# on, as the resource model books it. Keys the file does not set take the model's defaults.
+# on, as the resource model books it. Keys the file does not set take the model's defaults. A
+# soc.coordinate_bits other than 10 is refused (exit 2): the RTL has no such parameter.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 config="${1:-$root/configs/paper.cfg}"
@@ -35,6 +36,12 @@ left_right=$(value algo.left_right); left_right=${left_right:-false}
 width=$(value soc.width); width=${width:-640}
 height=$(value soc.height); height=${height:-480}
 integral=$(value algo.integral_bits); integral=${integral:-28}
+# The RTL's records and result words have the paper's 10-bit coordinates (no parameter of rtl/).
+coordinates=$(value soc.coordinate_bits); coordinates=${coordinates:-10}
+if [ "$coordinates" != 10 ]; then
+  echo "synth.sh: soc.coordinate_bits=$coordinates: the RTL (rtl/) has 10-bit coordinates only" >&2
+  exit 2
+fi
 ratio_test=0; [ "$ratio" -gt 0 ] && ratio_test=1
 left_right_check=0; case "$left_right" in true|1|on|yes) left_right_check=1 ;; esac
 

@@ -9,6 +9,7 @@
 #include "common/resources.hpp"
 #include "io/params.hpp"
 #include "soc_config.hpp"
+#include "synthesized.hpp"
 
 namespace binofeat::model {
 namespace {
@@ -167,6 +168,37 @@ TEST(Scaling, WiderImageMoreLineBufferBram) {
     const double at320 = line_brams(c);
     EXPECT_GT(at1024, at640);
     EXPECT_LT(at320, at640);
+}
+
+// soc.coordinate_bits widens every register and mux a record or a result crosses; the sections
+// keep their block RAM up to 13 bits (128 + 26 = 154 bits: 4 x 36 + an 18-bit half), and the
+// synthesized RTL (10-bit) is then another design point.
+TEST(Scaling, CoordinateBitsWidenTheRecordAndTheMatcher) {
+    SocConfig c = paper_preset();
+    const auto at10 = estimate_resources(c);
+    for (const std::string& block : synthesized_blocks())
+        EXPECT_TRUE(synthesized_figures(block, c)["same_design_point"].get<bool>()) << block;
+    c.coordinate_bits = 11;
+    const auto at11 = estimate_resources(c);
+    // Two more record bits in each of the three readers' registers (RP, RL, RR).
+    const Resources mb10 = find_block(at10, "multi_buffer").r,
+                    mb11 = find_block(at11, "multi_buffer").r;
+    EXPECT_DOUBLE_EQ(mb10.ff + 3 * 2, mb11.ff);
+    EXPECT_GT(mb11.lut, mb10.lut);
+    EXPECT_DOUBLE_EQ(mb10.bram, mb11.bram);
+    EXPECT_NE(std::string::npos, find_block(at11, "multi_buffer").basis.find("x 150 b"));
+    // The descriptor's record register.
+    EXPECT_DOUBLE_EQ(find_block(at10, "feature_extractor.descriptor").r.ff + 2,
+                     find_block(at11, "feature_extractor.descriptor").r.ff);
+    const Resources me10 = find_block(at10, "match_executor").r,
+                    me11 = find_block(at11, "match_executor").r;
+    EXPECT_GT(me11.ff, me10.ff);
+    EXPECT_GT(me11.lut, me10.lut);
+    EXPECT_NE(std::string::npos, find_block(at11, "match_executor").basis.find("150-bit A"));
+    for (const std::string& block : synthesized_blocks())
+        EXPECT_FALSE(synthesized_figures(block, c)["same_design_point"].get<bool>()) << block;
+    c.coordinate_bits = 13;
+    EXPECT_DOUBLE_EQ(mb10.bram, find_block(estimate_resources(c), "multi_buffer").r.bram);
 }
 
 TEST(Scaling, TwoExtractorsDoubleTheDatapath) {

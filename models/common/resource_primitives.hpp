@@ -31,10 +31,13 @@ inline constexpr int kAxiChannelFf = 8;
 inline constexpr int kHandshakeLut = 10;  // an AXI-Stream valid/ready stage with stall
 inline constexpr int kHandshakeFf = 4;
 
-// Words that cross blocks.
-inline constexpr int kRecordCoordBits = 10;  // the record's x and y fields (docs/formats.md)
-inline constexpr int kRecordBits = kBriefPairs + 2 * kRecordCoordBits;  // 148
-inline constexpr int kTxWordBits = 64;  // a Tx FIFO word (match executor -> Tx FIFO -> DMA)
+// Words that cross blocks: the key-point record (descriptor, x and y of soc.coordinate_bits;
+// docs/formats.md), 148 bits with the paper's 10-bit coordinates, and a Tx FIFO word (match
+// executor -> Tx FIFO -> DMA).
+inline constexpr int record_bits(int coordinate_bits) {
+    return kBriefPairs + 2 * coordinate_bits;
+}
+inline constexpr int kTxWordBits = 64;
 
 // Bits of an unsigned value 0..v (at least 1).
 int unsigned_bits(std::uint64_t v);

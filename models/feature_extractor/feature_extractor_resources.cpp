@@ -157,7 +157,7 @@ BlockCost detector_resources(const FeatureExtractorConfig& cfg, int width, int h
 }
 
 BlockCost descriptor_resources(const FeatureExtractorConfig& cfg, int width, int height,
-                               const ExtractorParams& algorithm) {
+                               int coordinate_bits, const ExtractorParams& algorithm) {
     const int integral_bits = integral_word_bits(width, height, algorithm);
     const int sample_bits =
         unsigned_bits(static_cast<std::uint64_t>(kSmoothSide) * kSmoothSide * 255u);
@@ -189,7 +189,7 @@ BlockCost descriptor_resources(const FeatureExtractorConfig& cfg, int width, int
     const int x_bits = unsigned_bits(static_cast<std::uint64_t>(width - 1));
     const int y_bits = unsigned_bits(static_cast<std::uint64_t>(height - 1));
     r += counter(x_bits) + counter(y_bits) + compares(2, x_bits) + compares(2, y_bits);
-    r += flip_flops(kRecordBits) + stream_handshake();
+    r += flip_flops(record_bits(coordinate_bits)) + stream_handshake();
     r *= cfg.count;
     return {"feature_extractor.descriptor", r,
             std::to_string(cfg.count) + " x (integrator + 52-row integral line memory at " +

@@ -16,8 +16,9 @@ BlockCost detector_resources(const FeatureExtractorConfig& cfg, int width, int h
                              const ExtractorParams& algorithm);
 // Row "feature_extractor.descriptor": `cfg.count` datapaths of the integrator and the shared
 // integral line memory, the averaging filter, the window of smoothed samples at the BRIEF
-// pattern's taps, the 128 compares and the record output.
+// pattern's taps, the 128 compares and the record output (x and y of `coordinate_bits`,
+// soc.coordinate_bits).
 BlockCost descriptor_resources(const FeatureExtractorConfig& cfg, int width, int height,
-                               const ExtractorParams& algorithm);
+                               int coordinate_bits, const ExtractorParams& algorithm);
 
 }  // namespace binofeat::model
