@@ -16,24 +16,33 @@
 -- Wireshark or use Analyze > Reload Lua Plugins (Ctrl+Shift+L); or start it with
 --   wireshark -X lua_script:tools/wireshark/binofeat.lua out/ethernet.pcap
 --
+-- Versions: 1 carries the paper's 10-bit coordinates; 2 any other width c (soc.coordinate_bits,
+-- 8..13), given in the flags' bits 4..7. The word is bit 63 kind, then x0, y0, x1, y1 of c bits
+-- each, the 8-bit distance and 55 - 4c reserved zero bits (15 for version 1).
+--
 -- Fields:
 --   binofeat.magic, binofeat.version, binofeat.flags, binofeat.last (flags bit 0),
+--   binofeat.coordinate_bits (version 2: flags bits 4..7; version 1: 10, generated),
 --   binofeat.frame, binofeat.seq, binofeat.count (result words the header announces),
 --   binofeat.result (one 64-bit word, a subtree) with binofeat.kind (0 stereo, 1 trace),
 --   binofeat.x0, binofeat.y0, binofeat.x1, binofeat.y1, binofeat.distance and
---   binofeat.reserved (bits 14..0, zero).
+--   binofeat.reserved (the bits below the distance, zero).
 -- Expert infos (filterable): binofeat.short, binofeat.bad_magic, binofeat.bad_version,
---   binofeat.bad_count (errors: the PC's parse_payload drops such a packet),
+--   binofeat.bad_width (version 2 with a width make_payload does not write: its words are not
+--   decoded), binofeat.bad_count (errors: the PC's parse_payload drops such a packet),
 --   binofeat.bad_flags, binofeat.reserved_nonzero, binofeat.snapped (warnings).
 --
 -- Wireshark 4.0 drops the upper 32 bits of a Lua ProtoField mask, so each bit field is
--- declared on the 1..3 bytes of the word that hold it (e.g. x0 = bytes 0-1 & 0x7FE0).
+-- declared on the 1..3 bytes of the word that hold it (e.g. x0 = bytes 0-1 & 0x7FE0 at 10
+-- bits), once per coordinate width under the same name (a filter on binofeat.x0 sees them all).
 
 local binofeat = Proto("binofeat", "BinoFeat results")
 
 local kHeader = 10      -- kPayloadHeader
 local kWord = 8         -- bytes per result word
 local kDefaultPort = 40001
+local kPaperBits = 10   -- kPaperCoordinateBits: version 1
+local kMinBits, kMaxBits = 8, 13  -- kMinCoordinateBits, kMaxCoordinateBits
 
 local kinds = { [0] = "stereo", [1] = "trace" }
 
@@ -45,26 +54,56 @@ local f = {
     frame = ProtoField.uint16("binofeat.frame", "Frame", base.DEC),
     seq = ProtoField.uint16("binofeat.seq", "Packet sequence within the frame", base.DEC),
     count = ProtoField.uint16("binofeat.count", "Result count", base.DEC),
+    coordinate_bits = ProtoField.uint8("binofeat.coordinate_bits", "Coordinate bits", base.DEC,
+                                       nil, 0xF0),
+    coordinate_bits_v1 = ProtoField.uint8("binofeat.coordinate_bits", "Coordinate bits",
+                                          base.DEC),
     result = ProtoField.uint64("binofeat.result", "Result word", base.HEX),
-    -- word bit 63 | 62..53 | 52..43 | 42..33 | 32..23 | 22..15 | 14..0
-    kind = ProtoField.uint8("binofeat.kind", "Kind", base.DEC, kinds, 0x80),           -- byte 0
-    x0 = ProtoField.uint16("binofeat.x0", "x0", base.DEC, nil, 0x7FE0),                -- bytes 0-1
-    y0 = ProtoField.uint16("binofeat.y0", "y0", base.DEC, nil, 0x1FF8),                -- bytes 1-2
-    x1 = ProtoField.uint16("binofeat.x1", "x1", base.DEC, nil, 0x07FE),                -- bytes 2-3
-    y1 = ProtoField.uint24("binofeat.y1", "y1", base.DEC, nil, 0x01FF80),              -- bytes 3-5
-    distance = ProtoField.uint16("binofeat.distance", "Distance", base.DEC, nil, 0x7F80), -- bytes 5-6
-    reserved = ProtoField.uint16("binofeat.reserved", "Reserved", base.HEX, nil, 0x7FFF), -- bytes 6-7
+    kind = ProtoField.uint8("binofeat.kind", "Kind", base.DEC, kinds, 0x80),  -- byte 0
 }
-binofeat.fields = { f.magic, f.version, f.flags, f.last, f.frame, f.seq, f.count, f.result,
-                    f.kind, f.x0, f.y0, f.x1, f.y1, f.distance, f.reserved }
+local fields = { f.magic, f.version, f.flags, f.last, f.coordinate_bits, f.coordinate_bits_v1,
+                 f.frame, f.seq, f.count, f.result, f.kind }
+
+-- A field of `bits` bits at `at` bits from the word's top (bit 63 is 0), declared on the bytes
+-- that hold it: { field, first byte, bytes }. With 10-bit coordinates (version 1):
+-- x0 bytes 0-1 & 0x7FE0, y0 1-2 & 0x1FF8, x1 2-3 & 0x07FE, y1 3-5 & 0x01FF80, distance 5-6 &
+-- 0x7F80, reserved 6-7 & 0x7FFF.
+local unsigned = { ProtoField.uint8, ProtoField.uint16, ProtoField.uint24, ProtoField.uint32 }
+local function word_field(name, label, at, bits, display)
+    local first = math.floor(at / 8)
+    local last = math.floor((at + bits - 1) / 8)
+    local shift = (last + 1) * 8 - (at + bits)
+    local mask = (2 ^ bits - 1) * 2 ^ shift
+    local field = unsigned[last - first + 1]("binofeat." .. name, label, display, nil, mask)
+    table.insert(fields, field)
+    return { field = field, first = first, bytes = last - first + 1, at = at, bits = bits }
+end
+
+-- layouts[c]: the word's fields with c-bit coordinates, and where its reserved bits start.
+local layouts = {}
+for c = kMinBits, kMaxBits do
+    local layout = {}
+    local at = 1
+    for _, name in ipairs({ "x0", "y0", "x1", "y1" }) do
+        layout[name] = word_field(name, name, at, c, base.DEC)
+        at = at + c
+    end
+    layout.distance = word_field("distance", "Distance", at, 8, base.DEC)
+    layout.reserved = word_field("reserved", "Reserved", at + 8, 64 - at - 8, base.HEX)
+    layouts[c] = layout
+end
+binofeat.fields = fields
 
 local e = {
     short = ProtoExpert.new("binofeat.short", "Payload shorter than the 10-byte header",
                             expert.group.MALFORMED, expert.severity.ERROR),
     bad_magic = ProtoExpert.new("binofeat.bad_magic", "Magic is not \"BF\"",
                                 expert.group.MALFORMED, expert.severity.ERROR),
-    bad_version = ProtoExpert.new("binofeat.bad_version", "Unknown version (only 1 is defined)",
+    bad_version = ProtoExpert.new("binofeat.bad_version", "Unknown version (1 and 2 are defined)",
                                   expert.group.MALFORMED, expert.severity.ERROR),
+    bad_width = ProtoExpert.new("binofeat.bad_width",
+                                "Version 2 with a coordinate width other than 8, 9, 11, 12 or 13",
+                                expert.group.MALFORMED, expert.severity.ERROR),
     bad_count = ProtoExpert.new("binofeat.bad_count", "Count does not fit the payload length",
                                 expert.group.MALFORMED, expert.severity.ERROR),
     bad_flags = ProtoExpert.new("binofeat.bad_flags", "Undefined flag bits set",
@@ -74,8 +113,8 @@ local e = {
     snapped = ProtoExpert.new("binofeat.snapped", "Packet cut short by the capture's snap length",
                               expert.group.UNDECODED, expert.severity.WARN),
 }
-binofeat.experts = { e.short, e.bad_magic, e.bad_version, e.bad_count, e.bad_flags, e.reserved,
-                     e.snapped }
+binofeat.experts = { e.short, e.bad_magic, e.bad_version, e.bad_width, e.bad_count, e.bad_flags,
+                     e.reserved, e.snapped }
 
 binofeat.prefs.udp_port = Pref.uint("UDP port", kDefaultPort,
                                     "UDP port of the results (the model's kUdpDstPort, 40001)")
@@ -104,12 +143,29 @@ function binofeat.dissector(tvb, pinfo, tree)
     local magic = tvb(0, 2)
     local magic_item = root:add(f.magic, magic)
     if magic:string() ~= "BF" then magic_item:add_proto_expert_info(e.bad_magic) end
+    local version = tvb(2, 1):uint()
     local version_item = root:add(f.version, tvb(2, 1))
-    if tvb(2, 1):uint() ~= 1 then version_item:add_proto_expert_info(e.bad_version) end
+    if version ~= 1 and version ~= 2 then version_item:add_proto_expert_info(e.bad_version) end
     local flags_item = root:add(f.flags, tvb(3, 1))
     flags_item:add(f.last, tvb(3, 1))
     local flags = tvb(3, 1):uint()
-    if bit32.band(flags, 0xFE) ~= 0 then flags_item:add_proto_expert_info(e.bad_flags) end
+    -- Version 2 defines the width nibble besides "last"; an unknown version is read as 1.
+    local c = kPaperBits
+    local undefined = 0xFE
+    if version == 2 then
+        c = bit32.rshift(flags, 4)
+        undefined = 0x0E
+        local width_item = flags_item:add(f.coordinate_bits, tvb(3, 1))
+        if c < kMinBits or c > kMaxBits or c == kPaperBits then
+            width_item:add_proto_expert_info(e.bad_width, string.format(
+                "Version 2 with %d-bit coordinates (8, 9, 11, 12 or 13): results not decoded", c))
+        end
+    else
+        root:add(f.coordinate_bits_v1, tvb(2, 1), kPaperBits):set_generated()
+    end
+    local layout = layouts[c]
+    if version == 2 and c == kPaperBits then layout = nil end
+    if bit32.band(flags, undefined) ~= 0 then flags_item:add_proto_expert_info(e.bad_flags) end
     local frame = tvb(4, 2):uint()
     local seq = tvb(6, 2):uint()
     local count = tvb(8, 2):uint()
@@ -133,25 +189,32 @@ function binofeat.dissector(tvb, pinfo, tree)
     end
 
     local decoded = 0
+    if layout == nil then shown = 0 end  -- no layout for this width: nothing to decode
+    local function add(sub, w, field) return sub:add(field.field, w(field.first, field.bytes)) end
+    local function value(w, field) return w:bitfield(field.at, field.bits) end
     for i = 0, shown - 1 do
         local off = kHeader + kWord * i
         if off + kWord > captured then break end
         local w = tvb(off, kWord)
         local kind = w:bitfield(0, 1)
-        local x0, y0 = w:bitfield(1, 10), w:bitfield(11, 10)
-        local x1, y1 = w:bitfield(21, 10), w:bitfield(31, 10)
-        local distance = w:bitfield(41, 8)
         local sub = root:add(f.result, w)
         sub:set_text(string.format("Result %d: 0x%s %s (%d,%d) -> (%d,%d) distance %d", i,
-                                   w:uint64():tohex(), kinds[kind], x0, y0, x1, y1, distance))
+                                   w:uint64():tohex(), kinds[kind], value(w, layout.x0),
+                                   value(w, layout.y0), value(w, layout.x1), value(w, layout.y1),
+                                   value(w, layout.distance)))
         sub:add(f.kind, w(0, 1))
-        sub:add(f.x0, w(0, 2))
-        sub:add(f.y0, w(1, 2))
-        sub:add(f.x1, w(2, 2))
-        sub:add(f.y1, w(3, 3))
-        sub:add(f.distance, w(5, 2))
-        local reserved_item = sub:add(f.reserved, w(6, 2))
-        if w:bitfield(49, 15) ~= 0 then reserved_item:add_proto_expert_info(e.reserved) end
+        for _, name in ipairs({ "x0", "y0", "x1", "y1", "distance" }) do
+            add(sub, w, layout[name])
+        end
+        local reserved_item = add(sub, w, layout.reserved)
+        if value(w, layout.reserved) ~= 0 then
+            if c == kPaperBits then
+                reserved_item:add_proto_expert_info(e.reserved)
+            else
+                reserved_item:add_proto_expert_info(e.reserved, string.format(
+                    "Reserved bits %d..0 are not zero", layout.reserved.bits - 1))
+            end
+        end
         decoded = decoded + 1
     end
     if decoded < shown then
@@ -160,9 +223,11 @@ function binofeat.dissector(tvb, pinfo, tree)
             shown))
     end
 
-    pinfo.cols.info = string.format("Frame %d, packet %d%s, %d result%s%s", frame, seq,
+    pinfo.cols.info = string.format("Frame %d, packet %d%s, %d result%s%s%s", frame, seq,
                                     bit32.band(flags, 1) ~= 0 and " (last)" or "", count,
                                     count == 1 and "" or "s",
+                                    version == 2 and string.format(", %d-bit coordinates", c)
+                                        or "",
                                     expected ~= wire and " [bad count]" or "")
     root:append_text(string.format(", Frame %d, Seq %d, Count %d", frame, seq, count))
     return captured
