@@ -38,7 +38,7 @@ Camera::Camera(sc_core::sc_module_name name, int index, const CameraConfig& cfg,
     }
     vsync_ = tracer.probe(basename(), "vsync", 1);
     href_ = tracer.probe(basename(), "href", 1);
-    line_ = tracer.probe(basename(), "line", 11);
+    line_ = tracer.probe(basename(), "line", line_probe_bits(height));
     frame_ = tracer.probe(basename(), "frame", 16);
     SC_HAS_PROCESS(Camera);
     SC_THREAD(run);

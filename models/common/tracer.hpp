@@ -18,6 +18,14 @@ namespace binofeat::model {
 
 class Tracer;
 
+// The width of a probe of an image's line number 0..height-1: 11 bits (the width of the first
+// designs' traces, kept so that their VCDs stay as they were), more for an image over 2048 lines.
+inline int line_probe_bits(int height) {
+    int bits = 11;
+    while ((1 << bits) < height) ++bits;
+    return bits;
+}
+
 class Probe {
   public:
     Probe() = default;

@@ -24,7 +24,7 @@ FeatureExtractor::FeatureExtractor(sc_core::sc_module_name name, const FeatureEx
         lane->in = std::make_unique<StreamTargetSocket<FeatureExtractor>>(
             ("rect2fe" + suffix).c_str(), this, &FeatureExtractor::stream, l);
         lane->row.resize(static_cast<std::size_t>(width));
-        lane->line = tracer.probe(basename(), "line" + suffix, 11);
+        lane->line = tracer.probe(basename(), "line" + suffix, line_probe_bits(height));
         lane->frame = tracer.probe(basename(), "frame" + suffix, 16);
         lane->keypoints = tracer.probe(basename(), "keypoints" + suffix, 16);
         lane->stall = tracer.probe(basename(), "stall" + suffix, 1);

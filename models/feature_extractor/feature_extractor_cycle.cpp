@@ -27,7 +27,7 @@ FeatureExtractorCycle::FeatureExtractorCycle(sc_core::sc_module_name name,
         lane->in = inputs[static_cast<std::size_t>(l)];
         lane->row.resize(static_cast<std::size_t>(width));
         lane->beat_cycle.resize(static_cast<std::size_t>(width));
-        lane->line = tracer.probe(basename(), "line" + suffix, 11);
+        lane->line = tracer.probe(basename(), "line" + suffix, line_probe_bits(height));
         lane->frame = tracer.probe(basename(), "frame" + suffix, 16);
         lane->keypoints = tracer.probe(basename(), "keypoints" + suffix, 16);
         lane->stall = tracer.probe(basename(), "stall" + suffix, 1);

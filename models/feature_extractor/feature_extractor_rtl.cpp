@@ -58,7 +58,7 @@ FeatureExtractorRtl::FeatureExtractorRtl(
             std::make_unique<StreamInitiatorSocket>(("reference_rect2fe" + suffix).c_str());
         lane->to_reference->bind(reference_->rect2fe(l));
         lane->model = std::move(models[static_cast<std::size_t>(l)]);
-        lane->line = tracer.probe(basename(), "line" + suffix, 11);
+        lane->line = tracer.probe(basename(), "line" + suffix, line_probe_bits(height));
         lane->frame = tracer.probe(basename(), "frame" + suffix, 16);
         lane->keypoints = tracer.probe(basename(), "keypoints" + suffix, 16);
         lane->stall = tracer.probe(basename(), "stall" + suffix, 1);

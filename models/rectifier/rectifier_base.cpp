@@ -109,7 +109,7 @@ void RectifierBase::add_lane(const std::string& suffix) {
     auto lane = std::make_unique<Lane>();
     lane->fill = Stats::Level(stats_, std::string(basename()) + ".line_buffer" + suffix);
     lane->used_probe = tracer_.probe(basename(), "line_buffer" + suffix + "_rows", 11);
-    lane->line = tracer_.probe(basename(), "line" + suffix, 11);
+    lane->line = tracer_.probe(basename(), "line" + suffix, line_probe_bits(height_));
     lane->frame = tracer_.probe(basename(), "frame" + suffix, 16);
     lanes_.push_back(std::move(lane));
 }
