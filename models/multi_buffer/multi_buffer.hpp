@@ -1,6 +1,7 @@
-// The Multi Buffer: a ring of five sections of key-point records (148 bits: descriptor + 10-bit
-// x + 10-bit y). Two are written (current left and right), three are read (RP previous left,
-// RL current left, RR current right). Section state is explicit; records beyond a section's
+// The Multi Buffer: a ring of five sections of key-point records (descriptor + x + y of
+// soc.coordinate_bits, 148 bits with the paper's 10; a slot holds the simulator's Feature
+// whatever the width). Two are written (current left and right), three are read (RP previous
+// left, RL current left, RR current right). Section state is explicit; records beyond a section's
 // capacity are dropped and counted. Writes come over fe2mb, reads over mb2me.
 //
 // Both ports are memory mapped (base protocol): section s holds its records from
