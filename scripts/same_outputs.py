@@ -3,6 +3,9 @@
 is the same, byte for byte: features.csv, matches.csv, ethernet.pcap, trace.vcd and stats.json's
 figures (all of stats.json but the host's timings and the parameter names). For a change that
 must not move anything (a restructure, a speed-up): docs/architecture.md, "Changing the house".
+A parameter only AFTER_SIM has is no difference where a run's config.cfg gives it the default
+AFTER_SIM lists (--list-params): a new knob left where the earlier design was; the last lines
+name such parameters.
 
 usage: scripts/same_outputs.py BEFORE_SIM AFTER_SIM [--work DIR] [--only NAME,...] [--list]
 
@@ -174,7 +177,13 @@ def vcd_difference(pa, pb):
     return "trace.vcd differs: " + ", ".join(f"{n} at {c} instants" for n, c in sorted(moved.items()))
 
 
-def differences(a, b):
+def list_defaults(sim):
+    """The default of every parameter `sim --list-params` lists (name -> value text)."""
+    done = subprocess.run([sim, "--list-params"], capture_output=True, text=True, check=False)
+    return {w[0]: w[1] for w in (l.split() for l in done.stdout.splitlines()) if len(w) >= 2}
+
+
+def differences(a, b, new_defaults, new_seen):
     found = []
     names = sorted(set(os.listdir(a)) | set(os.listdir(b)))
     for f in names:
@@ -192,7 +201,10 @@ def differences(a, b):
                 if ja.get(k) != jb.get(k):
                     found.append(f"stats.json: '{k}' differs")
         elif f == "config.cfg":
-            if config_lines(pa) != config_lines(pb):
+            ca, cb = config_lines(pa), config_lines(pb)
+            added = {k for k in set(cb) - set(ca) if new_defaults.get(k) == cb[k]}
+            new_seen.update(added)
+            if ca != {k: v for k, v in cb.items() if k not in added}:
                 found.append("config.cfg: the parameters differ")
         elif f.endswith(".vcd") and not filecmp.cmp(pa, pb, shallow=False):
             found.append(vcd_difference(pa, pb))
@@ -223,6 +235,7 @@ def main():
             print(f"same_outputs: '{sim}' is not an executable binofeat-sim", file=sys.stderr)
             return 2
     bad = 0
+    new_defaults, new_seen = list_defaults(os.path.abspath(a.after)), set()
     for name, args in REGIMES.items():
         if only and name not in only:
             continue
@@ -236,12 +249,15 @@ def main():
             if rc not in (0, 3):
                 found.append(f"{side} exited {rc}: {err}")
         if rc_a == rc_b and os.path.isdir(out_a) and os.path.isdir(out_b):
-            found += differences(out_a, out_b)
+            found += differences(out_a, out_b, new_defaults, new_seen)
         elif rc_a == rc_b and os.path.isdir(out_a) != os.path.isdir(out_b):
             found.append("an output folder on one side only")
         status = "same" if not found else "DIFFERENT: " + "; ".join(found)
         print(f"{name:24s} exit {rc_b}  {status}", flush=True)
         bad += bool(found)
+    if new_seen:
+        print("parameters only the after build has, at its defaults: " + ", ".join(
+            f"{k} = {new_defaults[k]}" for k in sorted(new_seen)))
     print(f"{bad} of {len(only) or len(REGIMES)} regimes differ" if bad else "every output is the same")
     return 1 if bad else 0
 
