@@ -34,6 +34,19 @@ PAPER = ["--config", f"{SOURCE}/configs/paper.cfg"]
 NEVER_REPEATING = ["--set", "scene.motion_z=0"]
 CALIB = ["--set", f"rectifier.calib={SOURCE}/configs/opencv_stereo_calib.yml"]
 PAIRS = [1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14]  # opencv-doc's stereo pairs (26 images)
+SCALING = ((640, 480, 220), (1280, 720, 100), (1920, 1080, 60))  # width, height, long run
+
+
+def scaling_case(name):
+    """The arguments and frames (short, long) of a scaling case "scaling_WxH": the paper preset
+    at that size, with 11-bit record coordinates above 1024 pixels."""
+    w, h = (int(v) for v in name.split("_")[1].split("x"))
+    args = PAPER + NEVER_REPEATING + ["--set", f"soc.width={w}", "--set", f"soc.height={h}"]
+    if max(w, h) > 1024:
+        args += ["--set", "soc.coordinate_bits=11"]
+    return args, 20, next(f for sw, sh, f in SCALING if (sw, sh) == (w, h))
+
+
 CASES = ("binocular", "monocular", "calibrated", "video", "vcd", "scaling", "reference",
          "explore")
 
@@ -73,11 +86,6 @@ class Build:
         return run([self.program("binofeat-sim"), "--quiet", "--out", out, "--frames",
                     str(frames)] + list(args) + list(extra), out)
 
-    def knows(self, parameter):
-        listing = subprocess.run([self.program("binofeat-sim"), "--list-params"],
-                                 capture_output=True, text=True, check=False).stdout
-        return any(line.split()[:1] == [parameter] for line in listing.splitlines())
-
 
 def rate(build, args, short, long, reps, samples):
     """Appends (t_short, t_long, fps of the SoC, rss_long, rss_short) per repetition."""
@@ -100,7 +108,6 @@ def summarise_rate(samples, short, long):
 
 def simulator_cases(builds, only, reps):
     """Per case and build: the rate summary. The builds take turns, repetition by repetition."""
-    hd = ["--set", "soc.coordinate_bits=11"]
     cases = {
         "binocular": (PAPER + NEVER_REPEATING, 20, 220),
         "monocular": (["--config", f"{SOURCE}/configs/paper_mono.cfg"] + NEVER_REPEATING, 20, 420),
@@ -109,18 +116,16 @@ def simulator_cases(builds, only, reps):
                    "soc.height=576"], 20, 220),
     }
     if "scaling" in only:
-        for w, h, frames in ((640, 480, 220), (1280, 720, 80), (1920, 1080, 40)):
-            args = PAPER + NEVER_REPEATING + ["--set", f"soc.width={w}", "--set", f"soc.height={h}"]
-            cases[f"scaling_{w}x{h}"] = (args, 10, frames)
+        for w, h, _ in SCALING:
+            cases[f"scaling_{w}x{h}"] = scaling_case(f"scaling_{w}x{h}")
     chosen = {k: v for k, v in cases.items() if k in only or k.startswith("scaling_")}
     samples = {(k, b.name): [] for k in chosen for b in builds}
     for _ in range(reps):
         for name, (args, short, long) in chosen.items():
             for b in builds:
-                extra = hd if name.startswith("scaling_") and "640x" not in name else []
-                if extra and not b.knows("soc.coordinate_bits"):
-                    continue  # a build without the parameter cannot run HD sizes
-                rate(b, list(args) + extra, short, long, 1, samples[(name, b.name)])
+                if name.startswith("scaling_") and b is not builds[0]:
+                    continue  # the scaling is the measured build's own
+                rate(b, list(args), short, long, 1, samples[(name, b.name)])
     return {(k, b): summarise_rate(s, chosen[k][1], chosen[k][2])
             for (k, b), s in samples.items() if s}
 
@@ -216,17 +221,28 @@ def main():
         row(case, "frames per second", r["frames_per_second"], goal * r["soc_fps"],
             base and base["frames_per_second"])
         row(case, "x silicon", r["x_silicon"], goal, base and base["x_silicon"])
-    scaling = sorted(k for k, b in rates if k.startswith("scaling_") and b == "build")
+    scaling = sorted((k for k, b in rates if k.startswith("scaling_") and b == "build"),
+                     key=lambda k: int(k.split("_")[1].split("x")[0]))
     if scaling:
-        first = rates[("scaling_640x480", "build")]
+        first = rates[(scaling[0], "build")]
         pixels = lambda k: int(k.split("_")[1].split("x")[0]) * int(k.split("x")[1])
+        slopes = {}
         for k in scaling:
             r = rates[(k, "build")]
             per_pixel = r["frames_per_second"] * pixels(k) / (first["frames_per_second"] * 307200)
             row(k, "pixel rate / 640x480's", per_pixel, 0.85)
-            row(k, "memory per pixel / 640x480's",
-                r["rss_mb"] / pixels(k) / (first["rss_mb"] / 307200))
-            row(k, "memory, long run / short run", r["rss_mb"] / r["rss_mb_short"], 1.15,
+            row(k, "peak memory, MB", r["rss_mb"])
+            if k != scaling[0]:
+                slopes[k] = (r["rss_mb"] - first["rss_mb"]) / ((pixels(k) - 307200) / 1e6)
+                row(k, "MB per megapixel above 640x480", slopes[k])
+            # Flat in frames: the peak of a run of twice the frames (once).
+            args, _, frames = scaling_case(k)
+            longer = builds[0].sim(args, 2 * frames)[1]
+            row(k, "memory, 2x the frames / the frames", longer / r["rss_mb"], 1.1,
+                lower_is_better=True)
+        if len(slopes) == 2:
+            low, high = sorted(slopes.values())
+            row("scaling", "memory slopes' ratio (linear: 1)", high / low, 1.15,
                 lower_is_better=True)
     if "vcd" in only:
         ratio = vcd_case(builds, a.reps)

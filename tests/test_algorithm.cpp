@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <numeric>
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -359,13 +360,27 @@ TEST(Extractor, VectorKernelsEqualTheReferenceRowByRow) {
     };
     // The full-size images with the default format and threshold; the small ones (cheap enough
     // for the sanitized build) with every combination.
-    const std::vector<ImageU8> large = {left01(), load_grey(kData + "/aloeL.jpg")};
+    // Bright noise (128..255): its integral words really wrap where the image's sum passes the
+    // word, so the regrouped strips must extend their sign (det_row_unwrapped): at the default
+    // 28 bits for 1500x1200, at 22 bits for 231x131 (at 21 bits the box-by-box masked path).
+    const auto bright = [&](int w, int h) {
+        ImageU8 img = noise(w, h, 2);
+        for (auto& p : img.data) p = static_cast<std::uint8_t>(128 + p / 2);
+        return img;
+    };
+    const auto sum = [](const ImageU8& img) {
+        return std::accumulate(img.data.begin(), img.data.end(), std::uint64_t{0});
+    };
+    const std::vector<ImageU8> large = {left01(), load_grey(kData + "/aloeL.jpg"),
+                                        bright(1500, 1200)};
     const std::vector<ImageU8> small = {noise(57, 61, 0), noise(203, 117, 2), noise(130, 90, 1),
-                                        ImageU8(80, 70, 128)};
+                                        ImageU8(80, 70, 128), bright(231, 131)};
+    ASSERT_GT(sum(large.back()), (std::uint64_t{1} << 28) + (std::uint64_t{1} << 26));
+    ASSERT_GT(sum(small.back()), (std::uint64_t{1} << 22) + (std::uint64_t{1} << 20));
     std::size_t total = 0;
     for (const Datapath dp : {Datapath::Fixed, Datapath::Float}) {
         for (const double threshold : {150.0, 1.0, 4000.0}) {
-            for (const int bits : {28, 21, 32, 0, -1}) {
+            for (const int bits : {28, 21, 22, 24, 32, 0, -1}) {
                 std::vector<ImageU8> images = small;
                 if (threshold == 150.0 && bits == 28)
                     images.insert(images.end(), large.begin(), large.end());

@@ -110,7 +110,12 @@ class ExtractorImpl final : public Extractor::Impl {
           // The integral's largest word is the sum of the whole image.
           wraps_(std::uint64_t{255} * static_cast<std::uint64_t>(w) *
                      static_cast<std::uint64_t>(h) >
-                 mask_) {
+                 mask_),
+          // |Dxx|, |Dyy|, |Dxy| stay below 3 x 255 x L^2 (the largest filter's area): where that
+          // fits the word's signed half, the strips give them exactly also from wrapped words.
+          strips_exact_(!wraps_ || std::uint64_t{3} * 255 * hessian_geometry(kScales - 1).area() <
+                                       (std::uint64_t{mask_} + 1) / 2),
+          sign_shift_(32 - p.fx.integral_bits) {
         integral_.assign(static_cast<std::size_t>(kIntegralRows) * (w + 1), 0u);
         det_.assign(static_cast<std::size_t>(kScales) * 3 * w, Value{});
         smooth_.assign(static_cast<std::size_t>(kBriefWindow) * w, 0u);
@@ -321,8 +326,8 @@ class ExtractorImpl final : public Extractor::Impl {
                 if (policy_.narrow) {
                     const Rows rows{xx_t, xx_b, yy_t, yy_b, ym_t, ym_b, a_t, a_b, b_t, b_b};
                     const Columns cols{xa0, xa1, xm0, xm1, ya0, ya1, ym0, ym1, pa0, pa1, pb0, pb1};
-                    x = wraps_ ? det_row_narrow(rows, cols, s, x0, x1, out)
-                               : det_row_unwrapped(s, y, x0, x1, out);
+                    x = strips_exact_ ? det_row_unwrapped(s, y, x0, x1, out)
+                                      : det_row_narrow(rows, cols, s, x0, x1, out);
                 }
             }
 #endif
@@ -442,13 +447,17 @@ class ExtractorImpl final : public Extractor::Impl {
         return x;
     }
 
-    // The narrow det(H) of row y at scale S where the integral cannot wrap (!wraps_). Every box
-    // sum is then its true value, so the sums may be regrouped: the boxes of each filter that
-    // share rows are read from those rows' difference (a strip: the columns' sums over the rows),
-    // formed once per column. Dxx is then one strip at four columns, Dyy the strip (all - 3 x
-    // middle rows) at two and Dxy the strip (rows a - rows b) at four. The geometry is a
-    // constant, so the columns are immediate offsets. Returns the first pixel it left to the
-    // caller: x1, or x0 for a row narrower than a vector.
+    // The narrow det(H) of row y at scale S (strips_exact_). Where the integral cannot wrap
+    // (!wraps_) every box sum is its true value, so the sums may be regrouped: the boxes of each
+    // filter that share rows are read from those rows' difference (a strip: the columns' sums
+    // over the rows), formed once per column. Dxx is then one strip at four columns, Dyy the
+    // strip (all - 3 x middle rows) at two and Dxy the strip (rows a - rows b) at four. The
+    // geometry is a constant, so the columns are immediate offsets. Where the words wrap (held
+    // modulo 2^B, B = algo.integral_bits), each box sum the reference masks to B bits is its true
+    // value (B >= 21 holds the largest box), so its Dxx, Dyy, Dxy are the true ones; the
+    // regrouped sums equal them modulo 2^B, and the true value fits B bits signed
+    // (strips_exact_): extending the sign from bit B - 1 gives it. Returns the first pixel it
+    // left to the caller: x1, or x0 for a row narrower than a vector.
     template <int S>
     int det_row_unwrapped(int y, int x0, int x1, Value* out) {
         constexpr HessianGeometry g = hessian_geometry(S);
@@ -489,13 +498,20 @@ class ExtractorImpl final : public Extractor::Impl {
             return hn::BitCast(d32, hn::LoadU(du, strip + x + column));
         };
         const NarrowDet det(policy_.k, S);
+        const int sh = sign_shift_;
+        const auto exact = [&](V32 v) { return hn::ShiftRightSame(hn::ShiftLeftSame(v, sh), sh); };
         for (int x = x0;; x = std::min(x + n, x1 - n)) {  // the last vector may overlap
             const V32 mid = hn::Sub(at(sxx, g.dxx_mid.x1, x), at(sxx, g.dxx_mid.x0, x));
-            const V32 dxx = hn::Sub(hn::Sub(at(sxx, g.dxx_all.x1, x), at(sxx, g.dxx_all.x0, x)),
-                                    hn::Add(mid, hn::Add(mid, mid)));
-            const V32 dyy = hn::Sub(at(syy, g.dyy_all.x1, x), at(syy, g.dyy_all.x0, x));
-            const V32 dxy = hn::Add(hn::Sub(at(sxy, g.dxy[0].x1, x), at(sxy, g.dxy[0].x0, x)),
-                                    hn::Sub(at(sxy, g.dxy[1].x0, x), at(sxy, g.dxy[1].x1, x)));
+            V32 dxx = hn::Sub(hn::Sub(at(sxx, g.dxx_all.x1, x), at(sxx, g.dxx_all.x0, x)),
+                              hn::Add(mid, hn::Add(mid, mid)));
+            V32 dyy = hn::Sub(at(syy, g.dyy_all.x1, x), at(syy, g.dyy_all.x0, x));
+            V32 dxy = hn::Add(hn::Sub(at(sxy, g.dxy[0].x1, x), at(sxy, g.dxy[0].x0, x)),
+                              hn::Sub(at(sxy, g.dxy[1].x0, x), at(sxy, g.dxy[1].x1, x)));
+            if (wraps_) {
+                dxx = exact(dxx);
+                dyy = exact(dyy);
+                dxy = exact(dxy);
+            }
             det(dxx, dyy, dxy, out + x);
             if (x == x1 - n) break;
         }
@@ -662,7 +678,9 @@ class ExtractorImpl final : public Extractor::Impl {
     Policy policy_;
     BriefPattern pattern_;
     std::uint32_t mask_;
-    bool wraps_;  // whether an integral word can wrap (else its mask is the identity)
+    bool wraps_;         // whether an integral word can wrap (else its mask is the identity)
+    bool strips_exact_;  // det_row_unwrapped gives the reference's det(H), wrapping or not
+    int sign_shift_;     // 32 - algo.integral_bits
     HessianGeometry geom_[kScales];
     std::vector<std::uint32_t> integral_;
     std::vector<Value> det_;
