@@ -7,9 +7,9 @@
 // who goes first (docs/ddr.md, "Controller order").
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <algorithm>
 #include <functional>
 #include <memory>
 #include <systemc>
