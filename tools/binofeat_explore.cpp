@@ -68,7 +68,7 @@ const char* kUsage =
     "                          local processes (default), GNU parallel on ssh logins, or one\n"
     "                          Slurm array task per point (the paths shared by every machine)\n"
     "  --jobs N                points at once (local), per login (parallel); default: the cores\n"
-    "                          (each point gets binofeat-sim --threads cores/N, at least 1)\n"
+    "                          (each point gets binofeat-sim --threads cores/N, 1 to 256)\n"
     "  --sshloginfile FILE     --engine parallel: one [cores/]sshlogin a line\n"
     "  --slurm-args \"...\"      --engine slurm: more sbatch options (partition, time limit)\n"
     "  --no-report             do not draw DIR/index.html\n"
@@ -90,16 +90,17 @@ const char* kUsage =
     "run, 130/143/129 stopped by SIGINT/SIGTERM/SIGHUP.\n";
 
 // binofeat-sim's --threads for each point, so that the points running at once do not
-// oversubscribe the cores of the machine they run on: its cores / the points at once, at least 1
-// (binofeat-sim runs that many workers beside its simulation thread; 1 is no second thread). For
+// oversubscribe the cores of the machine they run on: its cores / the points at once, from 1 to
+// binofeat-sim's 256 (it runs that many workers beside its simulation thread; 1 is no second
+// thread). For
 // GNU parallel and Slurm the command counts the cores where it runs (nproc; a Slurm task sees
 // its allocation); a Slurm task is one point. docs/explore.md, "Engines".
 std::string point_threads(const std::string& engine, int jobs) {
     if (engine == "local")
         return std::to_string(
-            std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / jobs));
+            std::clamp(static_cast<int>(std::thread::hardware_concurrency()) / jobs, 1, 256));
     const std::string per = engine == "slurm" ? "1" : std::to_string(jobs);
-    return "\"$(t=$(($(nproc) / " + per + ")); echo $((t > 0 ? t : 1)))\"";
+    return "\"$(t=$(($(nproc) / " + per + ")); echo $((t < 1 ? 1 : t > 256 ? 256 : t)))\"";
 }
 
 struct Axis {
