@@ -87,12 +87,11 @@ class Build:
                     str(frames)] + list(args) + list(extra), out)
 
 
-def rate(build, args, short, long, reps, samples):
-    """Appends (t_short, t_long, fps of the SoC, rss_long, rss_short) per repetition."""
-    for _ in range(reps):
-        t_short, rss_short, _ = build.sim(args, short)
-        t_long, rss_long, stats = build.sim(args, long)
-        samples.append((t_short, t_long, stats["fps"] if stats else 0.0, rss_long, rss_short))
+def rate(build, args, short, long, samples):
+    """Appends (t_short, t_long, fps of the SoC, peak memory of the long run)."""
+    t_short = build.sim(args, short)[0]
+    t_long, rss_long, stats = build.sim(args, long)
+    samples.append((t_short, t_long, stats["fps"] if stats else 0.0, rss_long))
 
 
 def summarise_rate(samples, short, long):
@@ -102,8 +101,7 @@ def summarise_rate(samples, short, long):
     silicon = statistics.median(s[2] for s in samples)
     return {"frames_per_second": fps, "soc_fps": silicon,
             "x_silicon": fps / silicon if silicon else 0.0,
-            "rss_mb": statistics.median(s[3] for s in samples),
-            "rss_mb_short": statistics.median(s[4] for s in samples)}
+            "rss_mb": statistics.median(s[3] for s in samples)}
 
 
 def simulator_cases(builds, only, reps):
@@ -125,7 +123,7 @@ def simulator_cases(builds, only, reps):
             for b in builds:
                 if name.startswith("scaling_") and b is not builds[0]:
                     continue  # the scaling is the measured build's own
-                rate(b, list(args), short, long, 1, samples[(name, b.name)])
+                rate(b, list(args), short, long, samples[(name, b.name)])
     return {(k, b): summarise_rate(s, chosen[k][1], chosen[k][2])
             for (k, b), s in samples.items() if s}
 

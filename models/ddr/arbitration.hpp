@@ -26,18 +26,10 @@ class ArbitrationRound {
     // `grant` is called once per request, in the round's order. Constructed during elaboration
     // (it spawns the method that closes the rounds).
     explicit ArbitrationRound(std::function<void(Request&)> grant) : grant_(std::move(grant)) {
-        sc_core::sc_spawn_options options;
-        options.spawn_method();
-        options.dont_initialize();
-        options.set_sensitivity(&wake_);
-        sc_core::sc_spawn([this] { close(); }, sc_core::sc_gen_unique_name("arbitration"),
-                          &options);
-        sc_core::sc_spawn_options admitting;
-        admitting.spawn_method();
-        admitting.dont_initialize();
-        admitting.set_sensitivity(&due_);
-        sc_core::sc_spawn([this] { admit(); }, sc_core::sc_gen_unique_name("admission"),
-                          &admitting);
+        spawn_method(
+            wake_, [this] { close(); }, "arbitration");
+        spawn_method(
+            due_, [this] { admit(); }, "admission");
     }
 
     // Joins the current round and returns (in an SC_THREAD) once the round has been granted, in
@@ -65,6 +57,16 @@ class ArbitrationRound {
     }
 
   private:
+    // A method process sensitive to `event`, not run at the start.
+    template <class Body>
+    static void spawn_method(sc_core::sc_event& event, Body body, const char* name) {
+        sc_core::sc_spawn_options options;
+        options.spawn_method();
+        options.dont_initialize();
+        options.set_sensitivity(&event);
+        sc_core::sc_spawn(body, sc_core::sc_gen_unique_name(name), &options);
+    }
+
     struct Pending {
         sc_core::sc_time start;
         Request* request;
