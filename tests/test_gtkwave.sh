@@ -304,19 +304,27 @@ gtkwave_tcl binocular "$tmp/paper/trace.vcd" soc.gtkw
 gtkwave_tcl monocular "$tmp/mono/trace.vcd" soc_monocular.gtkw
 gtkwave_tcl late_window "$tmp/late/trace.vcd" soc.gtkw
 
-# (c) The window as a user opens it, and a screenshot.
-(cd "$src" && exec gtkwave "$tmp/paper/trace.vcd" traces/soc.gtkw >"$tmp/gui.log" 2>&1) &
-gtkwave_pid=$!
+# (c) The window as a user opens it, and a screenshot. Under a full ctest -j2 GTKWave once
+# exited at start without a window (printing its usage, CI); a second start is allowed, and the
+# failure quotes the log's first lines, where GTKWave says why.
 geometry=""
-for _ in $(seq 200); do
-  geometry=$(xwininfo -root -tree 2>/dev/null | grep -F '"GTKWave - ' | grep -F 'trace.vcd"' |
-    grep -oE '[0-9]+x[0-9]+\+' | head -1)
+for attempt in 1 2; do
+  (cd "$src" && exec gtkwave "$tmp/paper/trace.vcd" traces/soc.gtkw >"$tmp/gui.log" 2>&1) &
+  gtkwave_pid=$!
+  for _ in $(seq 200); do
+    geometry=$(xwininfo -root -tree 2>/dev/null | grep -F '"GTKWave - ' | grep -F 'trace.vcd"' |
+      grep -oE '[0-9]+x[0-9]+\+' | head -1)
+    [ -n "$geometry" ] && break
+    kill -0 "$gtkwave_pid" 2>/dev/null || break
+    sleep 0.1
+  done
   [ -n "$geometry" ] && break
-  kill -0 "$gtkwave_pid" 2>/dev/null || break
-  sleep 0.1
+  kill "$gtkwave_pid" 2>/dev/null
+  wait "$gtkwave_pid" 2>/dev/null
+  echo "attempt $attempt: no GTKWave window: $(head -3 "$tmp/gui.log" | tr '\n' ' ')"
 done
 if [ -z "$geometry" ]; then
-  bad "no GTKWave window appeared: $(tail -3 "$tmp/gui.log" | tr '\n' ' ')"
+  bad "no GTKWave window appeared: $(head -3 "$tmp/gui.log" | tr '\n' ' ')"
 else
   w=${geometry%%x*}
   h=${geometry#*x}
